@@ -1,0 +1,182 @@
+"""One two-stage game (Section III): its inputs, its result, utilities and the tie rule.
+
+Notation (the paper's, subscript k dropped): the attacker picks (m^A, δ^A), then the
+defender, seeing it, picks (m^D, δ^D) with m^D ≤ m^A and δ^D ≤ min(Δ^D(m^D), δ^A − γ^D);
+when δ^A ≤ γ^D the defender cannot act. Utilities are eqs. (ua) and (ud):
+
+    U^A = −λ̂_G(m^A,0)(δ^A − δ^D) − λ̂_G(m^A,m^D) δ^D − β^A m^A δ^A
+    U^D =  λ̂_G(m^A,0)(δ^A − δ^D) + λ̂_G(m^A,m^D) δ^D − β^D m^D δ^D
+
+Ties (one place for the whole package): utilities closer than ``TOL·(1 + |U|)`` are equal.
+Among equal utilities the paper's rule "players choose more edges" (Section II) applies,
+and between candidate classes the order implied by the conditions of Theorem 3.3
+(3 over 2a over 2b over 1; see ``docs/paper-notes.md``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..energy import PlayerParams, max_durations
+from ..errors import InputError
+
+#: Relative tolerance under which two utilities count as tied.
+TOL = 1e-9
+
+#: Order between candidate classes at equal utility (higher wins); "other" only arises in
+#: the continuous-duration extension.
+PRIORITY = {"1": 0, "other": 1, "2b": 2, "2a": 3, "3": 4}
+
+
+def tied(u: float, v: float) -> bool:
+    """True when two utilities are equal up to the package-wide tolerance."""
+    if not (np.isfinite(u) and np.isfinite(v)):
+        return bool(u == v)
+    return abs(u - v) <= TOL * (1.0 + max(abs(u), abs(v)))
+
+
+def better(u: float, key: tuple[float, ...], best_u: float, best_key: tuple[float, ...]) -> bool:
+    """Is (u, key) preferred to (best_u, best_key)? Higher utility, then larger key."""
+    if tied(u, best_u):
+        return key > best_key
+    return u > best_u
+
+
+@dataclass(frozen=True)
+class GameInstance:
+    """Everything one game needs: λ̂_G, the maximum durations and the costs.
+
+    Attributes
+    ----------
+    values : ndarray (M+1, M+1)
+        The exact matrix λ̂_G(m^A, m^D).
+    delta_attack, delta_defend : ndarray (M+1,)
+        Δ^A(m) and Δ^D(m) of eq. (en.a) for m = 1..M (entry 0 unused).
+    beta_attack, beta_defend : float
+        β^A, β^D.
+    gamma_defend : float
+        γ^D, the defender's dwell time after the attack starts.
+    """
+
+    values: np.ndarray
+    delta_attack: np.ndarray
+    delta_defend: np.ndarray
+    beta_attack: float
+    beta_defend: float
+    gamma_defend: float
+
+    def __post_init__(self) -> None:
+        v = np.asarray(self.values)
+        if v.ndim != 2 or v.shape[0] != v.shape[1] or v.shape[0] < 2:
+            raise InputError(f"values must be a square (M+1)x(M+1) matrix with M >= 1, got shape {v.shape}")
+        m = v.shape[0] - 1
+        for name, arr in (("delta_attack", self.delta_attack), ("delta_defend", self.delta_defend)):
+            a = np.asarray(arr, dtype=float)
+            if a.shape != (m + 1,):
+                raise InputError(f"{name} must have length M+1 = {m + 1}, got shape {a.shape}")
+            if np.any(~np.isfinite(a[1:])) or np.any(a[1:] <= 0):
+                raise InputError(f"{name} must be finite and > 0 for m = 1..M")
+        for name, x in (
+            ("beta_attack", self.beta_attack),
+            ("beta_defend", self.beta_defend),
+            ("gamma_defend", self.gamma_defend),
+        ):
+            if not np.isfinite(x) or x <= 0:
+                raise InputError(f"{name} must be > 0, got {x}")
+
+    @property
+    def size(self) -> int:
+        return int(np.asarray(self.values).shape[0] - 1)
+
+    @classmethod
+    def from_energies(
+        cls,
+        values: np.ndarray,
+        attacker: PlayerParams,
+        defender: PlayerParams,
+        energy_attack: float,
+        energy_defend: float,
+    ) -> GameInstance:
+        """Build from the energy available at τ^A (attacker) and at τ^A + γ^D (defender)."""
+        if energy_attack <= 0:
+            raise InputError(f"energy_attack must be > 0, got {energy_attack:g}")
+        if energy_defend < 0:
+            raise InputError(f"energy_defend must be >= 0, got {energy_defend:g}")
+        m = np.asarray(values).shape[0] - 1
+        dd = max_durations(defender, energy_defend, m)
+        if energy_defend == 0:
+            dd[1:] = 1e-300  # the defender cannot act: a positive but negligible duration
+        return cls(
+            values=np.asarray(values, dtype=float),
+            delta_attack=max_durations(attacker, energy_attack, m),
+            delta_defend=dd,
+            beta_attack=attacker.beta,
+            beta_defend=defender.beta,
+            gamma_defend=defender.gamma,
+        )
+
+    def utilities(self, m_a: int, d_a: float, m_d: int, d_d: float) -> tuple[float, float]:
+        """(U^A, U^D) of eqs. (ua) and (ud)."""
+        v = self.values
+        v0 = float(v[m_a, 0])
+        vd = float(v[m_a, m_d])
+        u_a = -v0 * (d_a - d_d) - vd * d_d - self.beta_attack * m_a * d_a
+        u_d = v0 * (d_a - d_d) + vd * d_d - self.beta_defend * m_d * d_d
+        return u_a, u_d
+
+
+@dataclass(frozen=True)
+class GameResult:
+    """The equilibrium of one game.
+
+    ``strategy`` is the combined strategy of Table III ("1", "2a", "2b", "3"; "other" only
+    in the continuous-duration extension). ``case`` names the point of Theorem 3.3 that
+    decided it and ``conditions`` holds the quantities it compared.
+    """
+
+    strategy: str
+    m_attack: int
+    attack_duration: float
+    m_recover: int
+    recover_duration: float
+    utility_attacker: float
+    utility_defender: float
+    lambda_attacked: float
+    lambda_recovered: float
+    method: str
+    case: str = ""
+    conditions: Mapping[str, Any] = field(default_factory=dict)
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "strategy": self.strategy,
+            "m_attack": self.m_attack,
+            "attack_duration": self.attack_duration,
+            "m_recover": self.m_recover,
+            "recover_duration": self.recover_duration,
+            "utility_attacker": self.utility_attacker,
+            "utility_defender": self.utility_defender,
+            "lambda_attacked": self.lambda_attacked,
+            "lambda_recovered": self.lambda_recovered,
+            "method": self.method,
+            "case": self.case,
+            "conditions": {
+                k: (None if isinstance(v, float) and not np.isfinite(v) else v) for k, v in self.conditions.items()
+            },
+        }
+
+    def same_outcome(self, other: GameResult) -> bool:
+        """Same strategy, edge counts, durations and utilities (up to the tie tolerance)."""
+        return (
+            self.strategy == other.strategy
+            and self.m_attack == other.m_attack
+            and self.m_recover == other.m_recover
+            and tied(self.attack_duration, other.attack_duration)
+            and tied(self.recover_duration, other.recover_duration)
+            and tied(self.utility_attacker, other.utility_attacker)
+            and tied(self.utility_defender, other.utility_defender)
+        )

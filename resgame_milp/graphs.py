@@ -1,0 +1,276 @@
+"""Graph input for the model of Section II: a simple, connected, undirected graph G = (V, E).
+
+Every graph that enters the package passes through :func:`as_network`, the one place where
+graphs are validated and put in canonical form:
+
+* nodes are sorted (numbers numerically, everything else as strings) and relabelled 0..n-1;
+* each edge is stored once as ``(i, j)`` with ``i < j``; edges are sorted, so "edge index e"
+  means the same thing in every matrix, witness and cache entry;
+* self-loops, parallel edges, disconnected graphs and graphs with fewer than two nodes are
+  rejected with a :class:`~resgame_milp.errors.GraphError` (parallel edges are *rejected*,
+  not merged: merging would silently change the edge count |E| that the game is played on).
+
+Named graphs (``paper-fig1``, ``path:N``, ``cycle:N``, ``complete:N``, ``star:N``,
+``petersen``, ``dodecahedron``, ``hypercube:D``, ``grid:RxC``, ``random-regular:D:N:SEED``,
+``karate``) and files (edge list, GraphML, GML, node-link JSON) are read by
+:func:`load_graph`.
+
+>>> net = load_graph("paper-fig1")
+>>> net.n, net.m
+(4, 5)
+>>> net.edge_labels()
+[(1, 2), (1, 3), (1, 4), (2, 3), (3, 4)]
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from functools import cached_property
+from pathlib import Path
+from typing import Any
+
+import networkx as nx
+
+from .errors import GraphError
+
+#: The graph of the paper's Fig. 1: edges e12, e13, e23, e34, e14.
+PAPER_FIG1_EDGES: tuple[tuple[int, int], ...] = ((1, 2), (1, 3), (2, 3), (3, 4), (1, 4))
+
+NAMED_GRAPHS_HELP = (
+    "paper-fig1, path:N, cycle:N, complete:N, star:N, petersen, dodecahedron, "
+    "hypercube:D, grid:RxC, random-regular:D:N:SEED, karate"
+)
+
+
+def _node_sort_key(node: Any) -> tuple[int, Any]:
+    if isinstance(node, bool):
+        return (1, str(node))
+    if isinstance(node, int | float):
+        return (0, node)
+    return (1, str(node))
+
+
+@dataclass(frozen=True)
+class Network:
+    """A validated graph in canonical form (see module docstring).
+
+    Attributes
+    ----------
+    labels : tuple
+        Original node labels; node ``i`` of every index-based structure is ``labels[i]``.
+    edges : tuple of (int, int)
+        Canonical edge list, ``i < j``, sorted. Edge index ``e`` refers to ``edges[e]``.
+    name : str
+        A human-readable description (the named-graph spec or file name).
+    """
+
+    labels: tuple[Any, ...]
+    edges: tuple[tuple[int, int], ...]
+    name: str = "graph"
+
+    @property
+    def n(self) -> int:
+        """Number of agents |V|."""
+        return len(self.labels)
+
+    @property
+    def m(self) -> int:
+        """Number of links |E|."""
+        return len(self.edges)
+
+    def edge_labels(self, indices: Iterable[int] | None = None) -> list[tuple[Any, Any]]:
+        """Edges as pairs of original node labels (all edges, or those at ``indices``)."""
+        idx = range(self.m) if indices is None else indices
+        return [(self.labels[self.edges[e][0]], self.labels[self.edges[e][1]]) for e in idx]
+
+    def to_networkx(self, removed: Iterable[int] = ()) -> nx.Graph:
+        """The graph on nodes 0..n-1 with the edges at indices ``removed`` deleted."""
+        drop = set(removed)
+        g = nx.Graph()
+        g.add_nodes_from(range(self.n))
+        g.add_edges_from(e for k, e in enumerate(self.edges) if k not in drop)
+        return g
+
+    @cached_property
+    def key(self) -> str:
+        """Content hash of the canonical edge list (cache key; labels do not matter)."""
+        payload = json.dumps([self.n, [list(e) for e in self.edges]]).encode()
+        return hashlib.sha256(payload).hexdigest()[:32]
+
+    def to_json(self) -> dict[str, Any]:
+        """Node-link-like JSON with original labels (used when saving matrices)."""
+        return {"name": self.name, "nodes": list(self.labels), "edges": self.edge_labels()}
+
+
+def as_network(graph: nx.Graph | Network | Sequence[tuple[Any, Any]], name: str = "graph") -> Network:
+    """Validate ``graph`` and return it in canonical form (the one validator for graphs).
+
+    Accepts a networkx graph, a :class:`Network` or a sequence of edges.
+    """
+    if isinstance(graph, Network):
+        return graph
+    if isinstance(graph, nx.Graph):
+        if graph.is_directed():
+            raise GraphError(f"graph {name!r} must be undirected (the paper's G is undirected)")
+        if graph.is_multigraph():
+            seen: set[frozenset[Any]] = set()
+            for u, v in graph.edges():
+                key = frozenset((u, v))
+                if key in seen:
+                    raise GraphError(
+                        f"graph {name!r} must be simple: parallel edge {u!r}-{v!r} "
+                        "(parallel edges are rejected, not merged)"
+                    )
+                seen.add(key)
+        nodes = list(graph.nodes())
+        edge_list = list(graph.edges())
+    else:
+        edge_list = [tuple(e) for e in graph]
+        nodes = []
+        seen_nodes: set[Any] = set()
+        for e in edge_list:
+            if len(e) != 2:
+                raise GraphError(f"graph {name!r}: every edge needs two end points, got {e!r}")
+            for x in e:
+                if x not in seen_nodes:
+                    seen_nodes.add(x)
+                    nodes.append(x)
+    labels = tuple(sorted(nodes, key=_node_sort_key))
+    if len(labels) < 2:
+        raise GraphError(f"graph {name!r} must have at least 2 nodes, got {len(labels)}")
+    index = {x: i for i, x in enumerate(labels)}
+    canon: set[tuple[int, int]] = set()
+    for u, v in edge_list:
+        if u == v:
+            raise GraphError(f"graph {name!r} must be simple: self-loop at node {u!r}")
+        i, j = sorted((index[u], index[v]))
+        if (i, j) in canon:
+            raise GraphError(
+                f"graph {name!r} must be simple: parallel edge {u!r}-{v!r} (parallel edges are rejected, not merged)"
+            )
+        canon.add((i, j))
+    net = Network(labels=labels, edges=tuple(sorted(canon)), name=name)
+    g = net.to_networkx()
+    if not nx.is_connected(g):
+        comps = nx.number_connected_components(g)
+        raise GraphError(
+            f"graph {name!r} must be connected (Section II assumes G connected), it has {comps} components"
+        )
+    return net
+
+
+def _int_arg(spec: str, text: str, what: str, minimum: int) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise GraphError(f"graph {spec!r}: {what} must be an integer, got {text!r}") from None
+    if value < minimum:
+        raise GraphError(f"graph {spec!r}: {what} must be >= {minimum}, got {value}")
+    return value
+
+
+def named_graph(spec: str) -> nx.Graph:
+    """Build a named graph (see :data:`NAMED_GRAPHS_HELP`)."""
+    head, _, rest = spec.partition(":")
+    head = head.lower()
+    if head == "paper-fig1" and not rest:
+        g = nx.Graph()
+        g.add_edges_from(PAPER_FIG1_EDGES)
+        return g
+    if head in {"path", "cycle", "complete", "star"} and rest:
+        k = _int_arg(spec, rest, "N", 3 if head == "cycle" else 2)
+        if head == "path":
+            return nx.path_graph(k)
+        if head == "cycle":
+            return nx.cycle_graph(k)
+        if head == "complete":
+            return nx.complete_graph(k)
+        return nx.star_graph(k - 1)  # star:N has N nodes
+    if head == "petersen" and not rest:
+        return nx.petersen_graph()
+    if head == "dodecahedron" and not rest:
+        return nx.dodecahedral_graph()
+    if head == "karate" and not rest:
+        return nx.karate_club_graph()
+    if head == "hypercube" and rest:
+        d = _int_arg(spec, rest, "D", 1)
+        return nx.convert_node_labels_to_integers(nx.hypercube_graph(d), ordering="sorted")
+    if head == "grid" and rest:
+        r, sep, c = rest.lower().partition("x")
+        if not sep:
+            raise GraphError(f"graph {spec!r}: grid needs the form grid:RxC, e.g. grid:4x4")
+        rows = _int_arg(spec, r, "R", 1)
+        cols = _int_arg(spec, c, "C", 1)
+        return nx.convert_node_labels_to_integers(nx.grid_2d_graph(rows, cols), ordering="sorted")
+    if head == "random-regular" and rest:
+        parts = rest.split(":")
+        if len(parts) != 3:
+            raise GraphError(f"graph {spec!r}: use random-regular:D:N:SEED")
+        d = _int_arg(spec, parts[0], "D", 1)
+        k = _int_arg(spec, parts[1], "N", 2)
+        seed = _int_arg(spec, parts[2], "SEED", 0)
+        if d >= k or (d * k) % 2:
+            raise GraphError(f"graph {spec!r}: need D < N and D*N even, got D={d}, N={k}")
+        return nx.random_regular_graph(d, k, seed=seed)
+    raise GraphError(f"unknown graph {spec!r}; named graphs are: {NAMED_GRAPHS_HELP}, or a file path")
+
+
+def _read_edge_list(path: Path) -> list[tuple[Any, Any]]:
+    edges: list[tuple[Any, Any]] = []
+    for lineno, raw in enumerate(path.read_text().splitlines(), start=1):
+        line = raw.split("#", 1)[0].replace(",", " ").strip()
+        if not line:
+            continue
+        parts = line.split()
+        if len(parts) < 2:
+            raise GraphError(f"graph file {str(path)!r} line {lineno}: need two node names, got {raw!r}")
+        u, v = (int(p) if p.lstrip("-").isdigit() else p for p in parts[:2])
+        edges.append((u, v))
+    if not edges:
+        raise GraphError(f"graph file {str(path)!r} has no edges")
+    return edges
+
+
+def load_graph(spec: str | Path | nx.Graph | Network) -> Network:
+    """Load a graph from a networkx graph, a named-graph spec or a file, and validate it.
+
+    Files: ``.graphml``, ``.gml``, ``.json`` (node-link), anything else is read as an edge list
+    (two node names per line; ``#`` comments and commas allowed).
+    """
+    if isinstance(spec, Network | nx.Graph):
+        return as_network(spec, name=getattr(spec, "name", "") or "graph")
+    text = str(spec)
+    path = Path(text)
+    if path.is_file():
+        suffix = path.suffix.lower()
+        try:
+            if suffix == ".graphml":
+                g: Any = nx.read_graphml(path)
+            elif suffix == ".gml":
+                g = nx.read_gml(path, label="label")
+            elif suffix == ".json":
+                data = json.loads(path.read_text())
+                if "links" not in data and "edges" in data:
+                    g = nx.node_link_graph(data, edges="edges")
+                else:
+                    g = nx.node_link_graph(data, edges="links")
+            else:
+                return as_network(_read_edge_list(path), name=path.name)
+        except GraphError:
+            raise
+        except Exception as exc:  # parser errors of networkx/json/xml
+            raise GraphError(f"graph file {text!r} could not be read: {exc}") from None
+        return as_network(g, name=path.name)
+    if any(ch in text for ch in "/\\") or path.suffix.lower() in {
+        ".graphml",
+        ".gml",
+        ".json",
+        ".txt",
+        ".edgelist",
+        ".csv",
+    }:
+        raise GraphError(f"graph file {text!r} does not exist")
+    return as_network(named_graph(text), name=text)

@@ -1,0 +1,98 @@
+"""λ̂_G(m^A, m^D) (eq. (lam)): one interface over several engines.
+
+>>> from resgame_milp.matrix import lambda_hat_matrix
+>>> res = lambda_hat_matrix("paper-fig1", method="enumerate", use_cache=False)
+>>> res.values[2].tolist()
+[-1, 1, 2, 0, 0, 0]
+
+Engines: ``"enumerate"`` (exhaustive, the oracle, |E| ≤ 22), ``"milp"`` (exact for large
+graphs, HiGHS), ``"auto"`` (enumeration up to :data:`AUTO_ENUMERATE_MAX_EDGES` edges, else MILP).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import networkx as nx
+
+from ..errors import InputError
+from ..graphs import Network, load_graph
+from . import cache as _cache
+from .enumeration import enumerate_matrix
+from .result import LambdaHatMatrix, from_json, validate_matrix
+
+#: ``method="auto"`` enumerates up to this many edges (enumeration takes < 1 s there).
+AUTO_ENUMERATE_MAX_EDGES = 16
+METHODS = ("auto", "enumerate", "milp")
+
+
+def lambda_hat_matrix(
+    graph: str | Path | nx.Graph | Network,
+    method: str = "auto",
+    *,
+    use_cache: bool = True,
+    cache_dir: str | Path | None = None,
+    time_limit: float | None = None,
+    jobs: int = 1,
+    scheduler: str | None = None,
+    solver: str = "highspy",
+    progress: bool = False,
+) -> LambdaHatMatrix:
+    """Compute (or load from the cache) λ̂_G with witnesses.
+
+    Parameters
+    ----------
+    graph : graph spec, file, networkx graph or Network
+    method : {"auto", "enumerate", "milp"}
+    use_cache, cache_dir : finished matrices are stored and reused (see :mod:`.cache`)
+    time_limit : seconds for the whole matrix (MILP); unfinished entries carry bounds
+    jobs, scheduler : parallel subproblems (process pool / Dask scheduler address)
+    solver : "highspy" (default, fastest) or a Pyomo solver name ("highs", "gurobi", "cbc", ...)
+    progress : show a progress bar on a terminal
+    """
+    if method not in METHODS:
+        raise InputError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
+    if time_limit is not None and not time_limit > 0:
+        raise InputError(f"time_limit must be > 0 seconds, got {time_limit}")
+    if jobs < 1:
+        raise InputError(f"jobs must be >= 1, got {jobs}")
+    net = load_graph(graph)
+    if method == "auto":
+        method = "enumerate" if net.m <= AUTO_ENUMERATE_MAX_EDGES else "milp"
+    cdir = Path(cache_dir) if cache_dir is not None else _cache.default_cache_dir()
+    if use_cache:
+        payload = _cache.load(cdir, net)
+        if payload is not None:
+            res = from_json(payload["matrix"])
+            return LambdaHatMatrix(**{**res.__dict__, "network": net, "stats": {**res.stats, "cached": True}})
+    if method == "enumerate":
+        res = enumerate_matrix(net)
+    else:
+        from .milp import milp_matrix
+
+        res = milp_matrix(
+            net,
+            time_limit=time_limit,
+            jobs=jobs,
+            scheduler=scheduler,
+            solver=solver,
+            progress=progress,
+            cache_dir=cdir if use_cache else None,
+        )
+    if use_cache and res.is_exact:
+        _cache.save(cdir, net, {"matrix": json.loads(res.dumps())})
+    return res
+
+
+def load_matrix_file(path: str | Path) -> LambdaHatMatrix:
+    """Read a matrix saved with ``resgame matrix --format json``."""
+    try:
+        data: Any = json.loads(Path(path).read_text())
+        return from_json(data)
+    except (OSError, KeyError, ValueError, TypeError) as exc:
+        raise InputError(f"matrix file {str(path)!r} could not be read: {exc}") from None
+
+
+__all__ = ["LambdaHatMatrix", "lambda_hat_matrix", "load_matrix_file", "validate_matrix", "enumerate_matrix"]

@@ -1,0 +1,123 @@
+"""Scenario files (``models/*.toml``): one graph, both players' parameters, x0 and ε.
+
+Format (keys follow the paper's symbols)::
+
+    name = "paper-fig1-set1"
+    description = "Section V, first simulation"
+    graph = "paper-fig1"          # named graph, or a file path relative to this file
+    epsilon = 0.5                 # ε of the approximate consensus set D_ε
+    x0 = [1, 2, -1, -2]           # initial states, one per node in sorted node order
+    horizon = 10.0                # optional: simulate until this time (default: until T*)
+
+    [attacker]                    # β^A, κ^A, ρ^A, γ^A
+    beta = 0.4
+    kappa = 0.5
+    rho = 0.3
+    gamma = 0.1
+
+    [defender]                    # β^D, κ^D, ρ^D, γ^D
+    beta = 0.6
+    kappa = 1.0
+    rho = 0.1
+    gamma = 0.3
+
+Unknown keys are errors (a typo must not silently fall back to a default).
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from .energy import PlayerParams
+from .errors import InputError
+
+MODELS_DIR = Path(__file__).resolve().parent.parent / "models"
+_TOP_KEYS = {"name", "description", "graph", "epsilon", "x0", "horizon", "attacker", "defender"}
+_PLAYER_KEYS = {"beta", "kappa", "rho", "gamma"}
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A validated scenario."""
+
+    name: str
+    graph: str
+    attacker: PlayerParams
+    defender: PlayerParams
+    epsilon: float
+    x0: tuple[float, ...]
+    horizon: float | None = None
+    description: str = ""
+
+
+def _player(data: Any, role: str, where: str) -> PlayerParams:
+    if not isinstance(data, dict):
+        raise InputError(f"{where}: [{'attacker' if role == 'A' else 'defender'}] table is missing")
+    unknown = set(data) - _PLAYER_KEYS
+    if unknown:
+        raise InputError(f"{where}: unknown key(s) {sorted(unknown)}; allowed: {sorted(_PLAYER_KEYS)}")
+    missing = _PLAYER_KEYS - set(data)
+    if missing:
+        raise InputError(
+            f"{where}: missing key(s) {sorted(missing)} for the {'attacker' if role == 'A' else 'defender'}"
+        )
+    try:
+        vals = {k: float(data[k]) for k in _PLAYER_KEYS}
+    except (TypeError, ValueError):
+        raise InputError(f"{where}: player parameters must be numbers") from None
+    return PlayerParams(role=role, **vals)
+
+
+def scenario_path(spec: str | Path) -> Path:
+    """A scenario file path, or the name of a file in ``models/`` (with or without .toml)."""
+    path = Path(spec)
+    if path.is_file():
+        return path
+    for cand in (MODELS_DIR / f"{spec}.toml", MODELS_DIR / str(spec)):
+        if cand.is_file():
+            return cand
+    raise InputError(f"scenario {str(spec)!r} not found (a .toml path or a name in {MODELS_DIR})")
+
+
+def load_scenario(spec: str | Path) -> Scenario:
+    """Read and validate a scenario file (the one validator for scenarios)."""
+    path = scenario_path(spec)
+    where = f"scenario {path.name}"
+    try:
+        data = tomllib.loads(path.read_text())
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"{where}: not valid TOML: {exc}") from None
+    unknown = set(data) - _TOP_KEYS
+    if unknown:
+        raise InputError(f"{where}: unknown key(s) {sorted(unknown)}; allowed: {sorted(_TOP_KEYS)}")
+    for key in ("graph", "epsilon", "x0"):
+        if key not in data:
+            raise InputError(f"{where}: missing key {key!r}")
+    graph = str(data["graph"])
+    rel = path.parent / graph
+    if rel.is_file():
+        graph = str(rel)
+    x0 = data["x0"]
+    if not isinstance(x0, list) or not all(isinstance(v, int | float) for v in x0):
+        raise InputError(f"{where}: x0 must be a list of numbers")
+    horizon = data.get("horizon")
+    if horizon is not None:
+        horizon = float(horizon)
+        if horizon <= 0:
+            raise InputError(f"{where}: horizon must be > 0, got {horizon}")
+    eps = float(data["epsilon"])
+    if eps <= 0:
+        raise InputError(f"{where}: epsilon must be > 0, got {eps}")
+    return Scenario(
+        name=str(data.get("name", path.stem)),
+        graph=graph,
+        attacker=_player(data.get("attacker"), "A", where),
+        defender=_player(data.get("defender"), "D", where),
+        epsilon=eps,
+        x0=tuple(float(v) for v in x0),
+        horizon=horizon,
+        description=str(data.get("description", "")),
+    )

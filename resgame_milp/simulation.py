@@ -1,0 +1,166 @@
+"""The whole chain for one scenario: matrix → games (Section II) → consensus (Section IV).
+
+:func:`simulate` plays the repeated game and propagates ẋ = −L(t)x through every interval
+of every game, so the approximate consensus time T* is measured on the graph sequence the
+equilibrium produces. It also reports the attack-free T* and the bound of Proposition 4.1.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .consensus import (
+    Propagator,
+    attack_free_consensus_time,
+    crossing_time,
+    proposition_41_bound,
+    spread,
+    validate_consensus_inputs,
+)
+from .energy import PlayerParams
+from .errors import InputError
+from .matrix.result import LambdaHatMatrix
+from .repeated import GameRecord, iter_games
+
+#: Safety cap on the number of games in one simulation.
+MAX_GAMES = 2_000_000
+
+
+@dataclass(frozen=True)
+class SimulationResult:
+    """Games, consensus time and the trajectory samples for plotting.
+
+    ``consensus_time`` is None when V(x) ≤ ε was not reached within the simulated time
+    (``reached`` is then False); it is never replaced by a number it is not.
+    """
+
+    matrix: LambdaHatMatrix
+    games: list[GameRecord]
+    consensus_time: float | None
+    consensus_time_attack_free: float
+    consensus_time_bound: float
+    simulated_until: float
+    times: np.ndarray
+    states: np.ndarray
+    epsilon: float
+    attacker: PlayerParams
+    defender: PlayerParams
+    params: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def reached(self) -> bool:
+        return self.consensus_time is not None
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "graph": self.matrix.network.to_json(),
+            "params": self.params,
+            "epsilon": self.epsilon,
+            "consensus_reached": self.reached,
+            "consensus_time": self.consensus_time,
+            "consensus_time_attack_free": self.consensus_time_attack_free,
+            "consensus_time_bound": self.consensus_time_bound,
+            "simulated_until": self.simulated_until,
+            "games": [g.to_json(self.matrix) for g in self.games],
+        }
+
+
+def _segments(rec: GameRecord) -> list[tuple[float, float, str]]:
+    """(start, end, graph) pieces of one game: graph is 'G', 'A' (G^A) or 'D' (G^D)."""
+    if rec.result.m_attack == 0:
+        return [(rec.start, rec.end, "G")]
+    pieces = [
+        (rec.start, rec.attack_start, "G"),
+        (rec.attack_start, rec.recover_start, "A"),
+        (rec.recover_start, rec.recover_end, "D"),
+        (rec.recover_end, rec.attack_end, "A"),
+    ]
+    return [p for p in pieces if p[1] > p[0]]
+
+
+def simulate(
+    matrix: LambdaHatMatrix,
+    attacker: PlayerParams,
+    defender: PlayerParams,
+    x0: Sequence[float],
+    epsilon: float,
+    horizon: float | None = None,
+    solver: str = "closed_form",
+    cross_check: bool = False,
+    samples_per_segment: int = 6,
+) -> SimulationResult:
+    """Play games until ``horizon`` (or, if None, until consensus and the end of that game).
+
+    Without a horizon the run stops at the Proposition 4.1 bound at the latest, where
+    consensus is guaranteed; ``consensus_time`` stays None if it still was not reached.
+    """
+    net = matrix.network
+    x = validate_consensus_inputs(net.n, x0, epsilon).copy()
+    if horizon is not None and (not np.isfinite(horizon) or horizon <= 0):
+        raise InputError(f"horizon must be > 0, got {horizon}")
+    bound = proposition_41_bound(net.n, net.edges, x, epsilon, attacker, defender.gamma)
+    free = attack_free_consensus_time(net.n, net.edges, x, epsilon)
+    stop_at = horizon if horizon is not None else max(bound, 1e-9)
+    props: dict[tuple[int, ...], Propagator] = {}
+
+    def prop_for(edge_idx: tuple[int, ...]) -> Propagator:
+        if edge_idx not in props:
+            props[edge_idx] = Propagator(net.n, [net.edges[e] for e in edge_idx])
+        return props[edge_idx]
+
+    all_edges = tuple(range(net.m))
+    t_star: float | None = 0.0 if spread(x) <= epsilon else None
+    times = [0.0]
+    states = [x.copy()]
+    games: list[GameRecord] = []
+    for rec in iter_games(matrix, attacker, defender, solver=solver, cross_check=cross_check):
+        games.append(rec)
+        gone_a = set(rec.attacked_edges)
+        gone_d = gone_a - set(rec.recovered_edges)
+        graphs = {
+            "G": all_edges,
+            "A": tuple(e for e in all_edges if e not in gone_a),
+            "D": tuple(e for e in all_edges if e not in gone_d),
+        }
+        for t0, t1, which in _segments(rec):
+            prop = prop_for(graphs[which])
+            if t_star is None:
+                s = crossing_time(prop, x, t1 - t0, epsilon)
+                if s is not None:
+                    t_star = t0 + s
+            for s in np.linspace(0.0, t1 - t0, samples_per_segment)[1:]:
+                times.append(t0 + s)
+                states.append(prop(x, s))
+            x = states[-1]
+        if horizon is not None:
+            if rec.end >= horizon:
+                break
+        elif t_star is not None or rec.end >= stop_at:
+            break
+        if len(games) >= MAX_GAMES:
+            break
+    if t_star is not None and horizon is not None and t_star > horizon:
+        t_star = None
+    return SimulationResult(
+        matrix=matrix,
+        games=games,
+        consensus_time=t_star,
+        consensus_time_attack_free=free,
+        consensus_time_bound=bound,
+        simulated_until=games[-1].end if games else 0.0,
+        times=np.asarray(times),
+        states=np.asarray(states),
+        epsilon=float(epsilon),
+        attacker=attacker,
+        defender=defender,
+        params={
+            "attacker": {k: getattr(attacker, k) for k in ("beta", "kappa", "rho", "gamma")},
+            "defender": {k: getattr(defender, k) for k in ("beta", "kappa", "rho", "gamma")},
+            "solver": solver,
+            "horizon": horizon,
+        },
+    )

@@ -1,0 +1,137 @@
+"""The command line: outputs, machine-readable stdout, exit status 2 and no partial files."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from resgame_milp.cli import main
+
+
+def run(argv, capsys):
+    code = main(argv)
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_matrix_formats(capsys, tmp_path):
+    code, out, _ = run(["matrix", "paper-fig1", "--no-cache", "--format", "json"], capsys)
+    assert code == 0
+    doc = json.loads(out)
+    assert doc["matrix"][2] == [-1, 1, 2, 0, 0, 0]
+    assert len(doc["edges"]) == 5 and len(doc["witnesses"]) == 21
+    w = next(x for x in doc["witnesses"] if x["m_attack"] == 2 and x["m_recover"] == 0)
+    assert len(w["attacked_edges"]) == 2 and w["recovered_edges"] == []
+    code, out, _ = run(["matrix", "paper-fig1", "--no-cache", "--format", "csv"], capsys)
+    assert out.splitlines()[3] == "2,-1,1,2,0,0,0"
+    code, out, _ = run(["matrix", "cycle:5", "--cache-dir", str(tmp_path)], capsys)
+    assert code == 0 and "λ = 2" in out
+
+
+def test_game_and_saved_matrix(capsys, tmp_path):
+    code, out, _ = run(["matrix", "paper-fig1", "--no-cache", "--format", "json"], capsys)
+    f = tmp_path / "m.json"
+    f.write_text(out)
+    code, out, _ = run(["game", "--matrix", str(f), "--format", "json"], capsys)
+    doc = json.loads(out)
+    assert code == 0 and doc["agree"] and doc["closed_form"]["strategy"] in {"1", "2a", "2b", "3"}
+    code2, out2, _ = run(["game", "paper-fig1", "--no-cache"], capsys)
+    assert code2 == 0 and "Combined Strategy" in out2 and "agrees" in out2
+
+
+def test_simulate_json_and_plot(capsys, tmp_path):
+    png = tmp_path / "s.png"
+    code, out, _ = run(["simulate", "paper-fig1-set1", "--no-cache", "--format", "json", "--plot", str(png)], capsys)
+    assert code == 0
+    doc = json.loads(out)
+    g = doc["games"][0]
+    for key in (
+        "k",
+        "start",
+        "strategy",
+        "m_attack",
+        "attack_duration",
+        "m_recover",
+        "recover_duration",
+        "attacked_edges",
+        "recovered_edges",
+        "energy_attacker",
+        "energy_defender",
+    ):
+        assert key in g
+    assert doc["consensus_time"] <= doc["consensus_time_bound"]
+    assert doc["consensus_time_attack_free"] == pytest.approx(1.0397, abs=1e-3)
+    assert png.stat().st_size > 10_000
+    code, out, _ = run(["simulate", "paper-fig1-set1", "--no-cache", "--horizon", "0.5"], capsys)
+    assert code == 0 and "not reached" in out
+
+
+@pytest.mark.parametrize(
+    "argv,match",
+    [
+        (["matrix", "no-such-graph"], "unknown graph"),
+        (["matrix", "grid:5x5", "--method", "enumerate"], "at most 22 edges"),
+        (["game", "paper-fig1", "--rho-a", "0.5", "--beta-a", "0.4"], "beta_A must be > rho_A"),
+        (["game", "paper-fig1", "--rho-d", "1.5"], r"rho_D must be in \(0, 1\)"),
+        (["simulate", "nope.toml"], "not found"),
+        (["game"], "exactly one of GRAPH or --matrix"),
+    ],
+)
+def test_bad_input_exit_2(argv, match, capsys):
+    code, out, err = run(argv + ["--no-cache"], capsys)
+    assert code == 2 and out == ""
+    assert err.startswith("resgame: error:") and len(err.strip().splitlines()) == 1
+    import re
+
+    assert re.search(match, err)
+
+
+def test_argparse_errors_exit_2(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["game", "paper-fig1", "--beta-a", "-1"])
+    assert exc.value.code == 2
+    assert "--beta-a must be > 0" in capsys.readouterr().err
+
+
+def test_no_partial_files_on_error(tmp_path, capsys):
+    bad = tmp_path / "bad.toml"
+    bad.write_text('graph = "paper-fig1"\nepsilon = -1\nx0 = [1,2,3,4]\n')
+    png = tmp_path / "out.png"
+    code, _, _ = run(["simulate", str(bad), "--plot", str(png), "--no-cache"], capsys)
+    assert code == 2 and not png.exists()
+    assert list(tmp_path.iterdir()) == [bad]
+
+
+def test_reproduce_writes_everything(tmp_path, capsys):
+    out_dir = tmp_path / "out"
+    code, out, _ = run(["reproduce", "--out", str(out_dir), "--no-cache"], capsys)
+    assert code == 0
+    names = sorted(p.name for p in out_dir.iterdir())
+    assert "summary.md" in names and "paper-fig1-matrix.json" in names
+    assert sum(n.endswith(".png") for n in names) == 4 and sum(n.endswith(".json") for n in names) == 5
+    summary = (out_dir / "summary.md").read_text()
+    assert "λ̂_G(5,4): 1 → 2" in summary
+    assert "paper-fig1-set2" in out
+
+
+def test_entry_point_stdout_is_pure_json(tmp_path):
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "resgame_milp.cli",
+            "matrix",
+            "petersen",
+            "--format",
+            "json",
+            "--cache-dir",
+            str(tmp_path),
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    json.loads(proc.stdout)

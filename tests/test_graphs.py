@@ -1,0 +1,83 @@
+import json
+
+import networkx as nx
+import pytest
+
+from resgame_milp.errors import GraphError
+from resgame_milp.graphs import as_network, load_graph
+
+
+@pytest.mark.parametrize(
+    "spec,n,m",
+    [
+        ("paper-fig1", 4, 5),
+        ("path:5", 5, 4),
+        ("cycle:6", 6, 6),
+        ("complete:5", 5, 10),
+        ("star:5", 5, 4),
+        ("petersen", 10, 15),
+        ("dodecahedron", 20, 30),
+        ("hypercube:3", 8, 12),
+        ("grid:3x4", 12, 17),
+        ("random-regular:3:10:1", 10, 15),
+        ("karate", 34, 78),
+    ],
+)
+def test_named_graphs(spec, n, m):
+    net = load_graph(spec)
+    assert (net.n, net.m) == (n, m)
+    assert all(i < j for i, j in net.edges)
+    assert list(net.edges) == sorted(net.edges)
+
+
+def test_paper_fig1_edges():
+    # Fig. 1 of the paper: edges e12, e13, e23, e34, e14
+    assert sorted(load_graph("paper-fig1").edge_labels()) == [(1, 2), (1, 3), (1, 4), (2, 3), (3, 4)]
+
+
+def test_files_round_trip(tmp_path):
+    g = nx.petersen_graph()
+    (tmp_path / "g.txt").write_text("# petersen\n" + "\n".join(f"{u} {v}" for u, v in g.edges()))
+    nx.write_graphml(g, tmp_path / "g.graphml")
+    nx.write_gml(g, tmp_path / "g.gml")
+    (tmp_path / "g.json").write_text(json.dumps(nx.node_link_data(g, edges="links")))
+    ref = load_graph("petersen")
+    for name in ("g.txt", "g.graphml", "g.gml", "g.json"):
+        net = load_graph(tmp_path / name)
+        assert net.m == 15 and net.n == 10, name
+        assert net.key == ref.key or name != "g.txt"
+
+
+@pytest.mark.parametrize(
+    "edges,match",
+    [
+        ([(1, 1), (1, 2)], "self-loop"),
+        ([(1, 2), (3, 4)], "must be connected"),
+        ([], "at least 2 nodes"),
+    ],
+)
+def test_bad_graphs(edges, match):
+    with pytest.raises(GraphError, match=match):
+        as_network(edges)
+
+
+def test_parallel_edges_rejected(tmp_path):
+    (tmp_path / "multi.txt").write_text("1 2\n2 1\n2 3\n")
+    with pytest.raises(GraphError, match="parallel edge"):
+        load_graph(tmp_path / "multi.txt")
+    mg = nx.MultiGraph([(0, 1), (0, 1), (1, 2)])
+    with pytest.raises(GraphError, match="parallel edge"):
+        as_network(mg)
+
+
+def test_single_node_and_unknown():
+    g = nx.Graph()
+    g.add_node(0)
+    with pytest.raises(GraphError, match="at least 2 nodes"):
+        as_network(g)
+    with pytest.raises(GraphError, match="unknown graph"):
+        load_graph("nonsense")
+    with pytest.raises(GraphError, match="does not exist"):
+        load_graph("missing/file.txt")
+    with pytest.raises(GraphError, match="D < N"):
+        load_graph("random-regular:5:5:1")
