@@ -78,13 +78,29 @@ class GameRecord:
         }
 
 
-def edge_sets(matrix: LambdaHatMatrix, a: int, d: int) -> tuple[tuple[int, ...], tuple[int, ...]]:
-    """Attack and recovery edge sets for counts (a, d), per the rule in the module docstring."""
+def edge_sets(
+    matrix: LambdaHatMatrix, a: int, d: int, memo: dict | None = None
+) -> tuple[tuple[int, ...], tuple[int, ...]]:
+    """Attack and recovery edge sets for counts (a, d), per the rule in the module docstring.
+
+    Engines without joint witnesses (MILP) give the column-0 witness E^A (it attains
+    λ̂_G(a, 0)) and the defender's exact best d restorations for it.
+    """
     if a == 0:
         return (), ()
     if (a, d) in matrix.joint_attack:
         return tuple(matrix.joint_attack[a, d]), tuple(matrix.joint_recovery[a, d])
-    return tuple(matrix.attack[a, d]), tuple(matrix.recovery[a, d])
+    memo = {} if memo is None else memo
+    if (a, d) not in memo:
+        attacked = tuple(matrix.attack[a, 0])
+        if d == 0:
+            memo[a, d] = (attacked, ())
+        else:
+            from .matrix.milp import best_recovery
+
+            rec, _ = best_recovery(matrix.network, attacked, d)
+            memo[a, d] = (attacked, rec)
+    return memo[a, d]
 
 
 def _clean(x: float) -> float:
@@ -121,6 +137,7 @@ def iter_games(
     t = 0.0
     spent_a = spent_d = 0.0
     k = 0
+    memo: dict = {}
     while True:
         k += 1
         tau_a = t + attacker.gamma
@@ -140,7 +157,7 @@ def iter_games(
             end = att_end
             rec_start = min(att_end, tau_a + defender.gamma)
             rec_end = rec_start + res.recover_duration if d else rec_start
-        attacked, recovered = edge_sets(matrix, a, d)
+        attacked, recovered = edge_sets(matrix, a, d, memo)
         lam_a = lambda_hat_after(net.n, net.edges, attacked)
         lam_d = lambda_hat_after(net.n, net.edges, attacked, recovered)
         yield GameRecord(

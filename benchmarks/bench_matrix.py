@@ -1,0 +1,62 @@
+"""Benchmark of the λ̂_G engines on named graphs (cold cache, full matrix with witnesses).
+
+Prints n, M, λ, seconds for the MILP engine, whether the result is exact (a time limit can
+stop it), and for M ≤ 20 the enumeration time measured in the same run and the ratio
+enumeration / MILP. Usage::
+
+    python benchmarks/bench_matrix.py [--time-limit S] [--jobs N] [GRAPH ...]
+"""
+
+from __future__ import annotations
+
+import argparse
+import platform
+import time
+
+from resgame_milp.graphs import load_graph
+from resgame_milp.matrix.enumeration import enumerate_matrix
+from resgame_milp.matrix.milp import milp_matrix
+
+GRAPHS = [
+    "petersen",
+    "grid:4x4",
+    "dodecahedron",
+    "hypercube:4",
+    "random-regular:3:20:1",
+    "grid:5x5",
+    "karate",
+    "grid:6x6",
+    "hypercube:5",
+    "grid:8x8",
+]
+
+
+def main() -> None:
+    p = argparse.ArgumentParser()
+    p.add_argument("graphs", nargs="*", default=GRAPHS)
+    p.add_argument("--time-limit", type=float, default=600.0)
+    p.add_argument("--jobs", type=int, default=1)
+    args = p.parse_args()
+    print(f"# {platform.processor() or platform.machine()}, {platform.python_version()}, jobs={args.jobs}")
+    print(f"{'graph':24s} {'n':>4s} {'M':>4s} {'λ':>2s} {'milp s':>9s} {'exact':>6s} {'enum s':>8s} {'ratio':>8s}")
+    for spec in args.graphs:
+        net = load_graph(spec)
+        t0 = time.perf_counter()
+        res = milp_matrix(net, time_limit=args.time_limit, jobs=args.jobs)
+        t_milp = time.perf_counter() - t0
+        enum_s = ratio = ""
+        if net.m <= 20:
+            t1 = time.perf_counter()
+            ref = enumerate_matrix(net)
+            t_enum = time.perf_counter() - t1
+            assert (ref.values == res.values).all(), f"{spec}: MILP differs from enumeration"
+            enum_s, ratio = f"{t_enum:8.2f}", f"{t_enum / t_milp:8.1f}"
+        lam = int(res.lower[0, 0])
+        print(
+            f"{spec:24s} {net.n:4d} {net.m:4d} {lam:2d} {t_milp:9.2f} {str(res.is_exact):>6s} {enum_s:>8s} {ratio:>8s}",
+            flush=True,
+        )
+
+
+if __name__ == "__main__":
+    main()

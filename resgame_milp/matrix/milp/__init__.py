@@ -1,0 +1,324 @@
+"""The exact MILP engine for λ̂_G (``method="milp"``): levels, bounds, witnesses, resume.
+
+λ̂_G is assembled from one staircase per connectivity level t = 0..λ−1 (see
+:mod:`.levels`): with D_t(a) = max{τ : α_t(τ) ≤ a} − 1,
+
+* d ≤ D_0(a): λ̂_G(a, d) = −(D_0(a) + 1) + d  (F2 with F3: the graph stays disconnected);
+* otherwise  λ̂_G(a, d) = min{t ≥ 1 : d ≤ D_t(a)}, or λ when there is none (F5–F6).
+
+Levels are independent, so they run in parallel (``jobs`` processes, or a Dask cluster via
+``scheduler``). Each level's state is written to the cache after every solved target, so an
+interrupted or timed-out run resumes where it stopped. When the time limit passes, every
+entry carries proven bounds from the partial staircases (α_t strictly increasing, the F4
+bounds) and the status ``"time_limit"``.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from concurrent.futures import Executor, ProcessPoolExecutor
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ...graphs import Network
+from .. import cache as _cache
+from ..result import OPTIMAL, LambdaHatMatrix
+from .graphops import EdgeGraph
+from .levels import certificate_heuristic, exact_restore, new_level_state, solve_level
+
+__all__ = ["milp_matrix", "best_recovery"]
+
+
+def backend(solver: str) -> dict[str, Any]:
+    """The three MILPs for ``solver``: highspy directly (default) or through Pyomo."""
+    if solver in ("highspy", "", None):
+        from .highs import CoverMaster, solve_augmentation, solve_kcut
+
+        return {"master_factory": CoverMaster, "kcut_factory": solve_kcut, "augment": solve_augmentation}
+    from .pyomo_backend import make_pyomo_augmentation, make_pyomo_kcut, make_pyomo_master
+
+    return {
+        "master_factory": make_pyomo_master(solver),
+        "kcut_factory": make_pyomo_kcut(solver),
+        "augment": make_pyomo_augmentation(solver),
+    }
+
+
+def _run_level(
+    net: Network, t: int, state: dict, deadline: float | None, cache_dir: str | None, solver: str
+) -> dict[str, Any]:
+    """One level, in this or a worker process; saves its state after every solved τ."""
+
+    def save(st: dict[str, Any]) -> None:
+        if cache_dir is not None:
+            _cache.save(Path(cache_dir), net, {"level": st}, kind=f"level{t}")
+
+    try:
+        solve_level(net, t, state, deadline, on_progress=save, **backend(solver))
+    finally:
+        save(state)
+    return state
+
+
+def _edge_connectivity(net: Network) -> int:
+    from ...connectivity import edge_connectivity
+
+    return edge_connectivity(net.n, net.edges)
+
+
+def _staircases(states: list[dict], m: int, lam: int) -> tuple[np.ndarray, np.ndarray]:
+    """D_lo, D_hi of shape (λ, M+1) from the (possibly partial) level states."""
+    d_lo = np.full((lam, m + 1), -1, dtype=np.int64)
+    d_hi = np.full((lam, m + 1), -1, dtype=np.int64)
+    a = np.arange(m + 1)
+    for t, st in enumerate(states):
+        alpha = st["alpha"]
+        for tau, al in enumerate(alpha, start=1):
+            d_lo[t, a >= al] = tau - 1
+        if st["done"]:
+            d_hi[t] = d_lo[t]
+            continue
+        tau0 = len(alpha) + 1
+        lb0 = max(alpha[-1] + 1 if alpha else 0, tau0 - 1 + lam - t)
+        if st.get("pending") and st["pending"]["tau"] == tau0:
+            lb0 = max(lb0, int(st["pending"]["lower"]))
+        hi = np.where(a >= lb0, tau0 + (a - lb0), d_lo[t] + 1) - 1
+        hi = np.minimum(hi, np.minimum(a - 1, a - lam + t))
+        d_hi[t] = np.maximum(hi, d_lo[t])
+    # D_0 ≤ D_1 ≤ ... ≤ D_{λ-1} (a higher target is easier to deny)
+    for t in range(1, lam):
+        d_lo[t] = np.maximum(d_lo[t], d_lo[t - 1])
+    for t in range(lam - 2, -1, -1):
+        d_hi[t] = np.minimum(d_hi[t], d_hi[t + 1])
+    return d_lo, d_hi
+
+
+def _value(stair: np.ndarray, a: int, d: int, lam: int) -> int:
+    if d <= stair[0, a]:
+        return int(-(stair[0, a] + 1) + d)
+    for t in range(1, lam):
+        if d <= stair[t, a]:
+            return t
+    return lam
+
+
+def _pad(base: list[int], size: int, m: int, avoid: set[int] | None = None) -> list[int]:
+    out = list(base)
+    have = set(out)
+    for e in range(m):
+        if len(out) >= size:
+            break
+        if e not in have and (avoid is None or e not in avoid):
+            out.append(e)
+            have.add(e)
+    return sorted(out)
+
+
+def _witnesses(net: Network, states: list[dict], stair: np.ndarray, exact: np.ndarray, lam: int, stats: dict):
+    """Attack and recovery sets for every exact entry (see module docstring for the rule)."""
+    eg = EdgeGraph(net)
+    m = net.m
+    attack: dict[tuple[int, int], tuple[int, ...]] = {}
+    recovery: dict[tuple[int, int], tuple[int, ...]] = {}
+    cuts: dict[int, list[list[int]]] = {
+        t: list(states[t - 1]["cuts"]) if t - 1 < len(states) else [] for t in range(1, lam + 1)
+    }
+    for a in range(m + 1):
+        if a == 0:
+            attack[0, 0], recovery[0, 0] = (), ()
+            continue
+        d0 = int(stair[0, a])
+        bounds = [(0, d0, 0)] if d0 >= 0 else []
+        prev = d0
+        for t in range(1, lam + 1):
+            hi = int(stair[t, a]) if t < lam else a
+            if hi >= prev + 1:
+                bounds.append((prev + 1, hi, t))
+            prev = max(prev, hi)
+        for lo, hi, t in bounds:
+            if not all(exact[a, d] for d in range(lo, hi + 1)):
+                continue
+            if t == 0:
+                base = states[0]["attack"][d0]  # τ = D_0(a) + 1
+            elif t < lam:
+                base = states[t]["attack"][int(stair[t, a])]
+            else:
+                base = []
+            att = _pad(base, a, m)
+            amask = np.zeros(m, dtype=bool)
+            amask[att] = True
+            if t == 0:
+                # restore d edges that merge components (each merges two)
+                parent = list(range(net.n))
+
+                def find(x: int) -> int:
+                    while parent[x] != x:
+                        parent[x] = parent[parent[x]]
+                        x = parent[x]
+                    return x
+
+                for e in np.flatnonzero(~amask):
+                    parent[find(int(eg.u[e]))] = find(int(eg.v[e]))
+                merging = []
+                for e in att:
+                    x, y = find(int(eg.u[e])), find(int(eg.v[e]))
+                    if x != y:
+                        parent[x] = y
+                        merging.append(e)
+                rest_base: list[int] = merging
+            else:
+                s = certificate_heuristic(eg, amask, t)
+                rest = np.flatnonzero(s & amask).tolist()
+                if len(rest) > lo:
+                    _, _, rmask, _ = exact_restore(eg, amask, t, cuts[t], None, stats)
+                    rest = np.flatnonzero(rmask).tolist()
+                rest_base = rest
+            for d in range(lo, hi + 1):
+                attack[a, d] = tuple(att)
+                if t == 0:
+                    recovery[a, d] = tuple(sorted(rest_base[:d]))
+                else:
+                    recovery[a, d] = tuple(_pad(rest_base, d, m, avoid=set(range(m)) - set(att)))
+    return attack, recovery
+
+
+def _executor(jobs: int, scheduler: str | None) -> tuple[Executor | None, Any]:
+    if scheduler:
+        from distributed import Client
+
+        client = Client(scheduler)
+        return client.get_executor(pure=False), client
+    if jobs > 1:
+        return ProcessPoolExecutor(max_workers=jobs), None
+    return None, None
+
+
+def milp_matrix(
+    net: Network,
+    time_limit: float | None = None,
+    jobs: int = 1,
+    scheduler: str | None = None,
+    solver: str = "highspy",
+    progress: bool = False,
+    cache_dir: Path | None = None,
+) -> LambdaHatMatrix:
+    """Exact λ̂_G by the level scheme on HiGHS (or a Pyomo solver), with witnesses."""
+    from tqdm import tqdm
+
+    t0 = time.perf_counter()
+    deadline = None if time_limit is None else time.time() + time_limit
+    lam = _edge_connectivity(net)
+    m = net.m
+    states: list[dict] = []
+    for t in range(lam):
+        st = None
+        if cache_dir is not None:
+            payload = _cache.load(cache_dir, net, kind=f"level{t}")
+            st = payload["level"] if payload else None
+        states.append(st or new_level_state(t))
+    resumed = sum(len(s["alpha"]) for s in states)
+    cdir = str(cache_dir) if cache_dir is not None else None
+    todo = [t for t in range(lam) if not states[t]["done"]]
+    bar = tqdm(
+        total=lam,
+        initial=lam - len(todo),
+        desc=f"λ̂ levels ({net.name})",
+        unit="level",
+        disable=not progress,
+        file=sys.stderr,
+    )
+    pool, client = _executor(jobs, scheduler)
+    try:
+        if pool is None:
+            for t in todo:
+
+                def show(st: dict, t: int = t) -> None:
+                    bar.set_postfix(level=t, tau=len(st["alpha"]), masters=st["stats"]["master"])
+                    if cdir is not None:
+                        _cache.save(Path(cdir), net, {"level": st}, kind=f"level{t}")
+
+                try:
+                    solve_level(net, t, states[t], deadline, on_progress=show, **backend(solver))
+                finally:
+                    if cdir is not None:
+                        _cache.save(Path(cdir), net, {"level": states[t]}, kind=f"level{t}")
+                if states[t]["done"]:
+                    bar.update(1)
+        else:
+            futs = {t: pool.submit(_run_level, net, t, states[t], deadline, cdir, solver) for t in todo}
+            for t, fut in futs.items():
+                states[t] = fut.result()
+                if states[t]["done"]:
+                    bar.update(1)
+    finally:
+        bar.close()
+        if isinstance(pool, ProcessPoolExecutor):
+            pool.shutdown(cancel_futures=True)
+        elif pool is not None:
+            pool.shutdown(wait=True)
+        if client is not None:
+            client.close()
+    d_lo, d_hi = _staircases(states, m, lam)
+    lower = np.zeros((m + 1, m + 1), dtype=np.int64)
+    upper = np.zeros((m + 1, m + 1), dtype=np.int64)
+    status = np.full((m + 1, m + 1), "", dtype=object)
+    for a in range(m + 1):
+        for d in range(a + 1):
+            lo, hi = _value(d_hi, a, d, lam), _value(d_lo, a, d, lam)
+            lower[a, d], upper[a, d] = lo, hi
+            status[a, d] = OPTIMAL if lo == hi else "time_limit"
+    exact = status == OPTIMAL
+    wstats: dict[str, Any] = {"augment": 0}
+    attack, recovery = _witnesses(net, states, d_lo, exact, lam, wstats)
+    stats = {
+        "seconds": time.perf_counter() - t0,
+        "lambda": lam,
+        "levels": [
+            {k: st["stats"][k] for k in ("master", "lp", "separations", "augment", "seconds")}
+            | {"alpha": list(st["alpha"]), "done": st["done"], "certificates": len(st["pool"])}
+            for st in states
+        ],
+        "witness_augmentations": wstats["augment"],
+        "resumed_targets": resumed,
+        "jobs": jobs,
+        "solver": solver,
+    }
+    res = LambdaHatMatrix(
+        network=net,
+        lower=lower,
+        upper=upper,
+        status=status,
+        attack=attack,
+        recovery=recovery,
+        method="milp",
+        stats=stats,
+    )
+    if cache_dir is not None and res.is_exact:
+        for t in range(lam):
+            _cache.remove(cache_dir, net, kind=f"level{t}")
+    return res
+
+
+def best_recovery(net: Network, attacked: tuple[int, ...], d: int) -> tuple[tuple[int, ...], int]:
+    """The defender's best d restorations for one attack set and the λ̂ they reach (exact)."""
+    from ...connectivity import lambda_hat_after
+
+    eg = EdgeGraph(net)
+    amask = np.zeros(net.m, dtype=bool)
+    amask[list(attacked)] = True
+    lam = _edge_connectivity(net)
+    best: list[int] = []
+    for k in range(lam, 0, -1):
+        _, rho, rmask, _ = exact_restore(eg, amask, k, [[v] for v in range(net.n)], None, {})
+        if rho <= d:
+            best = np.flatnonzero(rmask).tolist()
+            break
+    else:
+        # stays disconnected: merge components greedily (F3)
+        tree = eg.min_spanning_tree(amask.astype(float))
+        best = np.flatnonzero(tree & amask).tolist()[:d]
+    rec = tuple(_pad(best, d, net.m, avoid=set(range(net.m)) - set(attacked)))
+    return rec, lambda_hat_after(net.n, net.edges, attacked, rec)

@@ -1,0 +1,143 @@
+"""Fast connectivity primitives on edge masks, used inside the MILP loops.
+
+A subgraph H of G is a boolean mask over the canonical edge list. k-edge-connectivity is
+decided by unit-capacity augmenting paths (at most k BFS per vertex pair: k ≤ λ is small,
+and a plain BFS over an adjacency list beats a general max-flow call with its input checks
+by an order of magnitude here). Dropping one edge e = (u, w) from a k-edge-connected H keeps
+it k-edge-connected iff there are still k edge-disjoint u–w paths in H − e (any cut that
+loses e separates u and w), so reverse-delete costs one path search per edge.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ...graphs import Network
+
+
+class EdgeGraph:
+    """G as index arrays and an adjacency list, with helpers over edge masks."""
+
+    def __init__(self, net: Network):
+        self.n = net.n
+        self.m = net.m
+        self.u = np.array([e[0] for e in net.edges], dtype=np.int32)
+        self.v = np.array([e[1] for e in net.edges], dtype=np.int32)
+        self.adj: list[list[tuple[int, int, int]]] = [[] for _ in range(self.n)]
+        for e, (a, b) in enumerate(net.edges):
+            self.adj[a].append((b, e, 1))
+            self.adj[b].append((a, e, -1))
+
+    # -- path searches ---------------------------------------------------------------
+    def _paths(self, alive: list[bool], s: int, t: int, k: int) -> tuple[int, list[bool] | None]:
+        """Up to k edge-disjoint s–t paths in the alive subgraph; the s-side if fewer."""
+        flow = [0] * self.m
+        adj = self.adj
+        n = self.n
+        for found in range(k):
+            prev_e = [-2] * n
+            prev_e[s] = -1
+            queue = [s]
+            hit = False
+            for x in queue:
+                for y, e, d in adj[x]:
+                    if prev_e[y] != -2 or not alive[e] or d * flow[e] >= 1:
+                        continue
+                    prev_e[y] = e
+                    if y == t:
+                        hit = True
+                        break
+                    queue.append(y)
+                if hit:
+                    break
+            if not hit:
+                return found, [p != -2 for p in prev_e]
+            y = t
+            while y != s:
+                e = prev_e[y]
+                if self.v[e] == y:
+                    flow[e] += 1
+                    y = int(self.u[e])
+                else:
+                    flow[e] -= 1
+                    y = int(self.v[e])
+        return k, None
+
+    def components(self, mask: np.ndarray) -> tuple[int, np.ndarray]:
+        parent = list(range(self.n))
+
+        def find(x: int) -> int:
+            while parent[x] != x:
+                parent[x] = parent[parent[x]]
+                x = parent[x]
+            return x
+
+        for e in np.flatnonzero(mask):
+            a, b = find(int(self.u[e])), find(int(self.v[e]))
+            if a != b:
+                parent[a] = b
+        roots = np.array([find(x) for x in range(self.n)])
+        _, labels = np.unique(roots, return_inverse=True)
+        return int(labels.max()) + 1, labels
+
+    def crossing(self, side: np.ndarray) -> np.ndarray:
+        """Edge mask of δ(U) for the node mask ``side``."""
+        return side[self.u] != side[self.v]
+
+    def deficient_cuts(self, mask: np.ndarray, k: int, limit: int | None = None) -> list[np.ndarray]:
+        """Node sets U (masks containing node 0) with |δ_H(U)| < k; empty iff λ(H) ≥ k."""
+        c, lab = self.components(mask)
+        if c > 1:
+            comps = [lab == i for i in range(c)]
+            comps = [x if x[0] else ~x for x in comps]
+            return comps[: limit or c]
+        if k <= 1:
+            return []
+        alive = mask.tolist()
+        cuts: list[np.ndarray] = []
+        seen: set[bytes] = set()
+        for t in range(1, self.n):
+            got, side = self._paths(alive, 0, t, k)
+            if side is not None:
+                arr = np.array(side, dtype=bool)
+                key = arr.tobytes()
+                if key not in seen:
+                    seen.add(key)
+                    cuts.append(arr)
+                    if limit is not None and len(cuts) >= limit:
+                        break
+        return cuts
+
+    def is_k_connected(self, mask: np.ndarray, k: int) -> bool:
+        return not self.deficient_cuts(mask, k, limit=1)
+
+    def reverse_delete(self, mask: np.ndarray, k: int, order: np.ndarray) -> np.ndarray:
+        """Drop edges of ``mask`` in ``order`` while the graph stays k-edge-connected."""
+        alive = mask.tolist()
+        for e in order.tolist():
+            if not alive[e]:
+                continue
+            alive[e] = False
+            got, _ = self._paths(alive, int(self.u[e]), int(self.v[e]), k)
+            if got < k:
+                alive[e] = True
+        return np.array(alive, dtype=bool)
+
+    def min_spanning_tree(self, weight: np.ndarray) -> np.ndarray:
+        """Edge mask of a minimum-weight spanning tree (Kruskal; ties by edge index)."""
+        parent = list(range(self.n))
+
+        def find(x: int) -> int:
+            while parent[x] != x:
+                parent[x] = parent[parent[x]]
+                x = parent[x]
+            return x
+
+        tree = np.zeros(self.m, dtype=bool)
+        uu, vv = self.u.tolist(), self.v.tolist()
+        for e in np.argsort(weight, kind="stable").tolist():
+            a, b = find(uu[e]), find(vv[e])
+            if a != b:
+                parent[a] = b
+                tree[e] = True
+        return tree

@@ -1,0 +1,293 @@
+"""Thin HiGHS (highspy) layer: the two MILPs of the exact scheme, built in bulk from arrays.
+
+* :class:`CoverMaster` — the attacker's master problem for one connectivity level t:
+  minimise Σ_e y_e subject to Σ_{e ∈ S} y_e ≥ τ for every pooled certificate S and
+  Σ_e y_e ≥ lb, y binary (or continuous for the LP phase). One ``Highs`` object per level,
+  rows appended with ``addRows`` and right-hand sides moved with ``changeRowsBounds``.
+* :func:`solve_augmentation` — the defender's separation problem: the fewest attacked edges
+  to restore so that the graph is (t+1)-edge-connected, with cut rows
+  Σ_{e ∈ δ(U) ∩ A} x_e ≥ (t+1) − |δ(U) \\ A| (passed once, then grown by ``addRows``).
+
+HiGHS prints a banner from C code the first time a ``Highs`` object is created in a process;
+:func:`new_highs` sends that to stderr so that stdout stays machine-readable.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from dataclasses import dataclass
+
+import highspy
+import numpy as np
+
+INF = highspy.kHighsInf
+_banner_done = False
+
+OPTIMAL = "optimal"
+INFEASIBLE = "infeasible"
+TIME_LIMIT = "time_limit"
+
+
+def new_highs(time_limit: float | None = None) -> highspy.Highs:
+    """A silent, single-threaded HiGHS instance (threads=1 halves the time of small MILPs)."""
+    global _banner_done
+    if not _banner_done:
+        sys.stdout.flush()
+        try:
+            saved = os.dup(1)
+        except OSError:  # no real stdout
+            saved = -1
+        try:
+            if saved >= 0:
+                os.dup2(2, 1)
+            h = highspy.Highs()
+        finally:
+            if saved >= 0:
+                sys.stdout.flush()
+                os.dup2(saved, 1)
+                os.close(saved)
+        _banner_done = True
+    else:
+        h = highspy.Highs()
+    h.setOptionValue("output_flag", False)
+    h.setOptionValue("threads", 1)
+    if time_limit is not None:
+        h.setOptionValue("time_limit", max(float(time_limit), 1e-3))
+    return h
+
+
+def _status(h: highspy.Highs) -> str:
+    st = h.getModelStatus()
+    if st == highspy.HighsModelStatus.kOptimal:
+        return OPTIMAL
+    if st == highspy.HighsModelStatus.kInfeasible:
+        return INFEASIBLE
+    if st in (highspy.HighsModelStatus.kTimeLimit, highspy.HighsModelStatus.kInterrupt):
+        return TIME_LIMIT
+    return h.modelStatusToString(st)
+
+
+@dataclass
+class Solve:
+    status: str
+    objective: float
+    bound: float
+    x: np.ndarray
+
+
+def _rows_arrays(rows: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    starts = np.zeros(len(rows), dtype=np.int32)
+    if rows:
+        starts[1:] = np.cumsum([len(r) for r in rows[:-1]])
+        index = np.concatenate(rows).astype(np.int32)
+    else:
+        index = np.zeros(0, dtype=np.int32)
+    return starts, index
+
+
+class CoverMaster:
+    """min Σ y  s.t.  y(S) ≥ τ (pooled S),  Σ y ≥ lb,  y ∈ {0,1}^M."""
+
+    def __init__(self, m: int):
+        self.m = m
+        self.h = new_highs()
+        lp = highspy.HighsLp()
+        lp.num_col_ = m
+        lp.num_row_ = 1
+        lp.col_cost_ = np.ones(m)
+        lp.col_lower_ = np.zeros(m)
+        lp.col_upper_ = np.ones(m)
+        lp.row_lower_ = np.zeros(1)
+        lp.row_upper_ = np.full(1, INF)
+        lp.a_matrix_.format_ = highspy.MatrixFormat.kRowwise
+        lp.a_matrix_.num_col_ = m
+        lp.a_matrix_.num_row_ = 1
+        lp.a_matrix_.start_ = np.array([0, m], dtype=np.int32)
+        lp.a_matrix_.index_ = np.arange(m, dtype=np.int32)
+        lp.a_matrix_.value_ = np.ones(m)
+        lp.integrality_ = [highspy.HighsVarType.kInteger] * m
+        self.h.passModel(lp)
+        self.n_rows = 1
+        self.target_rows: list[int] = []
+        self.tau = 0.0
+        self.integer = True
+
+    def add(self, rows: list[np.ndarray]) -> None:
+        """Certificate rows Σ_{e∈S} y_e ≥ τ (their right-hand side follows :meth:`set_targets`)."""
+        if not rows:
+            return
+        starts, index = _rows_arrays(rows)
+        k = len(rows)
+        self.h.addRows(k, np.full(k, self.tau), np.full(k, INF), index.size, starts, index, np.ones(index.size))
+        self.target_rows.extend(range(self.n_rows, self.n_rows + k))
+        self.n_rows += k
+
+    def add_fixed(self, rows: list[tuple[np.ndarray, np.ndarray]], lower: float, upper: float) -> None:
+        """Rows with fixed bounds (e.g. the cycle inequalities y_e − y(C − e) ≤ 0)."""
+        if not rows:
+            return
+        starts, index = _rows_arrays([r[0] for r in rows])
+        values = np.concatenate([r[1] for r in rows]).astype(float)
+        k = len(rows)
+        self.h.addRows(k, np.full(k, lower), np.full(k, upper), index.size, starts, index, values)
+        self.n_rows += k
+
+    def set_targets(self, tau: float, lb: float) -> None:
+        self.tau = float(tau)
+        idx = np.array([0, *self.target_rows], dtype=np.int32)
+        lower = np.full(idx.size, self.tau)
+        lower[0] = lb
+        self.h.changeRowsBounds(idx.size, idx, lower, np.full(idx.size, INF))
+
+    def _set_integer(self, integer: bool) -> None:
+        if integer != self.integer:
+            kind = highspy.HighsVarType.kInteger if integer else highspy.HighsVarType.kContinuous
+            self.h.changeColsIntegrality(self.m, np.arange(self.m, dtype=np.int32), np.array([kind] * self.m))
+            self.integer = integer
+
+    def solve(self, integer: bool, time_limit: float | None = None, start: np.ndarray | None = None) -> Solve:
+        self._set_integer(integer)
+        self.h.setOptionValue("time_limit", INF if time_limit is None else max(time_limit, 1e-3))
+        if integer and start is not None:
+            sol = highspy.HighsSolution()
+            sol.col_value = list(map(float, start))
+            sol.value_valid = True
+            self.h.setSolution(sol)
+        self.h.run()
+        st = _status(self.h)
+        info = self.h.getInfo()
+        x = (
+            np.asarray(self.h.getSolution().col_value, dtype=float)
+            if st == OPTIMAL or st == TIME_LIMIT
+            else np.zeros(self.m)
+        )
+        bound = info.mip_dual_bound if integer else info.objective_function_value
+        return Solve(st, info.objective_function_value, bound, x)
+
+
+def solve_augmentation(
+    m_attacked: int, cut_rows: list[np.ndarray], rhs: np.ndarray, time_limit: float | None = None, start=None
+) -> Solve:
+    """min Σ x  s.t.  Σ_{i ∈ row} x_i ≥ rhs_row,  x ∈ {0,1}^{m_attacked} (columns = attacked edges)."""
+    h = new_highs()
+    lp = highspy.HighsLp()
+    lp.num_col_ = m_attacked
+    lp.num_row_ = len(cut_rows)
+    lp.col_cost_ = np.ones(m_attacked)
+    lp.col_lower_ = np.zeros(m_attacked)
+    lp.col_upper_ = np.ones(m_attacked)
+    lp.row_lower_ = np.asarray(rhs, dtype=float)
+    lp.row_upper_ = np.full(len(cut_rows), INF)
+    starts, index = _rows_arrays(cut_rows)
+    lp.a_matrix_.format_ = highspy.MatrixFormat.kRowwise
+    lp.a_matrix_.num_col_ = m_attacked
+    lp.a_matrix_.num_row_ = len(cut_rows)
+    lp.a_matrix_.start_ = np.append(starts, index.size).astype(np.int32)
+    lp.a_matrix_.index_ = index
+    lp.a_matrix_.value_ = np.ones(index.size)
+    lp.integrality_ = [highspy.HighsVarType.kInteger] * m_attacked
+    h.passModel(lp)
+    h.setOptionValue("time_limit", INF if time_limit is None else max(time_limit, 1e-3))
+    if start is not None:
+        sol = highspy.HighsSolution()
+        sol.col_value = list(map(float, start))
+        sol.value_valid = True
+        h.setSolution(sol)
+    h.run()
+    st = _status(h)
+    info = h.getInfo()
+    x = np.asarray(h.getSolution().col_value, dtype=float) if st in (OPTIMAL, TIME_LIMIT) else np.zeros(m_attacked)
+    return Solve(st, info.objective_function_value, info.mip_dual_bound, x)
+
+
+def solve_kcut(
+    n: int,
+    edges: np.ndarray,
+    k: int,
+    lower: int,
+    start: np.ndarray | None = None,
+    time_limit: float | None = None,
+) -> tuple[Solve, np.ndarray]:
+    """Minimum k-way cut λ_k (fewest edges whose removal leaves ≥ k components), as a MILP.
+
+    Partition ("representative") formulation: y_{v,r} = 1 when node v joins the part whose
+    smallest node is r (r ≤ v; y_{r,r} marks a part), x_e = 1 when edge e crosses parts:
+    Σ_r y_{v,r} = 1, y_{v,r} ≤ y_{r,r}, x_e ≥ |y_{u,r} − y_{w,r}|, Σ_r y_{r,r} ≥ k,
+    Σ_e x_e ≥ ``lower`` (λ_k is strictly increasing in k). Returns the solve and the part
+    label of every node (the smallest node of its part).
+    """
+    from scipy.sparse import coo_matrix
+
+    m = len(edges)
+    pairs = [(v, r) for v in range(n) for r in range(v + 1)]
+    yid = {p: m + i for i, p in enumerate(pairs)}
+    nv = m + len(pairs)
+    rows: list[int] = []
+    cols: list[int] = []
+    vals: list[float] = []
+    lo: list[float] = []
+    hi: list[float] = []
+
+    def row(entries: list[tuple[int, float]], lb: float, ub: float) -> None:
+        i = len(lo)
+        for c, a in entries:
+            rows.append(i)
+            cols.append(c)
+            vals.append(a)
+        lo.append(lb)
+        hi.append(ub)
+
+    for v in range(n):
+        row([(yid[v, r], 1.0) for r in range(v + 1)], 1.0, 1.0)
+        for r in range(v):
+            row([(yid[v, r], 1.0), (yid[r, r], -1.0)], -INF, 0.0)
+    for e, (a, b) in enumerate(edges.tolist()):
+        u, w = min(a, b), max(a, b)
+        for r in range(u + 1):
+            row([(e, 1.0), (yid[u, r], -1.0), (yid[w, r], 1.0)], 0.0, INF)
+            row([(e, 1.0), (yid[u, r], 1.0), (yid[w, r], -1.0)], 0.0, INF)
+        for r in range(u + 1, w + 1):
+            row([(e, 1.0), (yid[w, r], -1.0)], 0.0, INF)
+    row([(yid[r, r], 1.0) for r in range(n)], float(k), INF)
+    row([(e, 1.0) for e in range(m)], float(lower), INF)
+    mat = coo_matrix((vals, (rows, cols)), shape=(len(lo), nv)).tocsc()
+    lp = highspy.HighsLp()
+    lp.num_col_ = nv
+    lp.num_row_ = len(lo)
+    cost = np.zeros(nv)
+    cost[:m] = 1.0
+    lp.col_cost_ = cost
+    lp.col_lower_ = np.zeros(nv)
+    lp.col_upper_ = np.ones(nv)
+    lp.row_lower_ = np.asarray(lo)
+    lp.row_upper_ = np.asarray(hi)
+    lp.a_matrix_.format_ = highspy.MatrixFormat.kColwise
+    lp.a_matrix_.num_col_ = nv
+    lp.a_matrix_.num_row_ = len(lo)
+    lp.a_matrix_.start_ = mat.indptr.astype(np.int32)
+    lp.a_matrix_.index_ = mat.indices.astype(np.int32)
+    lp.a_matrix_.value_ = mat.data
+    lp.integrality_ = [highspy.HighsVarType.kInteger] * nv
+    h = new_highs()
+    h.passModel(lp)
+    h.setOptionValue("time_limit", INF if time_limit is None else max(time_limit, 1e-3))
+    if start is not None:  # start = part label (smallest node) per node
+        x0 = np.zeros(nv)
+        lab = np.asarray(start)
+        x0[:m] = (lab[edges[:, 0]] != lab[edges[:, 1]]).astype(float)
+        for v in range(n):
+            x0[yid[v, int(lab[v])]] = 1.0
+        sol = highspy.HighsSolution()
+        sol.col_value = list(x0)
+        sol.value_valid = True
+        h.setSolution(sol)
+    h.run()
+    st = _status(h)
+    info = h.getInfo()
+    x = np.asarray(h.getSolution().col_value) if st in (OPTIMAL, TIME_LIMIT) else np.zeros(nv)
+    labels = np.zeros(n, dtype=np.int64)
+    if st in (OPTIMAL, TIME_LIMIT):
+        for v in range(n):
+            labels[v] = max(range(v + 1), key=lambda r: x[yid[v, r]])
+    return Solve(st, info.objective_function_value, info.mip_dual_bound, x[:m]), labels

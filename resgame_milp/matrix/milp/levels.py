@@ -1,0 +1,328 @@
+"""One connectivity level of the exact scheme (``lamhat.md`` F5–F6, organised by target).
+
+For a level t ≥ 0 let ρ_t(A) be the fewest attacked edges the defender must restore so that
+(E \\ A) ∪ R is (t+1)-edge-connected (for t = 0: connected, ρ_0(A) = c(G − A) − 1). ρ_t is
+monotone in A, so the staircase D_t(a) = max_{|A|=a} ρ_t(A) − 1 of F6 is fully described by
+
+    α_t(τ) = min{|A| : ρ_t(A) ≥ τ},   τ = 1, 2, ...,   D_t(a) = max{τ : α_t(τ) ≤ a} − 1,
+
+which is strictly increasing in τ. α_0(τ) is the minimum (τ+1)-way cut, which gives column 0
+(F2). Each α_t(τ) is a covering MILP with exponentially many rows (F5):
+
+    α_t(τ) = min Σ y_e  s.t.  Σ_{e∈S} y_e ≥ τ for every (t+1)-certificate S,
+
+solved by row generation. The separation asks for a certificate S with |A ∩ S| < τ: for
+t = 0 a minimum spanning tree with the attacked edges weighted 1 (exact); for t ≥ 1 a
+reverse-delete heuristic that drops attacked edges first, and, when that fails, the exact
+augmentation MILP with cut rows found by max-flow (re-solve loop; HiGHS has no lazy
+constraints). All certificates are kept in one pool per level, minimalised before pooling.
+
+The state of a level (α values found, witnesses, pools) is a plain dict so that it can be
+written to the cache after every τ and resumed after an interruption.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from ...graphs import Network
+from .graphops import EdgeGraph
+from .highs import INFEASIBLE, OPTIMAL, TIME_LIMIT, CoverMaster, solve_augmentation, solve_kcut
+
+EPS = 1e-6
+
+
+def new_level_state(t: int) -> dict[str, Any]:
+    return {
+        "t": t,
+        "alpha": [],  # alpha[τ-1] = α_t(τ), exact
+        "attack": [],  # witness attack set for each τ (edge indices)
+        "restore": [],  # the defender's fewest restorations for that attack
+        "pool": [],  # certificates (edge index lists)
+        "cuts": [],  # node sets (as index lists) for the augmentation rows (t ≥ 1)
+        "done": False,  # every τ with α_t(τ) ≤ M is known
+        "pending": None,  # {"tau": τ, "lower": lb} when stopped inside τ
+        "stats": {"master": 0, "lp": 0, "separations": 0, "augment": 0, "seconds": 0.0},
+    }
+
+
+def _remaining(deadline: float | None) -> float | None:
+    return None if deadline is None else deadline - time.time()
+
+
+def certificate_heuristic(eg: EdgeGraph, attacked: np.ndarray, k: int, weight: np.ndarray | None = None) -> np.ndarray:
+    """A minimal k-certificate S that avoids attacked edges where it can (upper bound on ρ)."""
+    if weight is None:
+        weight = attacked.astype(float)
+    if k == 1:
+        return eg.min_spanning_tree(weight)
+    order = np.argsort(-weight, kind="stable")
+    return eg.reverse_delete(np.ones(eg.m, dtype=bool), k, order)
+
+
+def minimalise(eg: EdgeGraph, s: np.ndarray, k: int, attacked: np.ndarray) -> np.ndarray:
+    """Drop edges from certificate S (attacked ones first) while it stays k-edge-connected."""
+    if k == 1:
+        return eg.min_spanning_tree(np.where(s, attacked.astype(float), 2.0))
+    order = np.argsort(-(attacked.astype(float) + s), kind="stable")
+    return eg.reverse_delete(s, k, order)
+
+
+def exact_restore(
+    eg: EdgeGraph,
+    attacked: np.ndarray,
+    k: int,
+    cuts: list[list[int]],
+    deadline: float | None,
+    stats: dict,
+    augment: Callable[..., Any] = solve_augmentation,
+) -> tuple[str, int, np.ndarray, float]:
+    """ρ_{k-1}(A) exactly: (status, value, restore mask, lower bound). Grows ``cuts`` in place."""
+    if k == 1:
+        tree = eg.min_spanning_tree(attacked.astype(float))
+        rest = tree & attacked
+        return OPTIMAL, int(rest.sum()), rest, float(rest.sum())
+    idx = np.flatnonzero(attacked)
+    pos = -np.ones(eg.m, dtype=np.int64)
+    pos[idx] = np.arange(idx.size)
+    kept = ~attacked
+    start = None
+    while True:
+        rows, rhs = [], []
+        for nodes in cuts:
+            side = np.zeros(eg.n, dtype=bool)
+            side[nodes] = True
+            cross = eg.crossing(side)
+            need = k - int(np.sum(cross & kept))
+            if need > 0:
+                rows.append(pos[np.flatnonzero(cross & attacked)])
+                rhs.append(need)
+        stats["augment"] = stats.get("augment", 0) + 1
+        rem = _remaining(deadline)
+        if rem is not None and rem <= 0:
+            return TIME_LIMIT, -1, attacked.copy(), 0.0
+        sol = augment(idx.size, rows, np.asarray(rhs, dtype=float), rem, start)
+        if sol.status != OPTIMAL:
+            return TIME_LIMIT, -1, attacked.copy(), max(0.0, sol.bound if math.isfinite(sol.bound) else 0.0)
+        restore = np.zeros(eg.m, dtype=bool)
+        restore[idx[sol.x > 0.5]] = True
+        new = eg.deficient_cuts(kept | restore, k)
+        if not new:
+            return OPTIMAL, int(restore.sum()), restore, float(restore.sum())
+        for side in new:
+            cuts.append(np.flatnonzero(side).tolist())
+        start = None
+
+
+def solve_level(
+    net: Network,
+    t: int,
+    state: dict[str, Any],
+    deadline: float | None = None,
+    on_progress: Callable[[dict[str, Any]], None] | None = None,
+    master_factory: Callable[[int], Any] = CoverMaster,
+    kcut_factory: Callable[..., Any] = solve_kcut,
+    augment: Callable[..., Any] = solve_augmentation,
+) -> dict[str, Any]:
+    """Advance level t until every α_t(τ) ≤ M is known or the deadline passes (mutates ``state``)."""
+    eg = EdgeGraph(net)
+    m = net.m
+    k = t + 1
+    stats = state["stats"]
+    t0 = time.perf_counter()
+    lam = None
+    if not state["cuts"] and k > 1:
+        state["cuts"] = [[v] for v in range(net.n)]
+    if t == 0:
+        try:
+            _solve_column0(net, eg, state, deadline, on_progress, kcut_factory)
+        finally:
+            stats["seconds"] = stats.get("seconds", 0.0) + time.perf_counter() - t0
+        return state
+    master = master_factory(m)
+    master.add([np.asarray(s, dtype=np.int32) for s in state["pool"]])
+    try:
+        while not state["done"]:
+            tau = len(state["alpha"]) + 1
+            if lam is None:
+                lam = _edge_connectivity(eg)
+            lb = max(state["alpha"][-1] + 1 if state["alpha"] else 0, tau - 1 + lam - t)
+            if state["pending"] and state["pending"]["tau"] == tau:
+                lb = max(lb, int(state["pending"]["lower"]))
+            if lb > m:
+                state["done"] = True
+                break
+            master.set_targets(tau, lb)
+            status = _solve_tau(eg, k, tau, lb, state, master, deadline, stats, augment)
+            if status == TIME_LIMIT:
+                break
+            if on_progress is not None:
+                on_progress(state)
+    finally:
+        stats["seconds"] = stats.get("seconds", 0.0) + time.perf_counter() - t0
+    return state
+
+
+def _solve_column0(
+    net: Network,
+    eg: EdgeGraph,
+    state: dict[str, Any],
+    deadline: float | None,
+    on_progress: Callable[[dict[str, Any]], None] | None,
+    kcut_factory: Callable[..., Any],
+) -> None:
+    """Level 0: α_0(τ) = λ_{τ+1}, the minimum (τ+1)-way cut, for τ = 1..n−1 (F2).
+
+    Each step first tries the cheap upper bound "split one more node off the previous optimal
+    partition"; when it meets the lower bound λ_k ≥ λ_{k−1} + 1 no MILP is needed. Otherwise
+    the partition MILP (:func:`~.highs.solve_kcut`) decides, started from that partition.
+    """
+    from .kcut_bounds import boundary_profile, kcut_lower_bounds
+
+    stats = state["stats"]
+    edges = np.stack([eg.u, eg.v], axis=1)
+    conn, _ = boundary_profile(eg, _edge_connectivity(eg))
+    kbound = kcut_lower_bounds(conn, np.bincount(np.r_[eg.u, eg.v], minlength=net.n))
+    while not state["done"]:
+        tau = len(state["alpha"]) + 1
+        k = tau + 1
+        if k > net.n:
+            state["done"] = True
+            break
+        if not state["alpha"]:
+            lam = _edge_connectivity(eg)
+            side = eg.deficient_cuts(np.ones(eg.m, dtype=bool), lam + 1, limit=1)[0]
+            labels = np.where(side, 0, int(np.flatnonzero(~side)[0]))
+            cut_value, lb = lam, lam
+        else:
+            prev = np.asarray(state["labels"])
+            lb = max(state["alpha"][-1] + 1, int(kbound[k]))
+            if state.get("pending") and state["pending"]["tau"] == tau:
+                lb = max(lb, int(state["pending"]["lower"]))
+            same = prev[eg.u] == prev[eg.v]
+            inside = np.bincount(eg.u[same], minlength=net.n) + np.bincount(eg.v[same], minlength=net.n)
+            part_size = np.bincount(prev, minlength=net.n)[prev]
+            inside = np.where(part_size >= 2, inside, np.iinfo(np.int64).max)  # a singleton cannot split
+            v = int(np.argmin(inside))
+            split = prev.copy()
+            split[v] = -1
+            ub = state["alpha"][-1] + int(inside[v])
+            labels, cut_value = split, ub
+            if ub > lb:
+                rem = _remaining(deadline)
+                if rem is not None and rem <= 0:
+                    state["pending"] = {"tau": tau, "lower": lb}
+                    return
+                c_split, lab_split = eg.components(~(split[eg.u] != split[eg.v]))
+                start = np.array([np.flatnonzero(lab_split == lab_split[x])[0] for x in range(net.n)])
+                sol, lab = kcut_factory(net.n, edges, k, lb, start, rem)
+                stats["master"] += 1
+                if sol.status != OPTIMAL:
+                    bound = sol.bound if math.isfinite(sol.bound) else lb
+                    state["pending"] = {"tau": tau, "lower": max(lb, math.ceil(bound - EPS))}
+                    return
+                labels, cut_value = lab, int(round(sol.objective))
+        attacked = labels[eg.u] != labels[eg.v]
+        assert int(attacked.sum()) == cut_value, "partition and cut value disagree"
+        comps, comp_labels = eg.components(~attacked)
+        assert comps >= k
+        tree = eg.min_spanning_tree(attacked.astype(float))
+        state["alpha"].append(int(attacked.sum()))
+        state["attack"].append(np.flatnonzero(attacked).tolist())
+        state["restore"].append(np.flatnonzero(tree & attacked).tolist())
+        state["labels"] = comp_labels.tolist()
+        state["pending"] = None
+        if on_progress is not None:
+            on_progress(state)
+
+
+def _edge_connectivity(eg: EdgeGraph) -> int:
+    full = np.ones(eg.m, dtype=bool)
+    k = 1
+    while eg.is_k_connected(full, k + 1):
+        k += 1
+    return k
+
+
+def _add_cert(state: dict, master: Any, s: np.ndarray) -> None:
+    idx = np.flatnonzero(s).astype(np.int32)
+    state["pool"].append(idx.tolist())
+    master.add([idx])
+
+
+def _solve_tau(
+    eg: EdgeGraph,
+    k: int,
+    tau: int,
+    lb: int,
+    state: dict,
+    master: Any,
+    deadline: float | None,
+    stats: dict,
+    augment: Any,
+) -> str:
+    m = eg.m
+    # LP phase: cheap rows from the fractional optimum
+    for _ in range(40):
+        rem = _remaining(deadline)
+        if rem is not None and rem <= 0:
+            state["pending"] = {"tau": tau, "lower": lb}
+            return TIME_LIMIT
+        sol = master.solve(integer=False, time_limit=rem)
+        stats["lp"] += 1
+        if sol.status == INFEASIBLE:
+            state["done"] = True
+            return OPTIMAL
+        if sol.status != OPTIMAL:
+            break
+        lb = max(lb, math.ceil(sol.objective - EPS))
+        y = np.clip(sol.x, 0.0, 1.0)
+        s = certificate_heuristic(eg, y > 0.5, k, weight=y + 1e-9 * np.arange(m)[::-1])
+        if float(y[s].sum()) < tau - EPS:
+            _add_cert(state, master, minimalise(eg, s, k, y > 0.5))
+        else:
+            break
+    if lb > m:
+        state["done"] = True
+        return OPTIMAL
+    master.set_targets(tau, lb)
+    while True:
+        rem = _remaining(deadline)
+        if rem is not None and rem <= 0:
+            state["pending"] = {"tau": tau, "lower": lb}
+            return TIME_LIMIT
+        sol = master.solve(integer=True, time_limit=rem)
+        stats["master"] += 1
+        if sol.status == INFEASIBLE:
+            state["done"] = True
+            return OPTIMAL
+        if sol.status != OPTIMAL:
+            bound = sol.bound if math.isfinite(sol.bound) else lb
+            state["pending"] = {"tau": tau, "lower": max(lb, math.ceil(bound - EPS))}
+            return TIME_LIMIT
+        attacked = sol.x > 0.5
+        size = int(attacked.sum())
+        lb = max(lb, size)
+        stats["separations"] += 1
+        s = certificate_heuristic(eg, attacked, k)
+        if int(np.sum(s & attacked)) < tau:
+            _add_cert(state, master, minimalise(eg, s, k, attacked))
+            continue
+        status, rho, restore, _ = exact_restore(eg, attacked, k, state["cuts"], deadline, stats, augment)
+        if status != OPTIMAL:
+            state["pending"] = {"tau": tau, "lower": lb}
+            return TIME_LIMIT
+        if rho >= tau:
+            state["alpha"].append(size)
+            state["attack"].append(np.flatnonzero(attacked).tolist())
+            state["restore"].append(np.flatnonzero(restore).tolist())
+            state["pending"] = None
+            if size >= m:
+                state["done"] = True
+            return OPTIMAL
+        _add_cert(state, master, minimalise(eg, ~attacked | restore, k, attacked))

@@ -1,0 +1,240 @@
+"""The MILP engine against the enumeration oracle, and its limits, cache, resume and scale-out."""
+
+from __future__ import annotations
+
+import json
+import logging
+import random
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from resgame_milp.connectivity import lambda_hat_after
+from resgame_milp.graphs import load_graph
+from resgame_milp.matrix import lambda_hat_matrix
+from resgame_milp.matrix.enumeration import enumerate_matrix
+from resgame_milp.matrix.milp import best_recovery, milp_matrix
+from resgame_milp.matrix.result import OPTIMAL, validate_matrix
+from tests.conftest import small_networks
+
+NETS = small_networks(300, 300, max_nodes=8, max_edges=14)
+
+
+def staircase(v: np.ndarray, t: int) -> np.ndarray:
+    """D_t(a) = max{d : v(a, d) <= t} (-1 if none), lamhat.md F6."""
+    m = v.shape[0] - 1
+    return np.array([max([d for d in range(a + 1) if v[a, d] <= t], default=-1) for a in range(m + 1)])
+
+
+def test_milp_equals_enumeration_on_300_graphs():
+    kinds = {"tree": 0, "bridge": 0, "complete": 0, "cycle": 0}
+    for net in NETS:
+        res = milp_matrix(net)
+        ref = enumerate_matrix(net)
+        assert res.is_exact
+        assert (res.values == ref.values).all(), net.edges
+        validate_matrix(res)  # every witness recomputed from its edges, F4
+        v = res.values
+        lam = int(v[0, 0])
+        degrees = np.bincount(np.ravel(net.edges), minlength=net.n)
+        if net.m == net.n - 1:
+            kinds["tree"] += 1
+        if net.m == net.n * (net.n - 1) // 2:
+            kinds["complete"] += 1
+        if net.m == net.n and (degrees == 2).all():
+            kinds["cycle"] += 1
+        if lam == 1 and net.m > net.n - 1:
+            kinds["bridge"] += 1
+        for a in range(net.m + 1):
+            if a < lam:
+                assert v[a, 0] == lam - a  # F1
+            for d in range(a + 1):
+                if v[a, 0] + d <= -1:
+                    assert v[a, d] == v[a, 0] + d  # F3
+        for t in range(1, lam):  # F6
+            dt = staircase(v, t)
+            assert (dt[:-1] <= dt[1:]).all() and (dt[1:] <= dt[:-1] + 1).all()
+    assert min(kinds.values()) >= 5, kinds
+
+
+@pytest.mark.parametrize("spec", ["petersen", "grid:3x4", "cycle:9", "random-regular:4:10:1"])
+def test_named_graphs_equal_enumeration(spec):
+    net = load_graph(spec)
+    res = milp_matrix(net)
+    assert (res.values == enumerate_matrix(net).values).all()
+    validate_matrix(res)
+
+
+def test_time_limit_gives_valid_bounds_and_status():
+    net = load_graph("random-regular:4:10:1")  # M = 20: enumeration is the reference
+    ref = enumerate_matrix(net).values
+    res = milp_matrix(net, time_limit=0.05)
+    tri = np.tril(np.ones_like(ref, dtype=bool))
+    assert (res.lower[tri] <= ref[tri]).all() and (ref[tri] <= res.upper[tri]).all()
+    open_entries = tri & (res.status != OPTIMAL)
+    assert open_entries.any() and set(res.status[open_entries]) == {"time_limit"}
+    assert (res.lower[tri & ~open_entries] == ref[tri & ~open_entries]).all()
+    assert not res.is_exact
+    with pytest.raises(ValueError, match="not exact"):
+        _ = res.values
+    doc = json.loads(res.dumps())
+    assert doc["matrix"] is None and "time_limit" in {s for row in doc["status"] for s in row}
+    validate_matrix(res)
+
+
+def test_resume_after_time_limit(tmp_path):
+    net = load_graph("hypercube:3")
+    first = milp_matrix(net, time_limit=0.3, cache_dir=tmp_path)
+    saved = list(tmp_path.glob("*level*.json"))
+    second = milp_matrix(net, cache_dir=tmp_path)
+    assert second.is_exact and (second.values == enumerate_matrix(net).values).all()
+    if not first.is_exact:
+        assert saved and second.stats["resumed_targets"] > 0
+    assert not list(tmp_path.glob("*level*.json"))  # finished: level files are cleaned up
+
+
+def test_interrupt_keeps_finished_work(tmp_path, monkeypatch):
+    import resgame_milp.matrix.milp.levels as levels
+
+    real = levels._solve_tau
+    calls = {"n": 0}
+
+    def flaky(*args, **kwargs):
+        calls["n"] += 1
+        if calls["n"] == 4:
+            raise KeyboardInterrupt
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(levels, "_solve_tau", flaky)
+    net = load_graph("petersen")
+    with pytest.raises(KeyboardInterrupt):
+        milp_matrix(net, cache_dir=tmp_path)
+    saved = [json.loads(p.read_text())["payload"]["level"] for p in tmp_path.glob("*level*.json")]
+    assert sum(len(s["alpha"]) for s in saved) >= 3
+    monkeypatch.setattr(levels, "_solve_tau", real)
+    res = milp_matrix(net, cache_dir=tmp_path)
+    assert res.stats["resumed_targets"] >= 3
+    assert (res.values == enumerate_matrix(net).values).all()
+
+
+def test_damaged_level_cache_is_recomputed(tmp_path, capsys):
+    net = load_graph("grid:3x3")
+    milp_matrix(net, time_limit=0.2, cache_dir=tmp_path)
+    for p in tmp_path.glob("*level*.json"):
+        p.write_text(p.read_text()[:-20])
+    res = milp_matrix(net, cache_dir=tmp_path)
+    assert (res.values == enumerate_matrix(net).values).all()
+    err = capsys.readouterr().err
+    assert "damaged cache" in err or not list(tmp_path.glob("*level*.json"))
+
+
+def test_matrix_cache_reused_by_every_command(tmp_path):
+    a = lambda_hat_matrix("grid:3x4", method="milp", cache_dir=tmp_path)
+    b = lambda_hat_matrix("grid:3x4", method="auto", cache_dir=tmp_path)
+    assert b.stats.get("cached") and (a.values == b.values).all()
+    validate_matrix(b)
+
+
+def test_progress_bar_on_stderr(capsys):
+    milp_matrix(load_graph("petersen"), progress=True)
+    assert "levels" in capsys.readouterr().err
+
+
+def test_process_pool_equals_serial():
+    net = load_graph("hypercube:3")
+    a = milp_matrix(net)
+    b = milp_matrix(net, jobs=2)
+    assert (a.values == b.values).all()
+    validate_matrix(b)
+
+
+def test_dask_local_cluster_equals_serial():
+    distributed = pytest.importorskip("distributed")
+    net = load_graph("petersen")
+    serial = milp_matrix(net)
+    with distributed.LocalCluster(
+        n_workers=2,
+        threads_per_worker=1,
+        processes=True,
+        dashboard_address=None,
+        host="127.0.0.1",
+        silence_logs=logging.ERROR,
+    ) as cluster:
+        res = milp_matrix(net, scheduler=cluster.scheduler_address)
+    assert (res.values == serial.values).all()
+    validate_matrix(res)
+
+
+def test_pyomo_backend_equals_highspy():
+    pytest.importorskip("pyomo")
+    net = load_graph("cycle:6")
+    res = milp_matrix(net, solver="appsi_highs")
+    assert (res.values == enumerate_matrix(net).values).all()
+    validate_matrix(res)
+
+
+def test_unknown_pyomo_solver_is_an_input_error():
+    pytest.importorskip("pyomo")
+    with pytest.raises(ValueError, match="not available"):
+        milp_matrix(load_graph("cycle:5"), solver="no-such-solver")
+
+
+def test_best_recovery_is_exact():
+    rng = random.Random(4)
+    for net in NETS[:40]:
+        ref = enumerate_matrix(net)
+        for _ in range(3):
+            a = rng.randint(1, net.m)
+            attacked = tuple(sorted(rng.sample(range(net.m), a)))
+            d = rng.randint(0, a)
+            rec, val = best_recovery(net, attacked, d)
+            assert len(rec) == d and set(rec) <= set(attacked)
+            assert val == lambda_hat_after(net.n, net.edges, attacked, rec)
+            # exhaustive check over all recovery sets of size d
+            import itertools
+
+            best = max(lambda_hat_after(net.n, net.edges, attacked, r) for r in itertools.combinations(attacked, d))
+            assert val == best
+            assert val >= ref.values[a, d]
+
+
+def test_cli_milp_json_stdout_is_clean(tmp_path):
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "resgame_milp.cli",
+            "matrix",
+            "grid:3x3",
+            "--method",
+            "milp",
+            "--format",
+            "json",
+            "--no-cache",
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    doc = json.loads(proc.stdout)  # the HiGHS banner went to stderr
+    assert doc["method"] == "milp" and doc["exact"]
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "resgame_milp.cli",
+            "matrix",
+            "random-regular:4:10:1",
+            "--method",
+            "milp",
+            "--time-limit",
+            "0.05",
+            "--no-cache",
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    assert "[" in proc.stdout and "not proven exact" in proc.stdout
