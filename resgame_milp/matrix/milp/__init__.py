@@ -117,6 +117,27 @@ def _pad(base: list[int], size: int, m: int, avoid: set[int] | None = None) -> l
     return sorted(out)
 
 
+def _merging_edges(eg: EdgeGraph, amask: np.ndarray, attacked: list[int]) -> list[int]:
+    """Attacked edges that, restored in order, each merge two components of G − A."""
+    parent = list(range(eg.n))
+
+    def find(x: int) -> int:
+        while parent[x] != x:
+            parent[x] = parent[parent[x]]
+            x = parent[x]
+        return x
+
+    for e in np.flatnonzero(~amask):
+        parent[find(int(eg.u[e]))] = find(int(eg.v[e]))
+    out = []
+    for e in attacked:
+        x, y = find(int(eg.u[e])), find(int(eg.v[e]))
+        if x != y:
+            parent[x] = y
+            out.append(e)
+    return out
+
+
 def _witnesses(net: Network, states: list[dict], stair: np.ndarray, exact: np.ndarray, lam: int, stats: dict):
     """Attack and recovery sets for every exact entry (see module docstring for the rule)."""
     eg = EdgeGraph(net)
@@ -152,22 +173,7 @@ def _witnesses(net: Network, states: list[dict], stair: np.ndarray, exact: np.nd
             amask[att] = True
             if t == 0:
                 # restore d edges that merge components (each merges two)
-                parent = list(range(net.n))
-
-                def find(x: int) -> int:
-                    while parent[x] != x:
-                        parent[x] = parent[parent[x]]
-                        x = parent[x]
-                    return x
-
-                for e in np.flatnonzero(~amask):
-                    parent[find(int(eg.u[e]))] = find(int(eg.v[e]))
-                merging = []
-                for e in att:
-                    x, y = find(int(eg.u[e])), find(int(eg.v[e]))
-                    if x != y:
-                        parent[x] = y
-                        merging.append(e)
+                merging = _merging_edges(eg, amask, att)
                 rest_base: list[int] = merging
             else:
                 s = certificate_heuristic(eg, amask, t)
