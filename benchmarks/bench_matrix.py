@@ -18,6 +18,8 @@ from resgame_milp.matrix.enumeration import enumerate_matrix
 from resgame_milp.matrix.milp import milp_matrix
 
 GRAPHS = [
+    "random-regular:4:10:1",  # M = 20: the enumeration ratio the issue asks for
+    "cycle:20",  # M = 20
     "petersen",
     "grid:4x4",
     "dodecahedron",

@@ -70,7 +70,7 @@ def test_named_graphs_equal_enumeration(spec):
 def test_time_limit_gives_valid_bounds_and_status():
     net = load_graph("random-regular:4:10:1")  # M = 20: enumeration is the reference
     ref = enumerate_matrix(net).values
-    res = milp_matrix(net, time_limit=0.05)
+    res = milp_matrix(net, time_limit=0.01)
     tri = np.tril(np.ones_like(ref, dtype=bool))
     assert (res.lower[tri] <= ref[tri]).all() and (ref[tri] <= res.upper[tri]).all()
     open_entries = tri & (res.status != OPTIMAL)

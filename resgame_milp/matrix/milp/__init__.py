@@ -27,7 +27,7 @@ from ...graphs import Network
 from .. import cache as _cache
 from ..result import OPTIMAL, LambdaHatMatrix
 from .graphops import EdgeGraph
-from .levels import certificate_heuristic, exact_restore, new_level_state, solve_level
+from .levels import certificate_heuristic, exact_restore, new_level_state, seed_level, solve_level
 
 __all__ = ["milp_matrix", "best_recovery"]
 
@@ -225,32 +225,41 @@ def milp_matrix(
             payload = _cache.load(cache_dir, net, kind=f"level{t}")
             st = payload["level"] if payload else None
         states.append(st or new_level_state(t))
+    eg_full = EdgeGraph(net)
     resumed = sum(len(s["alpha"]) for s in states)
+    for st in states:
+        seed_level(eg_full, lam, st)
     cdir = str(cache_dir) if cache_dir is not None else None
-    todo = [t for t in range(lam) if not states[t]["done"]]
-    bar = tqdm(
-        total=lam,
-        initial=lam - len(todo),
-        desc=f"λ̂ levels ({net.name})",
-        unit="level",
-        disable=not progress,
-        file=sys.stderr,
-    )
-    pool, client = _executor(jobs, scheduler)
+    bar = tqdm(total=lam, desc=f"λ̂ levels ({net.name})", unit="level", disable=not progress, file=sys.stderr)
+
+    def run_inline(t: int) -> None:
+        def show(st: dict, t: int = t) -> None:
+            bar.set_postfix(level=t, tau=len(st["alpha"]), masters=st["stats"]["master"])
+            if cdir is not None:
+                _cache.save(Path(cdir), net, {"level": st}, kind=f"level{t}")
+
+        try:
+            solve_level(net, t, states[t], deadline, on_progress=show, **backend(solver))
+        finally:
+            if cdir is not None:
+                _cache.save(Path(cdir), net, {"level": states[t]}, kind=f"level{t}")
+
+    pool = client = None
     try:
+        # column 0 first: it is cheap (frontier DP) and bounds every other level (α_t ≤ α_0)
+        if not states[0]["done"]:
+            run_inline(0)
+        if states[0]["done"]:
+            bar.update(1)
+        hint = {"alpha": states[0]["alpha"], "attack": states[0]["attack"]}
+        for st in states[1:]:
+            st["hint"] = hint
+        todo = [t for t in range(1, lam) if not states[t]["done"]]
+        bar.update(lam - 1 - len(todo))
+        pool, client = _executor(jobs, scheduler) if len(todo) > 1 else (None, None)
         if pool is None:
             for t in todo:
-
-                def show(st: dict, t: int = t) -> None:
-                    bar.set_postfix(level=t, tau=len(st["alpha"]), masters=st["stats"]["master"])
-                    if cdir is not None:
-                        _cache.save(Path(cdir), net, {"level": st}, kind=f"level{t}")
-
-                try:
-                    solve_level(net, t, states[t], deadline, on_progress=show, **backend(solver))
-                finally:
-                    if cdir is not None:
-                        _cache.save(Path(cdir), net, {"level": states[t]}, kind=f"level{t}")
+                run_inline(t)
                 if states[t]["done"]:
                     bar.update(1)
         else:

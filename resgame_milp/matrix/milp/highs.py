@@ -52,6 +52,8 @@ def new_highs(time_limit: float | None = None) -> highspy.Highs:
         h = highspy.Highs()
     h.setOptionValue("output_flag", False)
     h.setOptionValue("threads", 1)
+    # every objective here counts edges: a gap below 1 already proves optimality
+    h.setOptionValue("mip_abs_gap", 0.999)
     if time_limit is not None:
         h.setOptionValue("time_limit", max(float(time_limit), 1e-3))
     return h

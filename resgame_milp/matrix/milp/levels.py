@@ -35,6 +35,13 @@ from .graphops import EdgeGraph
 from .highs import INFEASIBLE, OPTIMAL, TIME_LIMIT, CoverMaster, solve_augmentation, solve_kcut
 
 EPS = 1e-6
+#: How column 0 (level 0) is solved when the frontier DP does not apply: "partition" MILP
+#: per k (default), or "trees" (spanning-tree row generation, kept for comparison).
+COLUMN0 = "partition"
+#: Extra randomised certificates added per integer master round (levels t >= 1).
+EXTRA_CERTS = 8
+#: Try the frontier DP (column0_dp.py) for column 0 first.
+USE_DP = True
 
 
 def new_level_state(t: int) -> dict[str, Any]:
@@ -49,6 +56,20 @@ def new_level_state(t: int) -> dict[str, Any]:
         "pending": None,  # {"tau": τ, "lower": lb} when stopped inside τ
         "stats": {"master": 0, "lp": 0, "separations": 0, "augment": 0, "seconds": 0.0},
     }
+
+
+def seed_level(eg: EdgeGraph, lam: int, state: dict[str, Any]) -> None:
+    """α_t(1) = λ − t without solving (F1): λ − t edges of a minimum cut force one restoration,
+    and fewer leave every cut with at least t + 1 edges."""
+    t = state["t"]
+    if state["alpha"] or t == 0:
+        return
+    side = eg.deficient_cuts(np.ones(eg.m, dtype=bool), lam + 1, limit=1)[0]
+    cut = np.flatnonzero(eg.crossing(side)).tolist()
+    attack = sorted(cut[: lam - t])
+    state["alpha"].append(lam - t)
+    state["attack"].append(attack)
+    state["restore"].append(attack[:1])
 
 
 def _remaining(deadline: float | None) -> float | None:
@@ -138,7 +159,7 @@ def solve_level(
     lam = None
     if not state["cuts"] and k > 1:
         state["cuts"] = [[v] for v in range(net.n)]
-    if t == 0:
+    if t == 0 and COLUMN0 == "partition":
         try:
             _solve_column0(net, eg, state, deadline, on_progress, kcut_factory)
         finally:
@@ -178,13 +199,28 @@ def _solve_column0(
 ) -> None:
     """Level 0: α_0(τ) = λ_{τ+1}, the minimum (τ+1)-way cut, for τ = 1..n−1 (F2).
 
-    Each step first tries the cheap upper bound "split one more node off the previous optimal
+    The frontier DP of :mod:`.column0_dp` gives all of it at once on graphs of small
+    pathwidth. Otherwise each step first tries the cheap upper bound "split one more node off the previous optimal
     partition"; when it meets the lower bound λ_k ≥ λ_{k−1} + 1 no MILP is needed. Otherwise
     the partition MILP (:func:`~.highs.solve_kcut`) decides, started from that partition.
     """
+    from .column0_dp import column0_by_dp
     from .kcut_bounds import boundary_profile, kcut_lower_bounds
 
     stats = state["stats"]
+    if not state["alpha"] and USE_DP:
+        found = column0_by_dp(eg)
+        if found is not None:
+            for cut in found[1]:
+                tree = eg.min_spanning_tree(cut.astype(float))
+                state["alpha"].append(int(cut.sum()))
+                state["attack"].append(np.flatnonzero(cut).tolist())
+                state["restore"].append(np.flatnonzero(tree & cut).tolist())
+            state["done"] = True
+            stats["column0"] = "dp"
+            if on_progress is not None:
+                on_progress(state)
+            return
     edges = np.stack([eg.u, eg.v], axis=1)
     conn, _ = boundary_profile(eg, _edge_connectivity(eg))
     kbound = kcut_lower_bounds(conn, np.bincount(np.r_[eg.u, eg.v], minlength=net.n))
@@ -255,6 +291,16 @@ def _add_cert(state: dict, master: Any, s: np.ndarray) -> None:
     master.add([idx])
 
 
+def _accept(state: dict, attack: list[int], restore: list[int], m: int) -> str:
+    state["alpha"].append(len(attack))
+    state["attack"].append(sorted(attack))
+    state["restore"].append(sorted(restore))
+    state["pending"] = None
+    if len(attack) >= m:
+        state["done"] = True
+    return OPTIMAL
+
+
 def _solve_tau(
     eg: EdgeGraph,
     k: int,
@@ -267,6 +313,12 @@ def _solve_tau(
     augment: Any,
 ) -> str:
     m = eg.m
+    # Column 0 bounds every level: ρ_t ≥ ρ_0, so α_t(τ) ≤ α_0(τ) with the same witness.
+    hint = state.get("hint") or {"alpha": [], "attack": []}
+    hint_ub = hint["alpha"][tau - 1] if tau <= len(hint["alpha"]) else m + 1
+    # (it is not passed as a MIP start: measured, that slows HiGHS down several times)
+    if lb >= hint_ub:
+        return _accept(state, hint["attack"][tau - 1], [], m)
     # LP phase: cheap rows from the fractional optimum
     for _ in range(40):
         rem = _remaining(deadline)
@@ -281,6 +333,8 @@ def _solve_tau(
         if sol.status != OPTIMAL:
             break
         lb = max(lb, math.ceil(sol.objective - EPS))
+        if lb >= hint_ub:
+            return _accept(state, hint["attack"][tau - 1], [], m)
         y = np.clip(sol.x, 0.0, 1.0)
         s = certificate_heuristic(eg, y > 0.5, k, weight=y + 1e-9 * np.arange(m)[::-1])
         if float(y[s].sum()) < tau - EPS:
@@ -308,21 +362,27 @@ def _solve_tau(
         attacked = sol.x > 0.5
         size = int(attacked.sum())
         lb = max(lb, size)
+        if lb >= hint_ub:
+            return _accept(state, hint["attack"][tau - 1], [], m)
         stats["separations"] += 1
         s = certificate_heuristic(eg, attacked, k)
         if int(np.sum(s & attacked)) < tau:
             _add_cert(state, master, minimalise(eg, s, k, attacked))
+            # more violated rows per (expensive) master solve: other orders of the attack
+            rng = np.random.default_rng(len(state["pool"]))
+            seen = {tuple(state["pool"][-1])}
+            for _ in range(EXTRA_CERTS):
+                weight = attacked + 0.5 * rng.random(m)
+                extra = minimalise(eg, certificate_heuristic(eg, attacked, k, weight=weight), k, attacked)
+                key = tuple(np.flatnonzero(extra).tolist())
+                if int(np.sum(extra & attacked)) < tau and key not in seen:
+                    seen.add(key)
+                    _add_cert(state, master, extra)
             continue
         status, rho, restore, _ = exact_restore(eg, attacked, k, state["cuts"], deadline, stats, augment)
         if status != OPTIMAL:
             state["pending"] = {"tau": tau, "lower": lb}
             return TIME_LIMIT
         if rho >= tau:
-            state["alpha"].append(size)
-            state["attack"].append(np.flatnonzero(attacked).tolist())
-            state["restore"].append(np.flatnonzero(restore).tolist())
-            state["pending"] = None
-            if size >= m:
-                state["done"] = True
-            return OPTIMAL
+            return _accept(state, np.flatnonzero(attacked).tolist(), np.flatnonzero(restore).tolist(), m)
         _add_cert(state, master, minimalise(eg, ~attacked | restore, k, attacked))

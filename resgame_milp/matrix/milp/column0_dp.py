@@ -1,0 +1,184 @@
+"""Column 0 of λ̂_G exactly by dynamic programming over a vertex ordering (``lamhat.md`` F2).
+
+k*(a), the largest number of components that deleting exactly a edges can leave, is computed
+for every a at once. Nodes are processed in an order with a small *frontier* (processed
+nodes that still have unprocessed neighbours). A DP state is the partition of the frontier
+into blocks connected by kept edges; its value, for every number b of deleted edges, is the
+largest number of already *closed* components (blocks that left the frontier). Each edge is
+decided once (delete: b + 1; keep: merge two blocks); a node leaves the frontier when all
+its neighbours are processed, closing its block if no other frontier node shares it.
+
+The state count grows like the number of set partitions of the frontier, so this is for
+graphs of small pathwidth (grids, the dodecahedron, karate, ...); :func:`column0_by_dp`
+returns None when the frontier or the state count would be too large, and the caller falls
+back to the k-cut MILP. Witness cut sets are recovered by backtracking the stored layers.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .graphops import EdgeGraph
+
+MAX_FRONTIER = 11
+MAX_STATES = 150_000
+MAX_CELLS = 60_000_000  # stored (state, budget) cells over all layers, for backtracking
+
+
+def _growth(nb: set[int], done: list[bool], left: list[int], w: int) -> tuple[int, int]:
+    """Change of the frontier when w is processed next (smaller first), then more done neighbours."""
+    closes = sum(1 for x in nb if done[x] and left[x] == 1)
+    return (int(left[w] > 0) - closes, -sum(1 for x in nb if done[x]))
+
+
+def _order(eg: EdgeGraph, tries: int = 12) -> tuple[list[int], int]:
+    """A node order with a small maximum frontier (greedy, several starts)."""
+    nbrs = [set() for _ in range(eg.n)]
+    for a, b in zip(eg.u.tolist(), eg.v.tolist(), strict=True):
+        nbrs[a].add(b)
+        nbrs[b].add(a)
+    deg = np.array([len(x) for x in nbrs])
+    starts = list(np.argsort(deg, kind="stable")[: tries // 2]) + list(
+        np.argsort(-deg, kind="stable")[: tries - tries // 2]
+    )
+    best: tuple[list[int], int] | None = None
+    for s in dict.fromkeys(int(x) for x in starts):
+        done = [False] * eg.n
+        left = [len(x) for x in nbrs]  # unprocessed neighbours
+        order = []
+        frontier: set[int] = set()
+        width = 0
+        cur = s
+        while True:
+            done[cur] = True
+            order.append(cur)
+            for w in nbrs[cur]:
+                left[w] -= 1
+            frontier.add(cur)
+            frontier = {x for x in frontier if left[x] > 0}
+            width = max(width, len(frontier) + 1)
+            if len(order) == eg.n:
+                break
+            cand = {w for x in frontier for w in nbrs[x] if not done[w]} or {i for i in range(eg.n) if not done[i]}
+
+            cur = min(cand, key=lambda w: (_growth(nbrs[w], done, left, w), w))
+        if best is None or width < best[1]:
+            best = (order, width)
+    assert best is not None
+    return best
+
+
+def _canon(lab: tuple[int, ...]) -> tuple[int, ...]:
+    seen: dict[int, int] = {}
+    return tuple(seen.setdefault(x, len(seen)) for x in lab)
+
+
+def column0_by_dp(eg: EdgeGraph) -> tuple[np.ndarray, list[np.ndarray]] | None:
+    """(kmax, witnesses): kmax[a] = most components after deleting exactly a edges, and for
+    every k = 2..n an edge mask of a minimum k-way cut. None if the graph is too wide."""
+    m = eg.m
+    order, width = _order(eg)
+    if width > MAX_FRONTIER:
+        return None
+    pos = {v: i for i, v in enumerate(order)}
+    nbrs: list[list[tuple[int, int]]] = [[] for _ in range(eg.n)]
+    for e, (a, b) in enumerate(zip(eg.u.tolist(), eg.v.tolist(), strict=True)):
+        nbrs[a].append((b, e))
+        nbrs[b].append((a, e))
+    labels: list[tuple[int, ...]] = [()]
+    values = np.full((1, m + 1), -1, dtype=np.int16)
+    values[0, 0] = 0
+    frontier: list[int] = []
+    layers: list[tuple[np.ndarray, list[tuple[np.ndarray, int, np.ndarray, int]]]] = []
+    cells = 0
+    for v in order:
+        # introduce v as a block of its own
+        labels = [_canon((*lab, len(lab) + 1000)) for lab in labels]
+        frontier.append(v)
+        for w, e in nbrs[v]:
+            if pos[w] >= pos[v]:
+                continue
+            iv, iw = frontier.index(v), frontier.index(w)
+            index: dict[tuple[int, ...], int] = {}
+            new_labels: list[tuple[int, ...]] = []
+            tgt_cut = np.empty(len(labels), dtype=np.int64)
+            tgt_keep = np.empty(len(labels), dtype=np.int64)
+            for s, lab in enumerate(labels):
+                j = index.get(lab)
+                if j is None:
+                    j = index[lab] = len(new_labels)
+                    new_labels.append(lab)
+                tgt_cut[s] = j
+                a, b = lab[iv], lab[iw]
+                merged = lab if a == b else _canon(tuple(a if x == b else x for x in lab))
+                j = index.get(merged)
+                if j is None:
+                    j = index[merged] = len(new_labels)
+                    new_labels.append(merged)
+                tgt_keep[s] = j
+            if len(new_labels) > MAX_STATES:
+                return None
+            new_values = np.full((len(new_labels), m + 1), -1, dtype=np.int16)
+            shifted = np.full_like(values, -1)
+            shifted[:, 1:] = values[:, :-1]
+            np.maximum.at(new_values, tgt_cut, shifted)
+            np.maximum.at(new_values, tgt_keep, values)
+            zero = np.zeros(len(labels), dtype=np.int16)
+            layers.append((values, [(tgt_cut, 1, zero, e), (tgt_keep, 0, zero, -1)]))
+            cells += values.size
+            if cells > MAX_CELLS:
+                return None
+            labels, values = new_labels, new_values
+        # forget nodes whose neighbours are all processed
+        for x in [x for x in frontier if all(pos[w] <= pos[v] for w, _ in nbrs[x])]:
+            i = frontier.index(x)
+            index = {}
+            new_labels = []
+            tgt = np.empty(len(labels), dtype=np.int64)
+            gain = np.zeros(len(labels), dtype=np.int16)
+            for s, lab in enumerate(labels):
+                rest = lab[:i] + lab[i + 1 :]
+                gain[s] = lab[i] not in rest
+                key = _canon(rest)
+                j = index.get(key)
+                if j is None:
+                    j = index[key] = len(new_labels)
+                    new_labels.append(key)
+                tgt[s] = j
+            new_values = np.full((len(new_labels), m + 1), -1, dtype=np.int16)
+            src = np.where(values >= 0, values + gain[:, None], -1).astype(np.int16)
+            np.maximum.at(new_values, tgt, src)
+            layers.append((values, [(tgt, 0, gain, -1)]))
+            cells += values.size
+            frontier.pop(i)
+            labels, values = new_labels, new_values
+    assert labels == [()]
+    kmax = values[0].astype(np.int64)
+    witnesses = []
+    for k in range(2, eg.n + 1):
+        budget = int(np.flatnonzero(kmax >= k)[0])
+        witnesses.append(_backtrack(layers, budget, int(kmax[budget]), m))
+    return kmax, witnesses
+
+
+def _backtrack(layers, budget: int, value: int, m: int) -> np.ndarray:
+    cut = np.zeros(m, dtype=bool)
+    cur, b, val = 0, budget, value
+    for prev_values, choices in reversed(layers):
+        for tgt, cost, gain, edge in choices:
+            if b - cost < 0:
+                continue
+            cand = np.flatnonzero(
+                (tgt == cur) & (prev_values[:, b - cost] >= 0) & (prev_values[:, b - cost] + gain >= val)
+            )
+            if cand.size:
+                s = int(cand[0])
+                val = int(prev_values[s, b - cost])
+                b -= cost
+                cur = s
+                if edge >= 0:
+                    cut[edge] = True
+                break
+        else:  # pragma: no cover - the forward pass guarantees a predecessor
+            raise AssertionError("backtracking found no predecessor")
+    return cut
