@@ -26,7 +26,7 @@ import numpy as np
 from ...graphs import Network
 from .. import cache as _cache
 from ..result import OPTIMAL, LambdaHatMatrix
-from .graphops import EdgeGraph
+from .graphops import EdgeGraph, UnionFind
 from .levels import certificate_heuristic, exact_restore, new_level_state, seed_level, solve_level
 
 __all__ = ["milp_matrix", "best_recovery"]
@@ -119,23 +119,10 @@ def _pad(base: list[int], size: int, m: int, avoid: set[int] | None = None) -> l
 
 def _merging_edges(eg: EdgeGraph, amask: np.ndarray, attacked: list[int]) -> list[int]:
     """Attacked edges that, restored in order, each merge two components of G − A."""
-    parent = list(range(eg.n))
-
-    def find(x: int) -> int:
-        while parent[x] != x:
-            parent[x] = parent[parent[x]]
-            x = parent[x]
-        return x
-
+    uf = UnionFind(eg.n)
     for e in np.flatnonzero(~amask):
-        parent[find(int(eg.u[e]))] = find(int(eg.v[e]))
-    out = []
-    for e in attacked:
-        x, y = find(int(eg.u[e])), find(int(eg.v[e]))
-        if x != y:
-            parent[x] = y
-            out.append(e)
-    return out
+        uf.union(int(eg.u[e]), int(eg.v[e]))
+    return [e for e in attacked if uf.union(int(eg.u[e]), int(eg.v[e]))]
 
 
 def _witnesses(net: Network, states: list[dict], stair: np.ndarray, exact: np.ndarray, lam: int, stats: dict):

@@ -15,6 +15,28 @@ import numpy as np
 from ...graphs import Network
 
 
+class UnionFind:
+    """Disjoint sets over nodes 0..n-1 (path halving)."""
+
+    def __init__(self, n: int):
+        self.parent = list(range(n))
+
+    def find(self, x: int) -> int:
+        parent = self.parent
+        while parent[x] != x:
+            parent[x] = parent[parent[x]]
+            x = parent[x]
+        return x
+
+    def union(self, a: int, b: int) -> bool:
+        """Merge the sets of a and b; False if they were already one."""
+        ra, rb = self.find(a), self.find(b)
+        if ra == rb:
+            return False
+        self.parent[ra] = rb
+        return True
+
+
 class EdgeGraph:
     """G as index arrays and an adjacency list, with helpers over edge masks."""
 
@@ -64,19 +86,10 @@ class EdgeGraph:
         return k, None
 
     def components(self, mask: np.ndarray) -> tuple[int, np.ndarray]:
-        parent = list(range(self.n))
-
-        def find(x: int) -> int:
-            while parent[x] != x:
-                parent[x] = parent[parent[x]]
-                x = parent[x]
-            return x
-
+        uf = UnionFind(self.n)
         for e in np.flatnonzero(mask):
-            a, b = find(int(self.u[e])), find(int(self.v[e]))
-            if a != b:
-                parent[a] = b
-        roots = np.array([find(x) for x in range(self.n)])
+            uf.union(int(self.u[e]), int(self.v[e]))
+        roots = np.array([uf.find(x) for x in range(self.n)])
         _, labels = np.unique(roots, return_inverse=True)
         return int(labels.max()) + 1, labels
 
@@ -125,19 +138,10 @@ class EdgeGraph:
 
     def min_spanning_tree(self, weight: np.ndarray) -> np.ndarray:
         """Edge mask of a minimum-weight spanning tree (Kruskal; ties by edge index)."""
-        parent = list(range(self.n))
-
-        def find(x: int) -> int:
-            while parent[x] != x:
-                parent[x] = parent[parent[x]]
-                x = parent[x]
-            return x
-
+        uf = UnionFind(self.n)
         tree = np.zeros(self.m, dtype=bool)
         uu, vv = self.u.tolist(), self.v.tolist()
         for e in np.argsort(weight, kind="stable").tolist():
-            a, b = find(uu[e]), find(vv[e])
-            if a != b:
-                parent[a] = b
+            if uf.union(uu[e], vv[e]):
                 tree[e] = True
         return tree

@@ -291,6 +291,22 @@ def _add_cert(state: dict, master: Any, s: np.ndarray) -> None:
     master.add([idx])
 
 
+def _master_step(
+    master: Any, integer: bool, deadline: float | None, state: dict, tau: int, lb: int, stats: dict
+) -> tuple[str | None, Any]:
+    """One master solve; (status to return now, or None to go on; the solve)."""
+    rem = _remaining(deadline)
+    if rem is not None and rem <= 0:
+        state["pending"] = {"tau": tau, "lower": lb}
+        return TIME_LIMIT, None
+    sol = master.solve(integer=integer, time_limit=rem)
+    stats["master" if integer else "lp"] += 1
+    if sol.status == INFEASIBLE:  # no attack can force τ restorations: the level is complete
+        state["done"] = True
+        return OPTIMAL, sol
+    return None, sol
+
+
 def _accept(state: dict, attack: list[int], restore: list[int], m: int) -> str:
     state["alpha"].append(len(attack))
     state["attack"].append(sorted(attack))
@@ -321,15 +337,9 @@ def _solve_tau(
         return _accept(state, hint["attack"][tau - 1], [], m)
     # LP phase: cheap rows from the fractional optimum
     for _ in range(40):
-        rem = _remaining(deadline)
-        if rem is not None and rem <= 0:
-            state["pending"] = {"tau": tau, "lower": lb}
-            return TIME_LIMIT
-        sol = master.solve(integer=False, time_limit=rem)
-        stats["lp"] += 1
-        if sol.status == INFEASIBLE:
-            state["done"] = True
-            return OPTIMAL
+        stop, sol = _master_step(master, False, deadline, state, tau, lb, stats)
+        if stop is not None:
+            return stop
         if sol.status != OPTIMAL:
             break
         lb = max(lb, math.ceil(sol.objective - EPS))
@@ -346,15 +356,9 @@ def _solve_tau(
         return OPTIMAL
     master.set_targets(tau, lb)
     while True:
-        rem = _remaining(deadline)
-        if rem is not None and rem <= 0:
-            state["pending"] = {"tau": tau, "lower": lb}
-            return TIME_LIMIT
-        sol = master.solve(integer=True, time_limit=rem)
-        stats["master"] += 1
-        if sol.status == INFEASIBLE:
-            state["done"] = True
-            return OPTIMAL
+        stop, sol = _master_step(master, True, deadline, state, tau, lb, stats)
+        if stop is not None:
+            return stop
         if sol.status != OPTIMAL:
             bound = sol.bound if math.isfinite(sol.bound) else lb
             state["pending"] = {"tau": tau, "lower": max(lb, math.ceil(bound - EPS))}
