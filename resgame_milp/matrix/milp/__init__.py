@@ -27,7 +27,7 @@ from ...graphs import Network
 from .. import cache as _cache
 from ..result import OPTIMAL, LambdaHatMatrix
 from .graphops import EdgeGraph, UnionFind
-from .levels import certificate_heuristic, exact_restore, new_level_state, seed_level, solve_level
+from .levels import certificate_heuristic, column0_dp_into, exact_restore, new_level_state, seed_level, solve_level
 
 __all__ = ["milp_matrix", "best_recovery"]
 
@@ -233,16 +233,19 @@ def milp_matrix(
 
     pool = client = None
     try:
-        # column 0 first: it is cheap (frontier DP) and bounds every other level (α_t ≤ α_0)
-        if not states[0]["done"]:
+        # Column 0 first when it is cheap (frontier DP, or a serial run): its staircase bounds
+        # every other level (α_t ≤ α_0). When the DP does not apply and workers are available,
+        # column 0 runs beside the other levels instead of holding them up.
+        parallel = jobs > 1 or scheduler is not None
+        column0_dp_into(eg_full, states[0])
+        if not states[0]["done"] and not parallel:
             run_inline(0)
         if states[0]["done"]:
-            bar.update(1)
-        hint = {"alpha": states[0]["alpha"], "attack": states[0]["attack"]}
-        for st in states[1:]:
-            st["hint"] = hint
-        todo = [t for t in range(1, lam) if not states[t]["done"]]
-        bar.update(lam - 1 - len(todo))
+            hint = {"alpha": states[0]["alpha"], "attack": states[0]["attack"]}
+            for st in states[1:]:
+                st["hint"] = hint
+        todo = [t for t in range(lam) if not states[t]["done"]]
+        bar.update(lam - len(todo))
         pool, client = _executor(jobs, scheduler) if len(todo) > 1 else (None, None)
         if pool is None:
             for t in todo:

@@ -189,6 +189,26 @@ def solve_level(
     return state
 
 
+def column0_dp_into(eg: EdgeGraph, state: dict[str, Any]) -> bool:
+    """Fill level 0 from the frontier DP when it applies (and was not tried before)."""
+    from .column0_dp import column0_by_dp
+
+    if state["alpha"] or not USE_DP or state["stats"].get("column0") == "dp-too-wide":
+        return state["done"]
+    found = column0_by_dp(eg)
+    if found is None:
+        state["stats"]["column0"] = "dp-too-wide"
+        return False
+    for cut in found[1]:
+        tree = eg.min_spanning_tree(cut.astype(float))
+        state["alpha"].append(int(cut.sum()))
+        state["attack"].append(np.flatnonzero(cut).tolist())
+        state["restore"].append(np.flatnonzero(tree & cut).tolist())
+    state["done"] = True
+    state["stats"]["column0"] = "dp"
+    return True
+
+
 def _solve_column0(
     net: Network,
     eg: EdgeGraph,
@@ -204,23 +224,13 @@ def _solve_column0(
     partition"; when it meets the lower bound λ_k ≥ λ_{k−1} + 1 no MILP is needed. Otherwise
     the partition MILP (:func:`~.highs.solve_kcut`) decides, started from that partition.
     """
-    from .column0_dp import column0_by_dp
     from .kcut_bounds import boundary_profile, kcut_lower_bounds
 
     stats = state["stats"]
-    if not state["alpha"] and USE_DP:
-        found = column0_by_dp(eg)
-        if found is not None:
-            for cut in found[1]:
-                tree = eg.min_spanning_tree(cut.astype(float))
-                state["alpha"].append(int(cut.sum()))
-                state["attack"].append(np.flatnonzero(cut).tolist())
-                state["restore"].append(np.flatnonzero(tree & cut).tolist())
-            state["done"] = True
-            stats["column0"] = "dp"
-            if on_progress is not None:
-                on_progress(state)
-            return
+    if column0_dp_into(eg, state):
+        if on_progress is not None:
+            on_progress(state)
+        return
     edges = np.stack([eg.u, eg.v], axis=1)
     conn, _ = boundary_profile(eg, _edge_connectivity(eg))
     kbound = kcut_lower_bounds(conn, np.bincount(np.r_[eg.u, eg.v], minlength=net.n))
