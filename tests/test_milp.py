@@ -238,3 +238,14 @@ def test_cli_milp_json_stdout_is_clean(tmp_path):
         check=True,
     )
     assert "[" in proc.stdout and "not proven exact" in proc.stdout
+
+
+def test_parallel_levels_with_milp_column0(monkeypatch):
+    """Column 0 by the k-cut MILP, running beside the other levels in worker processes."""
+    import resgame_milp.matrix.milp.levels as levels
+
+    monkeypatch.setattr(levels, "USE_DP", False)
+    net = load_graph("petersen")
+    res = milp_matrix(net, jobs=2)
+    assert (res.values == enumerate_matrix(net).values).all()
+    validate_matrix(res)
