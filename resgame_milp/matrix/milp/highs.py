@@ -125,16 +125,6 @@ class CoverMaster:
         self.target_rows.extend(range(self.n_rows, self.n_rows + k))
         self.n_rows += k
 
-    def add_fixed(self, rows: list[tuple[np.ndarray, np.ndarray]], lower: float, upper: float) -> None:
-        """Rows with fixed bounds (e.g. the cycle inequalities y_e − y(C − e) ≤ 0)."""
-        if not rows:
-            return
-        starts, index = _rows_arrays([r[0] for r in rows])
-        values = np.concatenate([r[1] for r in rows]).astype(float)
-        k = len(rows)
-        self.h.addRows(k, np.full(k, lower), np.full(k, upper), index.size, starts, index, values)
-        self.n_rows += k
-
     def set_targets(self, tau: float, lb: float) -> None:
         self.tau = float(tau)
         idx = np.array([0, *self.target_rows], dtype=np.int32)

@@ -112,7 +112,6 @@ def exact_restore(
     pos = -np.ones(eg.m, dtype=np.int64)
     pos[idx] = np.arange(idx.size)
     kept = ~attacked
-    start = None
     while True:
         rows, rhs = [], []
         for nodes in cuts:
@@ -127,7 +126,7 @@ def exact_restore(
         rem = _remaining(deadline)
         if rem is not None and rem <= 0:
             return TIME_LIMIT, -1, attacked.copy(), 0.0
-        sol = augment(idx.size, rows, np.asarray(rhs, dtype=float), rem, start)
+        sol = augment(idx.size, rows, np.asarray(rhs, dtype=float), rem)
         if sol.status != OPTIMAL:
             return TIME_LIMIT, -1, attacked.copy(), max(0.0, sol.bound if math.isfinite(sol.bound) else 0.0)
         restore = np.zeros(eg.m, dtype=bool)
@@ -137,7 +136,6 @@ def exact_restore(
             return OPTIMAL, int(restore.sum()), restore, float(restore.sum())
         for side in new:
             cuts.append(np.flatnonzero(side).tolist())
-        start = None
 
 
 def solve_level(
