@@ -135,3 +135,24 @@ def test_entry_point_stdout_is_pure_json(tmp_path):
         check=True,
     )
     json.loads(proc.stdout)
+
+
+def test_game_on_a_bounded_matrix_is_an_input_error(tmp_path, capsys):
+    code, out, _ = run(
+        [
+            "matrix",
+            "random-regular:4:10:1",
+            "--method",
+            "milp",
+            "--time-limit",
+            "0.01",
+            "--no-cache",
+            "--format",
+            "json",
+        ],
+        capsys,
+    )
+    f = tmp_path / "bounded.json"
+    f.write_text(out)
+    code, out, err = run(["game", "--matrix", str(f)], capsys)
+    assert code == 2 and out == "" and "not exact" in err

@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from ..connectivity import lambda_hat_after
+from ..errors import InputError
 from ..graphs import Network
 
 Witness = tuple[int, ...]
@@ -79,13 +80,16 @@ class LambdaHatMatrix:
         """The exact matrix (raises if any entry is only bounded)."""
         if not self.is_exact:
             bad = int(np.sum((self.status != OPTIMAL) & np.tril(np.ones_like(self.lower, dtype=bool))))
-            raise ValueError(f"λ̂_G is not exact: {bad} entries carry only bounds (see .lower/.upper/.status)")
+            raise InputError(
+                f"λ̂_G is not exact: {bad} entries carry only bounds (see .lower/.upper/.status); "
+                "rerun without --time-limit (finished work is resumed from the cache)"
+            )
         return self.lower.copy()
 
     def __getitem__(self, key: tuple[int, int]) -> int:
         a, d = key
         if self.status[a, d] != OPTIMAL:
-            raise ValueError(f"entry ({a}, {d}) is not exact: {self.lower[a, d]} <= λ̂ <= {self.upper[a, d]}")
+            raise InputError(f"entry ({a}, {d}) is not exact: {self.lower[a, d]} <= λ̂ <= {self.upper[a, d]}")
         return int(self.lower[a, d])
 
     def to_json(self) -> dict[str, Any]:

@@ -19,14 +19,14 @@ _TIME_OPTION = {"gurobi": "TimeLimit", "cplex": "timelimit", "cbc": "sec", "glpk
 
 
 def _solver(name: str):
+    from ...errors import InputError
+
     try:
         import pyomo.environ as pyo
-    except ImportError as exc:  # pragma: no cover - depends on the environment
-        raise RuntimeError("--solver other than highspy needs Pyomo: pip install 'resgame_milp[pyomo]'") from exc
+    except ImportError:  # pragma: no cover - depends on the environment
+        raise InputError("--solver other than highspy needs Pyomo: pip install 'resgame_milp[pyomo]'") from None
     opt = pyo.SolverFactory(name)
     if opt is None or not opt.available(exception_flag=False):
-        from ...errors import InputError
-
         raise InputError(f"solver {name!r} is not available to Pyomo on this machine")
     return pyo, opt
 
