@@ -21,12 +21,13 @@ def test_matrix_formats(capsys, tmp_path):
     code, out, _ = run(["matrix", "paper-fig1", "--no-cache", "--format", "json"], capsys)
     assert code == 0
     doc = json.loads(out)
+    # row m^A = 2 of the matrix printed in Section II of the paper (enumeration agrees there)
     assert doc["matrix"][2] == [-1, 1, 2, 0, 0, 0]
     assert len(doc["edges"]) == 5 and len(doc["witnesses"]) == 21
     w = next(x for x in doc["witnesses"] if x["m_attack"] == 2 and x["m_recover"] == 0)
     assert len(w["attacked_edges"]) == 2 and w["recovered_edges"] == []
     code, out, _ = run(["matrix", "paper-fig1", "--no-cache", "--format", "csv"], capsys)
-    assert out.splitlines()[3] == "2,-1,1,2,0,0,0"
+    assert out.splitlines()[3] == "2,-1,1,2,0,0,0"  # the same row as CSV (header line first)
     code, out, _ = run(["matrix", "cycle:5", "--cache-dir", str(tmp_path)], capsys)
     assert code == 0 and "λ = 2" in out
 
@@ -63,6 +64,8 @@ def test_simulate_json_and_plot(capsys, tmp_path):
     ):
         assert key in g
     assert doc["consensus_time"] <= doc["consensus_time_bound"]
+    # Section V: the paper reports 1.04 with no jamming; 1.0397 is our exact value for the
+    # inferred x0 = (1, 2, -1, -2) (docs/paper-notes.md), pinned from tests/test_consensus.py
     assert doc["consensus_time_attack_free"] == pytest.approx(1.0397, abs=1e-3)
     assert png.stat().st_size > 10_000
     code, out, _ = run(["simulate", "paper-fig1-set1", "--no-cache", "--horizon", "0.5"], capsys)
