@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import sys
 import time
+from collections.abc import Callable
 from concurrent.futures import Executor, ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
@@ -48,11 +49,19 @@ def backend(solver: str) -> dict[str, Any]:
 
 
 def _run_level(
-    net: Network, t: int, state: dict, deadline: float | None, cache_dir: str | None, solver: str
+    net: Network,
+    t: int,
+    state: dict,
+    deadline: float | None,
+    cache_dir: str | None,
+    solver: str,
+    show: Callable[[dict[str, Any]], None] | None = None,
 ) -> dict[str, Any]:
     """One level, in this or a worker process; saves its state after every solved τ."""
 
     def save(st: dict[str, Any]) -> None:
+        if show is not None:
+            show(st)
         if cache_dir is not None:
             _cache.save(Path(cache_dir), net, {"level": st}, kind=f"level{t}")
 
@@ -61,12 +70,6 @@ def _run_level(
     finally:
         save(state)
     return state
-
-
-def _edge_connectivity(net: Network) -> int:
-    from ...connectivity import edge_connectivity
-
-    return edge_connectivity(net.n, net.edges)
 
 
 def _staircases(states: list[dict], m: int, lam: int) -> tuple[np.ndarray, np.ndarray]:
@@ -131,9 +134,7 @@ def _witnesses(net: Network, states: list[dict], stair: np.ndarray, exact: np.nd
     m = net.m
     attack: dict[tuple[int, int], tuple[int, ...]] = {}
     recovery: dict[tuple[int, int], tuple[int, ...]] = {}
-    cuts: dict[int, list[list[int]]] = {
-        t: list(states[t - 1]["cuts"]) if t - 1 < len(states) else [] for t in range(1, lam + 1)
-    }
+    cuts: dict[int, list[list[int]]] = {t: list(states[t - 1]["cuts"]) for t in range(1, lam + 1)}
     for a in range(m + 1):
         if a == 0:
             attack[0, 0], recovery[0, 0] = (), ()
@@ -203,7 +204,8 @@ def milp_matrix(
 
     t0 = time.perf_counter()
     deadline = None if time_limit is None else time.time() + time_limit
-    lam = _edge_connectivity(net)
+    eg_full = EdgeGraph(net)
+    lam = eg_full.edge_connectivity()
     m = net.m
     states: list[dict] = []
     for t in range(lam):
@@ -212,7 +214,6 @@ def milp_matrix(
             payload = _cache.load(cache_dir, net, kind=f"level{t}")
             st = payload["level"] if payload else None
         states.append(st or new_level_state(t))
-    eg_full = EdgeGraph(net)
     resumed = sum(len(s["alpha"]) for s in states)
     for st in states:
         seed_level(eg_full, lam, st)
@@ -222,14 +223,8 @@ def milp_matrix(
     def run_inline(t: int) -> None:
         def show(st: dict, t: int = t) -> None:
             bar.set_postfix(level=t, tau=len(st["alpha"]), masters=st["stats"]["master"])
-            if cdir is not None:
-                _cache.save(Path(cdir), net, {"level": st}, kind=f"level{t}")
 
-        try:
-            solve_level(net, t, states[t], deadline, on_progress=show, **backend(solver))
-        finally:
-            if cdir is not None:
-                _cache.save(Path(cdir), net, {"level": states[t]}, kind=f"level{t}")
+        _run_level(net, t, states[t], deadline, cdir, solver, show)
 
     pool = client = None
     try:
@@ -314,7 +309,7 @@ def best_recovery(net: Network, attacked: tuple[int, ...], d: int) -> tuple[tupl
     eg = EdgeGraph(net)
     amask = np.zeros(net.m, dtype=bool)
     amask[list(attacked)] = True
-    lam = _edge_connectivity(net)
+    lam = eg.edge_connectivity()
     best: list[int] = []
     for k in range(lam, 0, -1):
         _, rho, rmask, _ = exact_restore(eg, amask, k, [[v] for v in range(net.n)], None, {})

@@ -121,6 +121,14 @@ class EdgeGraph:
                         break
         return cuts
 
+    def edge_connectivity(self) -> int:
+        """λ(G) of the whole graph (G is connected, so λ ≥ 1)."""
+        full = np.ones(self.m, dtype=bool)
+        k = 1
+        while self.is_k_connected(full, k + 1):
+            k += 1
+        return k
+
     def is_k_connected(self, mask: np.ndarray, k: int) -> bool:
         return not self.deficient_cuts(mask, k, limit=1)
 

@@ -169,7 +169,7 @@ def solve_level(
         while not state["done"]:
             tau = len(state["alpha"]) + 1
             if lam is None:
-                lam = _edge_connectivity(eg)
+                lam = eg.edge_connectivity()
             lb = max(state["alpha"][-1] + 1 if state["alpha"] else 0, tau - 1 + lam - t)
             if state["pending"] and state["pending"]["tau"] == tau:
                 lb = max(lb, int(state["pending"]["lower"]))
@@ -230,7 +230,7 @@ def _solve_column0(
             on_progress(state)
         return
     edges = np.stack([eg.u, eg.v], axis=1)
-    conn, _ = boundary_profile(eg, _edge_connectivity(eg))
+    conn, _ = boundary_profile(eg, eg.edge_connectivity())
     kbound = kcut_lower_bounds(conn, np.bincount(np.r_[eg.u, eg.v], minlength=net.n))
     while not state["done"]:
         tau = len(state["alpha"]) + 1
@@ -239,7 +239,7 @@ def _solve_column0(
             state["done"] = True
             break
         if not state["alpha"]:
-            lam = _edge_connectivity(eg)
+            lam = eg.edge_connectivity()
             side = eg.deficient_cuts(np.ones(eg.m, dtype=bool), lam + 1, limit=1)[0]
             labels = np.where(side, 0, int(np.flatnonzero(~side)[0]))
             cut_value, lb = lam, lam
@@ -283,14 +283,6 @@ def _solve_column0(
         state["pending"] = None
         if on_progress is not None:
             on_progress(state)
-
-
-def _edge_connectivity(eg: EdgeGraph) -> int:
-    full = np.ones(eg.m, dtype=bool)
-    k = 1
-    while eg.is_k_connected(full, k + 1):
-        k += 1
-    return k
 
 
 def _add_cert(state: dict, master: Any, s: np.ndarray) -> None:
