@@ -167,12 +167,15 @@ def test_dask_local_cluster_equals_serial():
     validate_matrix(res)
 
 
-def test_pyomo_backend_equals_highspy():
+@pytest.mark.parametrize("spec", ["cycle:6", "petersen"])
+def test_pyomo_backend_equals_highspy(spec):
     pytest.importorskip("pyomo")
-    net = load_graph("cycle:6")
+    net = load_graph(spec)
     res = milp_matrix(net, solver="appsi_highs")
     assert (res.values == enumerate_matrix(net).values).all()
     validate_matrix(res)
+    # the weighted separation (costs and a cutoff) went through Pyomo too
+    assert sum(level["exact_lp"] for level in res.stats["levels"]) > 0
 
 
 def test_unknown_pyomo_solver_is_an_input_error():

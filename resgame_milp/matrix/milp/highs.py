@@ -159,14 +159,34 @@ class CoverMaster:
 
 
 def solve_augmentation(
-    m_attacked: int, cut_rows: list[np.ndarray], rhs: np.ndarray, time_limit: float | None = None, start=None
+    m_attacked: int,
+    cut_rows: list[np.ndarray],
+    rhs: np.ndarray,
+    time_limit: float | None = None,
+    start=None,
+    cost: np.ndarray | None = None,
+    cutoff: float | None = None,
 ) -> Solve:
-    """min Σ x  s.t.  Σ_{i ∈ row} x_i ≥ rhs_row,  x ∈ {0,1}^{m_attacked} (columns = attacked edges)."""
+    """min Σ c_i x_i  s.t.  Σ_{i ∈ row} x_i ≥ rhs_row,  x ∈ {0,1}^{m_attacked} (columns = attacked
+    edges; c = 1 unless ``cost`` is given, as in the LP phase's weighted separation).
+
+    With ``cutoff`` only solutions of cost below it are wanted: the first one found is
+    returned with status "optimal" (it need not be the cheapest), and "infeasible" means
+    proven that none exists."""
+    if not cut_rows:  # nothing to repair (HiGHS reports an empty model as "empty", not optimal)
+        return Solve(OPTIMAL if cutoff is None or cutoff > 0 else INFEASIBLE, 0.0, 0.0, np.zeros(m_attacked))
+    if m_attacked == 0:  # rows to satisfy and no column to do it
+        return Solve(INFEASIBLE, np.inf, np.inf, np.zeros(0))
     h = new_highs()
+    if cost is not None:  # fractional costs: the edge-count gap of new_highs does not apply
+        h.setOptionValue("mip_abs_gap", 1e-7)
+    if cutoff is not None:
+        h.setOptionValue("objective_bound", float(cutoff))
+        pass  # the cheapest below the cutoff (the deepest row), not the first found
     lp = highspy.HighsLp()
     lp.num_col_ = m_attacked
     lp.num_row_ = len(cut_rows)
-    lp.col_cost_ = np.ones(m_attacked)
+    lp.col_cost_ = np.ones(m_attacked) if cost is None else np.asarray(cost, dtype=float)
     lp.col_lower_ = np.zeros(m_attacked)
     lp.col_upper_ = np.ones(m_attacked)
     lp.row_lower_ = np.asarray(rhs, dtype=float)
@@ -189,6 +209,10 @@ def solve_augmentation(
     h.run()
     st = _status(h)
     info = h.getInfo()
+    if cutoff is not None and st != TIME_LIMIT:
+        # solution limit or optimal with a solution below the cutoff: found; otherwise none exists
+        found = info.primal_solution_status == 2 and info.objective_function_value < cutoff
+        st = OPTIMAL if found else INFEASIBLE
     x = np.asarray(h.getSolution().col_value, dtype=float) if st in (OPTIMAL, TIME_LIMIT) else np.zeros(m_attacked)
     return Solve(st, info.objective_function_value, info.mip_dual_bound, x)
 

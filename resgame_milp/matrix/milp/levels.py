@@ -33,6 +33,7 @@ import numpy as np
 from ...graphs import Network
 from .graphops import EdgeGraph
 from .highs import INFEASIBLE, OPTIMAL, TIME_LIMIT, CoverMaster, solve_augmentation, solve_kcut
+from .symmetry import OrbitPool, edge_automorphisms
 
 EPS = 1e-6
 #: How column 0 (level 0) is solved when the frontier DP does not apply: "partition" MILP
@@ -42,6 +43,16 @@ COLUMN0 = "partition"
 EXTRA_CERTS = 8
 #: Try the frontier DP (column0_dp.py) for column 0 first.
 USE_DP = True
+#: Use graph automorphisms to add the images of pooled certificates (symmetry.py).
+SYMMETRY = True
+#: Most certificate images added per master solve.
+ORBIT_ROWS = 40
+#: Exact separation of the LP relaxation (min-weight certificate MILP) once a target's first
+#: integer candidate fails, and the most LP rounds it may take.
+EXACT_LP = True
+EXACT_LP_ROUNDS = 1000
+#: Run that exact LP phase before the first integer master when the primal heuristic fails.
+EXACT_BEFORE_MIP = True
 
 
 def new_level_state(t: int) -> dict[str, Any]:
@@ -138,6 +149,55 @@ def exact_restore(
             cuts.append(np.flatnonzero(side).tolist())
 
 
+def weighted_certificate(
+    eg: EdgeGraph,
+    y: np.ndarray,
+    k: int,
+    cutoff: float,
+    cuts: list[list[int]],
+    deadline: float | None,
+    stats: dict,
+    augment: Callable[..., Any] = solve_augmentation,
+) -> tuple[str, np.ndarray]:
+    """A minimal k-certificate S with y(S) < ``cutoff``, if one exists (exact separation).
+
+    Edges with y = 0 are free; the others are the columns of the augmentation MILP with
+    costs y, cut rows from max-flow as in :func:`exact_restore`. Returns ("optimal", S) when
+    found, ("infeasible", empty) when proven that none exists, or ("time_limit", empty).
+    """
+    heavy = y > 1e-9
+    idx = np.flatnonzero(heavy)
+    pos = -np.ones(eg.m, dtype=np.int64)
+    pos[idx] = np.arange(idx.size)
+    free = ~heavy
+    cost = y[idx]
+    empty = np.zeros(eg.m, dtype=bool)
+    while True:
+        rows, rhs = [], []
+        for nodes in cuts:
+            side = np.zeros(eg.n, dtype=bool)
+            side[nodes] = True
+            cross = eg.crossing(side)
+            need = k - int(np.sum(cross & free))
+            if need > 0:
+                rows.append(pos[np.flatnonzero(cross & heavy)])
+                rhs.append(need)
+        stats["augment"] = stats.get("augment", 0) + 1
+        rem = _remaining(deadline)
+        if rem is not None and rem <= 0:
+            return TIME_LIMIT, empty
+        sol = augment(idx.size, rows, np.asarray(rhs, dtype=float), rem, cost=cost, cutoff=cutoff)
+        if sol.status != OPTIMAL:
+            return sol.status, empty
+        chosen = free.copy()
+        chosen[idx[sol.x > 0.5]] = True
+        new = eg.deficient_cuts(chosen, k)
+        if not new:
+            return OPTIMAL, eg.reverse_delete(chosen, k, np.argsort(-y, kind="stable"))
+        for side in new:
+            cuts.append(np.flatnonzero(side).tolist())
+
+
 def solve_level(
     net: Network,
     t: int,
@@ -165,6 +225,11 @@ def solve_level(
         return state
     master = master_factory(m)
     master.add([np.asarray(s, dtype=np.int32) for s in state["pool"]])
+    perms = edge_automorphisms(net) if SYMMETRY else np.arange(m, dtype=np.int32)[None, :]
+    stats["automorphisms"] = len(perms)
+    orbit = OrbitPool(perms, m)
+    for s in state["pool"]:
+        orbit.add(np.asarray(s, dtype=np.int32))
     try:
         while not state["done"]:
             tau = len(state["alpha"]) + 1
@@ -177,7 +242,7 @@ def solve_level(
                 state["done"] = True
                 break
             master.set_targets(tau, lb)
-            status = _solve_tau(eg, k, tau, lb, state, master, deadline, stats, augment)
+            status = _solve_tau(eg, k, tau, lb, state, master, orbit, deadline, stats, augment)
             if status == TIME_LIMIT:
                 break
             if on_progress is not None:
@@ -285,10 +350,20 @@ def _solve_column0(
             on_progress(state)
 
 
-def _add_cert(state: dict, master: Any, s: np.ndarray) -> None:
+def _add_cert(state: dict, master: Any, orbit: OrbitPool, s: np.ndarray) -> None:
     idx = np.flatnonzero(s).astype(np.int32)
-    state["pool"].append(idx.tolist())
-    master.add([idx])
+    if orbit.add(idx):
+        state["pool"].append(idx.tolist())
+        master.add([idx])
+
+
+def _add_images(state: dict, master: Any, orbit: OrbitPool, y: np.ndarray, tau: int) -> bool:
+    """Add the images of pooled certificates that ``y`` violates; True if there were any."""
+    rows = orbit.violated(y, tau, ORBIT_ROWS)
+    if rows:
+        state["pool"].extend(r.tolist() for r in rows)
+        master.add(rows)
+    return bool(rows)
 
 
 def _master_step(
@@ -317,6 +392,125 @@ def _accept(state: dict, attack: list[int], restore: list[int], m: int) -> str:
     return OPTIMAL
 
 
+def _lp_phase(
+    eg: EdgeGraph,
+    k: int,
+    tau: int,
+    lb: int,
+    state: dict,
+    master: Any,
+    orbit: OrbitPool,
+    deadline: float | None,
+    stats: dict,
+    augment: Any,
+    hint_ub: int,
+    exact: bool,
+) -> tuple[str | None, int]:
+    """Raise the lower bound ``lb`` on α_t(τ) by the LP relaxation of the master.
+
+    Any subset of certificate rows gives a relaxation, so ⌈LP⌉ is a valid lower bound at
+    every round. Rows come from the images of pooled certificates, the reverse-delete
+    heuristic on the fractional point, and (``exact``) the minimum-weight certificate under
+    the weights y, an exact separation MILP: when it finds nothing the LP bound is the one of
+    the full certificate family (measured on grid:6x6, that bound equals α_1(τ) for every τ
+    tried, where the heuristic rows alone stall at the trivial α_1(τ−1) + 1).
+    Returns (a status to return from the target now, or None; the new lb).
+    """
+    m = eg.m
+    for _ in range(EXACT_LP_ROUNDS if exact else 40):
+        stop, sol = _master_step(master, False, deadline, state, tau, lb, stats)
+        if stop is not None:
+            return stop, lb
+        if sol.status != OPTIMAL:
+            break
+        lb = max(lb, math.ceil(sol.objective - EPS))
+        if lb >= hint_ub:
+            return _accept(state, state["hint"]["attack"][tau - 1], [], m), lb
+        y = np.clip(sol.x, 0.0, 1.0)
+        if _add_images(state, master, orbit, y, tau):
+            continue
+        s = certificate_heuristic(eg, y > 0.5, k, weight=y + 1e-9 * np.arange(m)[::-1])
+        if float(y[s].sum()) < tau - EPS:
+            _add_cert(state, master, orbit, minimalise(eg, s, k, y > 0.5))
+            continue
+        if not exact:
+            break
+        stats["exact_lp"] = stats.get("exact_lp", 0) + 1
+        status, cert = weighted_certificate(eg, y, k, tau - EPS, state["cuts"], deadline, stats, augment)
+        if status == OPTIMAL and float(y[cert].sum()) < tau - EPS:
+            _add_cert(state, master, orbit, cert)
+            continue
+        break
+    return None, lb
+
+
+def _extension_pairs(inc: np.ndarray, base: np.ndarray, tau: int, j: int) -> list[tuple[int, ...]]:
+    """Sets of j ∈ {1, 2} edges outside ``base`` that lift every pooled row to at least τ."""
+    need = tau - inc @ base
+    if need.max(initial=0) > j:
+        return []
+    free = np.flatnonzero(base < 0.5)
+    rows1 = inc[need >= 1][:, free]
+    if j == 1:
+        ok = rows1.min(axis=0, initial=1) > 0.5
+        return [(int(free[i]),) for i in np.flatnonzero(ok)]
+    miss = 1.0 - rows1
+    both_missing = miss.T @ miss  # rows needing a hit that neither edge of the pair hits
+    rows2 = inc[need >= 2][:, free]
+    n2 = rows2.shape[0]
+    bad2 = n2 - rows2.T @ rows2  # rows needing two hits that miss an edge of the pair
+    ok = (both_missing < 0.5) & (bad2 < 0.5)
+    a, b = np.nonzero(np.triu(ok, 1))
+    return [(int(free[x]), int(free[y])) for x, y in zip(a.tolist(), b.tolist(), strict=True)]
+
+
+def _extend_previous(
+    eg: EdgeGraph,
+    k: int,
+    tau: int,
+    lb: int,
+    state: dict,
+    master: Any,
+    orbit: OrbitPool,
+    deadline: float | None,
+    stats: dict,
+    augment: Any,
+    hint_ub: int,
+    tries: int = 6,
+) -> str | None:
+    """Primal heuristic before the integer master: the witness of τ − 1 plus one or two edges.
+
+    α_t(τ) ≥ lb is proven, so an attack of exactly lb edges with ρ_t ≥ τ settles the target.
+    Candidates must already meet every pooled row (a matrix product picks the pairs); each is
+    then checked like a master solution, and every failure adds rows to the master.
+    """
+    if not state["attack"]:
+        return None
+    base = np.zeros(eg.m, dtype=bool)
+    base[state["attack"][-1]] = True
+    j = lb - int(base.sum())
+    if j not in (1, 2) or not orbit.rows:
+        return None
+    inc = orbit.incidence()
+    for cand in _extension_pairs(inc, base.astype(float), tau, j)[:tries]:
+        attacked = base.copy()
+        attacked[list(cand)] = True
+        stats["extensions"] = stats.get("extensions", 0) + 1
+        if _add_images(state, master, orbit, attacked.astype(float), tau):
+            continue
+        s = certificate_heuristic(eg, attacked, k)
+        if int(np.sum(s & attacked)) < tau:
+            _add_cert(state, master, orbit, minimalise(eg, s, k, attacked))
+            continue
+        status, rho, restore, _ = exact_restore(eg, attacked, k, state["cuts"], deadline, stats, augment)
+        if status != OPTIMAL:
+            return None
+        if rho >= tau:
+            return _accept(state, np.flatnonzero(attacked).tolist(), np.flatnonzero(restore).tolist(), eg.m)
+        _add_cert(state, master, orbit, minimalise(eg, ~attacked | restore, k, attacked))
+    return None
+
+
 def _solve_tau(
     eg: EdgeGraph,
     k: int,
@@ -324,6 +518,7 @@ def _solve_tau(
     lb: int,
     state: dict,
     master: Any,
+    orbit: OrbitPool,
     deadline: float | None,
     stats: dict,
     augment: Any,
@@ -331,31 +526,36 @@ def _solve_tau(
     m = eg.m
     # Column 0 bounds every level: ρ_t ≥ ρ_0, so α_t(τ) ≤ α_0(τ) with the same witness.
     hint = state.get("hint") or {"alpha": [], "attack": []}
+    state["hint"] = hint
     hint_ub = hint["alpha"][tau - 1] if tau <= len(hint["alpha"]) else m + 1
     # (it is not passed as a MIP start: measured, that slows HiGHS down several times)
     if lb >= hint_ub:
         return _accept(state, hint["attack"][tau - 1], [], m)
-    # LP phase: cheap rows from the fractional optimum
-    for _ in range(40):
-        stop, sol = _master_step(master, False, deadline, state, tau, lb, stats)
-        if stop is not None:
-            return stop
-        if sol.status != OPTIMAL:
-            break
-        lb = max(lb, math.ceil(sol.objective - EPS))
-        if lb >= hint_ub:
-            return _accept(state, hint["attack"][tau - 1], [], m)
-        y = np.clip(sol.x, 0.0, 1.0)
-        s = certificate_heuristic(eg, y > 0.5, k, weight=y + 1e-9 * np.arange(m)[::-1])
-        if float(y[s].sum()) < tau - EPS:
-            _add_cert(state, master, minimalise(eg, s, k, y > 0.5))
-        else:
-            break
-    if lb > m:
-        state["done"] = True
-        return OPTIMAL
-    master.set_targets(tau, lb)
+    args = (eg, k, tau)
+    rest = (state, master, orbit, deadline, stats, augment, hint_ub)
+    stop, lb = _lp_phase(*args, lb, *rest, exact=False)
+    if stop is not None:
+        return stop
+    exact_done = not EXACT_LP
+    tried_extend = False
     while True:
+        if lb > m:
+            state["done"] = True
+            return OPTIMAL
+        master.set_targets(tau, lb)
+        if not tried_extend:
+            tried_extend = True
+            stop = _extend_previous(*args, lb, *rest)
+            if stop is not None:
+                return stop
+            if EXACT_BEFORE_MIP and not exact_done:
+                exact_done = True
+                stop, lb2 = _lp_phase(*args, lb, *rest, exact=True)
+                if stop is not None:
+                    return stop
+                if lb2 > lb:
+                    lb, tried_extend = lb2, False
+                continue
         stop, sol = _master_step(master, True, deadline, state, tau, lb, stats)
         if stop is not None:
             return stop
@@ -368,10 +568,12 @@ def _solve_tau(
         lb = max(lb, size)
         if lb >= hint_ub:
             return _accept(state, hint["attack"][tau - 1], [], m)
+        if _add_images(state, master, orbit, attacked.astype(float), tau):
+            continue
         stats["separations"] += 1
         s = certificate_heuristic(eg, attacked, k)
         if int(np.sum(s & attacked)) < tau:
-            _add_cert(state, master, minimalise(eg, s, k, attacked))
+            _add_cert(state, master, orbit, minimalise(eg, s, k, attacked))
             # more violated rows per (expensive) master solve: other orders of the attack
             rng = np.random.default_rng(len(state["pool"]))
             seen = {tuple(state["pool"][-1])}
@@ -381,12 +583,18 @@ def _solve_tau(
                 key = tuple(np.flatnonzero(extra).tolist())
                 if int(np.sum(extra & attacked)) < tau and key not in seen:
                     seen.add(key)
-                    _add_cert(state, master, extra)
-            continue
-        status, rho, restore, _ = exact_restore(eg, attacked, k, state["cuts"], deadline, stats, augment)
-        if status != OPTIMAL:
-            state["pending"] = {"tau": tau, "lower": lb}
-            return TIME_LIMIT
-        if rho >= tau:
-            return _accept(state, np.flatnonzero(attacked).tolist(), np.flatnonzero(restore).tolist(), m)
-        _add_cert(state, master, minimalise(eg, ~attacked | restore, k, attacked))
+                    _add_cert(state, master, orbit, extra)
+        else:
+            status, rho, restore, _ = exact_restore(eg, attacked, k, state["cuts"], deadline, stats, augment)
+            if status != OPTIMAL:
+                state["pending"] = {"tau": tau, "lower": lb}
+                return TIME_LIMIT
+            if rho >= tau:
+                return _accept(state, np.flatnonzero(attacked).tolist(), np.flatnonzero(restore).tolist(), m)
+            _add_cert(state, master, orbit, minimalise(eg, ~attacked | restore, k, attacked))
+        if not exact_done:
+            # the master's first candidate failed: α_t(τ) may exceed lb, so tighten the LP first
+            exact_done = True
+            stop, lb = _lp_phase(*args, lb, *rest, exact=True)
+            if stop is not None:
+                return stop

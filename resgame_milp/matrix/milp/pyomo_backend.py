@@ -106,12 +106,23 @@ def make_pyomo_master(solver: str):
 
 
 def make_pyomo_augmentation(solver: str):
-    def solve(m_attacked: int, cut_rows: list[np.ndarray], rhs: np.ndarray, time_limit=None, start=None) -> Solve:
+    def solve(
+        m_attacked: int,
+        cut_rows: list[np.ndarray],
+        rhs: np.ndarray,
+        time_limit=None,
+        start=None,
+        cost=None,
+        cutoff=None,
+    ) -> Solve:
         pyo, mdl = _binary_model(max(m_attacked, 1))
-        mdl.obj = pyo.Objective(expr=sum(mdl.x[i] for i in mdl.I), sense=pyo.minimize)
+        c = np.ones(max(m_attacked, 1)) if cost is None else np.append(np.asarray(cost, dtype=float), 0.0)
+        mdl.obj = pyo.Objective(expr=sum(float(c[i]) * mdl.x[i] for i in mdl.I), sense=pyo.minimize)
         for r, b in zip(cut_rows, rhs, strict=True):
             mdl.rows.add(sum(mdl.x[int(i)] for i in r) >= float(b))
         status, obj, bound = _run(solver, mdl, time_limit)
+        if cutoff is not None and status == OPTIMAL and obj >= cutoff:
+            status = INFEASIBLE  # the cheapest is not below the cutoff: none is
         x = (
             np.array([pyo.value(mdl.x[i]) or 0.0 for i in mdl.I])[:m_attacked]
             if status == OPTIMAL

@@ -1,0 +1,190 @@
+"""The speed-ups of the level scheme, each checked against a brute-force oracle.
+
+Automorphisms (symmetry.py), the exact weighted separation of the LP phase and the
+"previous witness plus one or two edges" primal heuristic (levels.py) must never change an
+answer: they are tested on their own here and the whole engine is compared with enumeration
+with each of them switched off and on.
+"""
+
+from __future__ import annotations
+
+import itertools
+import random
+
+import networkx as nx
+import numpy as np
+import pytest
+
+from resgame_milp.graphs import load_graph
+from resgame_milp.matrix.enumeration import enumerate_matrix
+from resgame_milp.matrix.milp import levels, milp_matrix
+from resgame_milp.matrix.milp.graphops import EdgeGraph
+from resgame_milp.matrix.milp.symmetry import OrbitPool, edge_automorphisms
+from resgame_milp.matrix.result import validate_matrix
+from tests.conftest import small_networks
+
+
+def _edge_adjacency(net) -> np.ndarray:
+    adj = np.zeros((net.m, net.m), dtype=bool)
+    for i, (a, b) in enumerate(net.edges):
+        for j, (c, d) in enumerate(net.edges):
+            adj[i, j] = i != j and bool({a, b} & {c, d})
+    return adj
+
+
+# group orders: |Aut(C_n)| = 2n, Petersen and K_5: 120 (S_5), Q_3: 48, 3x3 grid: 8 (dihedral),
+# path on 4 nodes: 2, K_4: 24, the 4-cycle with a chord (K_4 minus an edge): 4
+@pytest.mark.parametrize(
+    ("spec", "order"),
+    [
+        ("cycle:7", 14),
+        ("petersen", 120),
+        ("complete:5", 120),
+        ("hypercube:3", 48),
+        ("grid:3x3", 8),
+        ("path:4", 2),
+        ("complete:4", 24),
+        (nx.Graph([(0, 1), (1, 2), (2, 3), (3, 0), (0, 2)]), 4),
+    ],
+    ids=str,
+)
+def test_edge_automorphisms_form_the_automorphism_group(spec, order):
+    net = load_graph(spec)
+    perms = edge_automorphisms(net)
+    assert perms.shape == (order, net.m)
+    assert (perms[0] == np.arange(net.m)).all()
+    assert len({p.tobytes() for p in perms}) == order
+    adj = _edge_adjacency(net)
+    for p in perms:
+        assert sorted(p.tolist()) == list(range(net.m))
+        # edges sharing a node go to edges sharing a node (Whitney: this is a graph automorphism
+        # for every connected graph other than the triangle and the claw)
+        assert (adj[np.ix_(p, p)] == adj).all()
+    keys = {p.tobytes() for p in perms}
+    rng = np.random.default_rng(0)
+    for _ in range(20):  # closed under composition
+        p, q = perms[rng.integers(order)], perms[rng.integers(order)]
+        assert q[p].tobytes() in keys
+
+
+def test_capped_group_is_still_automorphisms():
+    net = load_graph("hypercube:4")
+    perms = edge_automorphisms(net, max_group=50)
+    assert 1 < len(perms) <= 50
+    adj = _edge_adjacency(net)
+    for p in perms:
+        assert (adj[np.ix_(p, p)] == adj).all()
+
+
+def test_orbit_images_are_certificates_and_violated():
+    rng = np.random.default_rng(3)
+    for spec in ["petersen", "hypercube:3", "grid:3x4", "cycle:8", "complete:5"]:
+        net = load_graph(spec)
+        eg = EdgeGraph(net)
+        lam = eg.edge_connectivity()
+        perms = edge_automorphisms(net)
+        for k in range(1, lam + 1):
+            pool = OrbitPool(perms, net.m)
+            order = rng.permutation(net.m)
+            cert = eg.reverse_delete(np.ones(net.m, dtype=bool), k, order)
+            pool.add(np.flatnonzero(cert))
+            y = rng.random(net.m)
+            tau = float(y[cert].sum()) + 0.5
+            images = pool.violated(y, tau, limit=1000)
+            for img in images:
+                mask = np.zeros(net.m, dtype=bool)
+                mask[img] = True
+                assert mask.sum() == cert.sum()
+                assert eg.is_k_connected(mask, k)
+                assert y[img].sum() < tau
+            assert not pool.violated(y, tau, limit=1000)  # all of them are pooled now
+
+
+def _brute_min_weight_certificate(eg: EdgeGraph, y: np.ndarray, k: int) -> float:
+    best = np.inf
+    for r in range(eg.n - 1, eg.m + 1):
+        for sub in itertools.combinations(range(eg.m), r):
+            mask = np.zeros(eg.m, dtype=bool)
+            mask[list(sub)] = True
+            if eg.is_k_connected(mask, k):
+                best = min(best, float(y[mask].sum()))
+    return best
+
+
+def test_weighted_certificate_is_the_exact_separation():
+    rng = np.random.default_rng(7)
+    nets = [n for n in small_networks(11, 60, max_nodes=6, max_edges=10) if n.m <= 10][:25]
+    checked = 0
+    for net in nets:
+        eg = EdgeGraph(net)
+        lam = eg.edge_connectivity()
+        for k in range(1, lam + 1):
+            y = np.where(rng.random(net.m) < 0.2, 0.0, rng.random(net.m))
+            best = _brute_min_weight_certificate(eg, y, k)
+            status, cert = levels.weighted_certificate(eg, y, k, best + 1e-3, [[v] for v in range(net.n)], None, {})
+            assert status == "optimal"
+            assert eg.is_k_connected(cert, k)
+            assert y[cert].sum() < best + 1e-3
+            status, _ = levels.weighted_certificate(eg, y, k, best - 1e-6, [[v] for v in range(net.n)], None, {})
+            assert status == "infeasible"
+            checked += 1
+    assert checked >= 25
+
+
+def test_extension_pairs_match_brute_force():
+    rng = random.Random(5)
+    for _ in range(200):
+        m = rng.randint(3, 9)
+        rows = rng.randint(1, 8)
+        inc = np.array([[rng.random() < 0.5 for _ in range(m)] for _ in range(rows)], dtype=float)
+        base = np.array([rng.random() < 0.3 for _ in range(m)], dtype=float)
+        tau = rng.randint(1, 4)
+        j = rng.choice([1, 2])
+        got = set(levels._extension_pairs(inc, base, tau, j))
+        free = [e for e in range(m) if base[e] < 0.5]
+        want = set()
+        for cand in itertools.combinations(free, j):
+            y = base.copy()
+            y[list(cand)] = 1.0
+            if (inc @ y >= tau).all():
+                want.add(cand)
+        assert got == want
+
+
+VARIANTS = [
+    {"SYMMETRY": False},
+    {"EXACT_LP": False},
+    {"EXACT_BEFORE_MIP": False},
+    {"SYMMETRY": False, "EXACT_LP": False},
+]
+
+
+@pytest.mark.parametrize("variant", VARIANTS, ids=lambda v: ",".join(f"{k}={x}" for k, x in v.items()))
+def test_engine_variants_equal_enumeration(monkeypatch, variant):
+    for name, value in variant.items():
+        monkeypatch.setattr(levels, name, value)
+    nets = small_networks(77, 40, max_nodes=7, max_edges=12)
+    nets += [load_graph(s) for s in ["hypercube:3", "complete:5", "petersen", "grid:3x3", "cycle:8"]]
+    for net in nets:
+        res = milp_matrix(net)
+        assert (res.values == enumerate_matrix(net).values).all(), (variant, net.edges)
+        validate_matrix(res)
+
+
+SYMMETRIC = {
+    "hypercube:3": "hypercube:3",
+    "complete:6": "complete:6",
+    "wheel7": nx.wheel_graph(7),
+    "circulant9": nx.circulant_graph(9, [1, 2]),
+    "k33": nx.complete_bipartite_graph(3, 3),
+    "prism5": nx.circular_ladder_graph(5),
+}
+
+
+@pytest.mark.parametrize("spec", list(SYMMETRIC))
+def test_symmetric_graphs_equal_enumeration(spec):
+    net = load_graph(SYMMETRIC[spec])
+    res = milp_matrix(net)
+    assert (res.values == enumerate_matrix(net).values).all()
+    validate_matrix(res)
+    assert res.stats["levels"][-1]["automorphisms"] > 1 or res.stats["lambda"] == 1
