@@ -188,3 +188,28 @@ def test_symmetric_graphs_equal_enumeration(spec):
     assert (res.values == enumerate_matrix(net).values).all()
     validate_matrix(res)
     assert res.stats["levels"][-1]["automorphisms"] > 1 or res.stats["lambda"] == 1
+
+
+def test_whole_group_found_on_random_graphs():
+    """Against VF2 (networkx), which lists every automorphism: same group of edge permutations."""
+    from networkx.algorithms.isomorphism import GraphMatcher
+
+    nets = small_networks(21, 60, max_nodes=8, max_edges=14)
+    nets += [load_graph(s) for s in ["cycle:9", "complete:5", "hypercube:3", "grid:3x4", "star:6"]]
+    nontrivial = 0
+    for net in nets:
+        g = nx.Graph(list(net.edges))
+        index = {e: i for i, e in enumerate(net.edges)}
+        want = {
+            tuple(index[(min(p[a], p[b]), max(p[a], p[b]))] for a, b in net.edges)
+            for p in GraphMatcher(g, g).isomorphisms_iter()
+        }
+        got = {tuple(p.tolist()) for p in edge_automorphisms(net, seconds=10.0)}
+        assert got == want, net.edges
+        nontrivial += len(want) > 1
+    assert nontrivial >= 20
+
+
+def test_no_time_gives_the_identity_only():
+    perms = edge_automorphisms(load_graph("petersen"), seconds=0.0)
+    assert perms.shape == (1, 15) and (perms[0] == np.arange(15)).all()

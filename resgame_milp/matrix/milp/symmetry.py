@@ -5,7 +5,9 @@ a k-certificate g(S), so every image of a pooled certificate is a valid covering
 attacker's master (``lamhat.md`` F5). On symmetric graphs (hypercubes: 384 and 3840
 automorphisms; the dodecahedron: 120; grids: 8) the master otherwise rediscovers the same
 certificate in every position, one re-solve at a time. Validity never depends on having the
-whole group: any set of automorphisms gives valid rows, so collection is capped in time.
+whole group: any set of automorphisms gives valid rows, so the search is capped in time
+(networkx's VF2 has no time limit and took 39 s on a random 5-regular graph with 200 nodes,
+so the generators are found here by individualisation and refinement instead).
 
 |g(S) ∩ A| = Σ_{e∈S} A[g(e)], so for a master solution y all pooled rows under all group
 elements are checked at once as the product Y C^T with Y[i, e] = y[g_i(e)] and C the
@@ -22,46 +24,139 @@ from ...graphs import Network
 
 #: Most automorphisms kept (the closure stops there).
 MAX_GROUP = 4096
-#: Seconds spent collecting generators with VF2 before the closure.
-COLLECT_SECONDS = 0.3
-#: Stop listing once this many automorphisms in a row were already in the generated group.
-STALE = 64
+#: Seconds the generator search may take (checked before every refinement).
+SEARCH_SECONDS = 0.3
 
 
-def edge_automorphisms(net: Network, max_group: int = MAX_GROUP, seconds: float = COLLECT_SECONDS) -> np.ndarray:
+class _Budget(Exception):
+    """The search ran out of time: keep the generators found so far."""
+
+
+def _refine(nbrs: list[np.ndarray], colors: np.ndarray, stop: float) -> np.ndarray:
+    """Colour refinement (1-WL) to the coarsest equitable partition finer than ``colors``.
+
+    New colours are ranks of (colour, sorted neighbour colours), so the result does not
+    depend on vertex names: isomorphic inputs give corresponding colourings.
+    """
+    count = len(np.unique(colors))
+    while True:
+        if time.perf_counter() > stop:
+            raise _Budget
+        sig = [(int(colors[v]), tuple(sorted(colors[nb].tolist()))) for v, nb in enumerate(nbrs)]
+        rank = {x: i for i, x in enumerate(sorted(set(sig)))}
+        colors = np.array([rank[x] for x in sig], dtype=np.int64)
+        if len(rank) == count:
+            return colors
+        count = len(rank)
+
+
+def _individualise(colors: np.ndarray, v: int) -> np.ndarray:
+    out = colors * 2
+    out[v] += 1
+    return out
+
+
+def _target(colors: np.ndarray) -> np.ndarray:
+    """The vertices of the first colour class with more than one vertex (empty: discrete)."""
+    counts = np.bincount(colors)
+    big = np.flatnonzero(counts > 1)
+    return np.flatnonzero(colors == big[0]) if big.size else np.zeros(0, dtype=np.int64)
+
+
+def vertex_automorphism_generators(net: Network, seconds: float = SEARCH_SECONDS) -> list[np.ndarray]:
+    """Generators of (a subgroup of) Aut(G) as vertex permutations, by individualisation and
+    refinement (the scheme of nauty, without its pruning by invariants): a first path of
+    individualised vertices down to a discrete colouring, then, level by level from the
+    bottom, a search for an automorphism fixing the earlier path vertices and moving the
+    path vertex to each other vertex of its cell not yet in its orbit. The time budget is
+    checked before every refinement; on expiry the generators found so far are returned.
+    """
+    n = net.n
+    nbrs: list[list[int]] = [[] for _ in range(n)]
+    for a, b in net.edges:
+        nbrs[a].append(b)
+        nbrs[b].append(a)
+    nb = [np.asarray(x, dtype=np.int64) for x in nbrs]
+    edge_set = set(net.edges)
+    stop = time.perf_counter() + seconds
+    gens: list[np.ndarray] = []
+
+    def is_auto(p: np.ndarray) -> bool:
+        return all((min(p[a], p[b]), max(p[a], p[b])) in edge_set for a, b in net.edges)
+
+    try:
+        colors = _refine(nb, np.zeros(n, dtype=np.int64), stop)
+        path: list[tuple[np.ndarray, np.ndarray, int]] = []  # (colouring, target cell, chosen)
+        while True:
+            cell = _target(colors)
+            if cell.size == 0:
+                break
+            v = int(cell[0])
+            path.append((colors, cell, v))
+            colors = _refine(nb, _individualise(colors, v), stop)
+        leaf0 = colors
+        sizes0 = [len(c) for _, c, _ in path]
+
+        def search(cols: np.ndarray, depth: int) -> np.ndarray | None:
+            """A leaf below ``cols`` equivalent to leaf0 (DFS over the target cells)."""
+            cell = _target(cols)
+            if cell.size == 0:
+                perm = np.empty(n, dtype=np.int64)
+                perm[np.argsort(leaf0)] = np.argsort(cols)  # same colour ↦ same colour
+                return perm if is_auto(perm) else None
+            if depth >= len(sizes0) or cell.size != sizes0[depth]:
+                return None
+            for u in cell.tolist():
+                found = search(_refine(nb, _individualise(cols, u), stop), depth + 1)
+                if found is not None:
+                    return found
+            return None
+
+        for depth in range(len(path) - 1, -1, -1):
+            cols, cell, v = path[depth]
+            level_gens = list(gens)  # generators found below fix the path vertices above
+            for w in cell.tolist():
+                if w == v or _in_orbit(level_gens, v, w, n):
+                    continue
+                perm = search(_refine(nb, _individualise(cols, w), stop), depth + 1)
+                if perm is not None:
+                    gens.append(perm)
+                    level_gens.append(perm)
+    except _Budget:
+        pass
+    return gens
+
+
+def _in_orbit(gens: list[np.ndarray], v: int, w: int, n: int) -> bool:
+    if not gens:
+        return False
+    seen = {v}
+    stack = [v]
+    while stack:
+        x = stack.pop()
+        for g in gens:
+            y = int(g[x])
+            if y == w:
+                return True
+            if y not in seen:
+                seen.add(y)
+                stack.append(y)
+    return False
+
+
+def edge_automorphisms(net: Network, max_group: int = MAX_GROUP, seconds: float = SEARCH_SECONDS) -> np.ndarray:
     """Automorphisms of ``net`` as edge permutations, shape (g, M), identity first.
 
-    VF2 (networkx) lists automorphisms for a short time; the group they generate is then
-    closed under composition up to ``max_group`` elements (a subgroup at worst, which is
-    enough: every element gives valid rows).
+    Generators come from :func:`vertex_automorphism_generators` (time-bounded); the group they
+    generate is closed under composition up to ``max_group`` elements (a subgroup at worst,
+    which is enough: every element gives valid rows).
     """
-    import networkx as nx
-    from networkx.algorithms.isomorphism import GraphMatcher
-
     index = {e: i for i, e in enumerate(net.edges)}
-    g = nx.Graph()
-    g.add_nodes_from(range(net.n))
-    g.add_edges_from(net.edges)
-
-    def as_edges(p: dict[int, int] | list[int]) -> tuple[int, ...]:
-        return tuple(index[(min(p[a], p[b]), max(p[a], p[b]))] for a, b in net.edges)
-
     ident = tuple(range(net.m))
-    group = {ident}
-    gens: list[np.ndarray] = []
-    stop = time.perf_counter() + seconds
-    stale = 0
-    for iso in GraphMatcher(g, g).isomorphisms_iter():
-        # stop on time, on size, or once many listed automorphisms add nothing new
-        if time.perf_counter() > stop or len(group) >= max_group or stale >= STALE:
-            break
-        perm = as_edges(iso)
-        if perm in group:
-            stale += 1
-            continue
-        stale = 0
-        gens.append(np.asarray(perm))
-        group = _closure(gens, max_group)
+    gens = []
+    for p in vertex_automorphism_generators(net, seconds):
+        gens.append(np.asarray([index[(min(p[a], p[b]), max(p[a], p[b]))] for a, b in net.edges]))
+    group = _closure(gens, max_group) if gens else {ident}
     rest = sorted(group - {ident})
     return np.asarray([ident, *rest], dtype=np.int32).reshape(-1, net.m)
 
