@@ -62,3 +62,82 @@ def test_kcut_lower_bounds_are_valid():
 
 def test_wide_graph_falls_back():
     assert column0_by_dp(EdgeGraph(load_graph("hypercube:5"))) is None
+
+
+def _brute_beta(net) -> list[int]:
+    best = [10**9] * (net.n + 1)
+    for mask in range(1 << net.n):
+        s = bin(mask).count("1")
+        cut = sum(((mask >> a) & 1) != ((mask >> b) & 1) for a, b in net.edges)
+        best[s] = min(best[s], cut)
+    return best
+
+
+def test_boundary_dp_is_exact_with_witnesses():
+    """β(s) = min |δ(S)| over |S| = s by the subset DP, against all 2^n node sets."""
+    from resgame_milp.matrix.milp.kcut_bounds import BoundaryDP
+
+    nets = NETS[:30] + [load_graph(s) for s in ("petersen", "grid:3x4", "hypercube:3", "path:2", "star:5")]
+    for net in nets:
+        dp = BoundaryDP(net.n, list(net.edges))
+        assert dp.beta is not None
+        assert dp.beta.tolist() == _brute_beta(net), net.edges
+        side = np.zeros(net.n, dtype=bool)
+        for s in range(net.n + 1):
+            side = dp.witness(s)
+            assert side.sum() == s
+            assert sum(side[a] != side[b] for a, b in net.edges) == dp.beta[s]
+
+
+def test_best_split_is_a_valid_upper_bound():
+    from resgame_milp.matrix.milp.kcut_bounds import best_split
+
+    for net in NETS[:20]:
+        eg = EdgeGraph(net)
+        truth = min_kcuts_from_enumeration(net)
+        labels = np.zeros(net.n, dtype=np.int64)
+        cost = 0
+        cache: dict = {}
+        for k in range(2, net.n + 1):
+            got = best_split(eg, labels, cache)
+            assert got is not None
+            step, new = got
+            assert len(np.unique(new)) == k
+            cost += step
+            assert int(np.sum(new[eg.u] != new[eg.v])) == cost  # the split really costs that
+            assert cost >= truth[k - 2]
+            labels = new
+
+
+def test_hypercube5_column0_without_milp():
+    """The exact boundary profile makes the k-cut lower bound meet the best-split upper bound on
+    Q_5 for every k (measured: no partition MILP is needed), and the column is consistent:
+    strictly increasing, λ_2 = 5, λ_32 = M = 80, each witness leaves k components."""
+    net = load_graph("hypercube:5")
+    eg = EdgeGraph(net)
+    st = solve_level(net, 0, new_level_state(0))
+    assert st["done"] and st["stats"]["master"] == 0
+    alpha = st["alpha"]
+    assert alpha[0] == 5 and alpha[-1] == 80 and len(alpha) == 31
+    assert all(x < y for x, y in zip(alpha, alpha[1:], strict=False))
+    for k, att in zip(range(2, 33), st["attack"], strict=True):
+        mask = np.zeros(net.m, dtype=bool)
+        mask[att] = True
+        assert mask.sum() == alpha[k - 2] and eg.components(~mask)[0] >= k
+
+
+def test_hypercube5_column0_meets_harpers_bound():
+    """Independent oracle: by Harper's edge-isoperimetric theorem a set of s nodes of Q_d spans
+    at most h(s) = Σ_{i<s} popcount(i) edges, so λ_k(Q_5) ≥ 80 − max Σ_i h(s_i) over k part
+    sizes. Our witnesses attain the column, so meeting this bound proves it optimal."""
+    h = [sum(bin(i).count("1") for i in range(s)) for s in range(33)]
+    best = np.full((33, 33), -1)
+    best[0, 0] = 0
+    for p in range(1, 33):
+        for total in range(p, 33):
+            best[p, total] = max(
+                best[p - 1, total - s] + h[s] for s in range(1, total - p + 2) if best[p - 1, total - s] >= 0
+            )
+    harper = [80 - int(best[k, 32]) for k in range(2, 33)]
+    st = solve_level(load_graph("hypercube:5"), 0, new_level_state(0))
+    assert st["alpha"] == harper

@@ -239,7 +239,10 @@ def milp_matrix(
             hint = {"alpha": states[0]["alpha"], "attack": states[0]["attack"]}
             for st in states[1:]:
                 st["hint"] = hint
-        todo = [t for t in range(lam) if not states[t]["done"]]
+        # column 0 first (when the DP did not settle it), then the highest level first: it has
+        # the fewest certificates to beat and finishes quickest, so with a time limit the
+        # cheap levels are never left waiting behind the hard ones
+        todo = [t for t in [0, *range(lam - 1, 0, -1)] if not states[t]["done"]]
         bar.update(lam - len(todo))
         pool, client = _executor(jobs, scheduler) if len(todo) > 1 else (None, None)
         if pool is None:

@@ -128,3 +128,126 @@ def kcut_lower_bounds(conn: np.ndarray, degrees: np.ndarray) -> np.ndarray:
             best = min(best, val)
         out[k] = math.ceil(best / 2 - 1e-9)
     return out.astype(np.int64)
+
+
+#: Widest vertex-ordering frontier for the exact boundary profile (2^width states).
+MAX_BOUNDARY_WIDTH = 16
+
+
+class BoundaryDP:
+    """β(s) = min{|δ(S)| : |S| = s} for every s exactly, with a witness set for each s.
+
+    A dynamic programme over a vertex ordering with a small frontier (as in
+    :mod:`.column0_dp`, but a state is only *which* frontier nodes lie in S: 2^width states
+    instead of set partitions). Edges are charged when their second end is processed; a node
+    leaves the frontier when all its neighbours are processed, and the choice made there is
+    stored for backtracking. ``beta`` is None when the frontier is too wide.
+    """
+
+    def __init__(self, n: int, edges: list[tuple[int, int]], max_width: int = MAX_BOUNDARY_WIDTH):
+        from .column0_dp import _order
+
+        self.n = n
+        self.beta: np.ndarray | None = None
+        if n == 1:
+            self.beta = np.zeros(2, dtype=np.int64)
+            self._ops: list[tuple] = [("intro", 0, 0), ("forget", 0, 0, np.array([[False, True]]))]
+            return
+        nbrs: list[list[int]] = [[] for _ in range(n)]
+        for a, b in edges:
+            nbrs[a].append(b)
+            nbrs[b].append(a)
+        shim = EdgeGraph.__new__(EdgeGraph)
+        shim.n = n
+        shim.u = np.array([a for a, _ in edges], dtype=np.int32)
+        shim.v = np.array([b for _, b in edges], dtype=np.int32)
+        order, width = _order(shim)
+        if width > max_width:
+            return
+        pos = {v: i for i, v in enumerate(order)}
+        big = np.int32(1 << 24)
+        frontier: list[int] = []
+        vals = np.full((1, n + 1), big, dtype=np.int32)
+        vals[0, 0] = 0
+        ops: list[tuple] = []
+        for v in order:
+            w = len(frontier)
+            new = np.full((2 * vals.shape[0], n + 1), big, dtype=np.int32)
+            new[: vals.shape[0]] = vals
+            new[vals.shape[0] :, 1:] = vals[:, :-1]  # v joins S: one more node
+            frontier.append(v)
+            states = np.arange(new.shape[0])
+            bit_v = (states >> w) & 1
+            cost = np.zeros(new.shape[0], dtype=np.int32)
+            for x in nbrs[v]:
+                if pos[x] < pos[v]:
+                    cost += ((states >> frontier.index(x)) & 1) != bit_v
+            vals = np.minimum(new + cost[:, None], big)
+            ops.append(("intro", v, w))
+            for x in [x for x in frontier if all(pos[y] <= pos[v] for y in nbrs[x])]:
+                i = frontier.index(x)
+                states = np.arange(vals.shape[0])
+                bit = (states >> i) & 1
+                target = (states & ((1 << i) - 1)) | ((states >> (i + 1)) << i)
+                half = vals.shape[0] // 2
+                out0 = np.full((half, n + 1), big, dtype=np.int32)
+                out1 = out0.copy()
+                out0[target[bit == 0]] = vals[bit == 0]
+                out1[target[bit == 1]] = vals[bit == 1]
+                choice = out1 < out0
+                vals = np.where(choice, out1, out0)
+                ops.append(("forget", x, i, choice))
+                frontier.pop(i)
+        self._ops = ops
+        self.beta = vals[0].astype(np.int64)
+
+    def witness(self, s: int) -> np.ndarray:
+        """A node mask S with |S| = s and |δ(S)| = β(s)."""
+        state, size = 0, s
+        inside = np.zeros(self.n, dtype=bool)
+        for op in reversed(self._ops):
+            if op[0] == "forget":
+                _, x, i, choice = op
+                b = int(choice[state, size])
+                inside[x] = bool(b)
+                state = (state & ((1 << i) - 1)) | (b << i) | ((state >> i) << (i + 1))
+            else:
+                _, v, w = op
+                size -= (state >> w) & 1
+                state &= (1 << w) - 1
+        assert size == 0 and state == 0, "backtracking lost its way"
+        return inside
+
+
+def best_split(eg: EdgeGraph, labels: np.ndarray, cache: dict[bytes, tuple[int, np.ndarray] | None]):
+    """The cheapest way to split one part of the partition ``labels`` in two: (cost, new labels).
+
+    Each part's induced subgraph gets an exact :class:`BoundaryDP`; cost is β_part(s)
+    minimised over 1 ≤ s < |part| (edges inside the part that the split cuts). None when no
+    part can be split this way (all singletons, or every part too wide).
+    """
+    best: tuple[int, np.ndarray] | None = None
+    for p in np.unique(labels):
+        nodes = np.flatnonzero(labels == p)
+        if nodes.size < 2:
+            continue
+        key = nodes.astype(np.int32).tobytes()
+        if key not in cache:
+            local = {int(v): i for i, v in enumerate(nodes)}
+            sub = [
+                (local[a], local[b])
+                for a, b in zip(eg.u.tolist(), eg.v.tolist(), strict=True)
+                if a in local and b in local
+            ]
+            dp = BoundaryDP(nodes.size, sub)
+            if dp.beta is None:
+                cache[key] = None
+            else:
+                s = int(np.argmin(dp.beta[1 : nodes.size])) + 1
+                cache[key] = (int(dp.beta[s]), nodes[dp.witness(s)])
+        got = cache[key]
+        if got is not None and (best is None or got[0] < best[0]):
+            split = labels.copy()
+            split[got[1]] = labels.max() + 1
+            best = (got[0], split)
+    return best

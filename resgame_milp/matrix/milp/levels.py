@@ -287,7 +287,7 @@ def _solve_column0(
     partition"; when it meets the lower bound λ_k ≥ λ_{k−1} + 1 no MILP is needed. Otherwise
     the partition MILP (:func:`~.highs.solve_kcut`) decides, started from that partition.
     """
-    from .kcut_bounds import boundary_profile, kcut_lower_bounds
+    from .kcut_bounds import BoundaryDP, best_split, boundary_profile, kcut_lower_bounds
 
     stats = state["stats"]
     if column0_dp_into(eg, state):
@@ -296,7 +296,11 @@ def _solve_column0(
         return
     edges = np.stack([eg.u, eg.v], axis=1)
     conn, _ = boundary_profile(eg, eg.edge_connectivity())
+    exact_beta = BoundaryDP(net.n, list(net.edges)).beta
+    if exact_beta is not None:  # the exact profile over all sets bounds connected sets too
+        conn = np.maximum(conn, exact_beta)
     kbound = kcut_lower_bounds(conn, np.bincount(np.r_[eg.u, eg.v], minlength=net.n))
+    split_cache: dict[bytes, Any] = {}
     while not state["done"]:
         tau = len(state["alpha"]) + 1
         k = tau + 1
@@ -322,6 +326,12 @@ def _solve_column0(
             split[v] = -1
             ub = state["alpha"][-1] + int(inside[v])
             labels, cut_value = split, ub
+            if ub > lb:  # the exact cheapest split of one part (boundary DP per part)
+                better = best_split(eg, prev, split_cache)
+                if better is not None and state["alpha"][-1] + better[0] < ub:
+                    ub = state["alpha"][-1] + better[0]
+                    labels, cut_value = better[1], ub
+                    split = better[1]
             if ub > lb:
                 rem = _remaining(deadline)
                 if rem is not None and rem <= 0:

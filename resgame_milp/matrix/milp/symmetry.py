@@ -24,6 +24,9 @@ from ...graphs import Network
 
 #: Most automorphisms kept (the closure stops there).
 MAX_GROUP = 4096
+#: Most multiply-adds of one orbit check (group size × rows × M); above it a random part of
+#: the group is checked each time.
+MAX_CHECK = 30_000_000
 #: Seconds the generator search may take (checked before every refinement).
 SEARCH_SECONDS = 0.3
 
@@ -190,6 +193,7 @@ class OrbitPool:
         self.rows: list[np.ndarray] = []
         self.keys: set[bytes] = set()
         self._inc = np.zeros((0, m))
+        self._calls = 0
 
     def _key(self, idx: np.ndarray) -> bytes:
         return np.sort(idx).astype(np.int32).tobytes()
@@ -220,14 +224,21 @@ class OrbitPool:
         """Up to ``limit`` new images g(S) with y(g(S)) < τ, most violated first."""
         if len(self.perms) <= 1 or not self.rows:
             return []
-        counts = y[self.perms] @ self.incidence().T  # (g, p): y(g(S_j))
+        perms = self.perms
+        inc = self.incidence()
+        if perms.shape[0] * inc.size > MAX_CHECK:  # a random part of the group per call
+            self._calls += 1
+            rng = np.random.default_rng(self._calls)
+            keep = max(1, MAX_CHECK // max(inc.size, 1))
+            perms = perms[rng.choice(perms.shape[0], size=min(keep, perms.shape[0]), replace=False)]
+        counts = y[perms] @ inc.T  # (g, p): y(g(S_j))
         gi, sj = np.nonzero(counts < tau - eps)
         if gi.size == 0:
             return []
         order = np.argsort(counts[gi, sj], kind="stable")
         out: list[np.ndarray] = []
         for o in order.tolist():
-            img = np.sort(self.perms[gi[o]][self.rows[sj[o]]])
+            img = np.sort(perms[gi[o]][self.rows[sj[o]]])
             key = img.astype(np.int32).tobytes()
             if key in self.keys:
                 continue
