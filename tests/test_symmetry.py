@@ -152,6 +152,9 @@ def test_extension_pairs_match_brute_force():
 
 
 VARIANTS = [
+    # orbital branch-and-bound on every target with a symmetry group (HiGHS gets no time first)
+    {"ORBITAL_MIN_GROUP": 2, "MIP_FIRST_SECONDS": 0.0},
+    {"ORBITAL_MIN_GROUP": 2, "MIP_FIRST_SECONDS": 0.0, "ORBITAL_NODES": 1},  # gives up at once
     {"SYMMETRY": False},
     {"EXACT_LP": False},
     {"EXACT_BEFORE_MIP": False},
@@ -213,3 +216,29 @@ def test_whole_group_found_on_random_graphs():
 def test_no_time_gives_the_identity_only():
     perms = edge_automorphisms(load_graph("petersen"), seconds=0.0)
     assert perms.shape == (1, 15) and (perms[0] == np.arange(15)).all()
+
+
+def test_orbital_search_is_exercised(monkeypatch):
+    monkeypatch.setattr(levels, "ORBITAL_MIN_GROUP", 2)
+    monkeypatch.setattr(levels, "MIP_FIRST_SECONDS", 0.0)
+    total = 0
+    for spec in ["petersen", "hypercube:3", "complete:5", "cycle:8", "grid:3x3"]:
+        net = load_graph(spec)
+        res = milp_matrix(net)
+        assert (res.values == enumerate_matrix(net).values).all(), spec
+        total += sum(level["orbital_nodes"] for level in res.stats["levels"])
+    assert total > 0
+
+
+def test_stabiliser_and_orbits():
+    from resgame_milp.matrix.milp.symmetry import edge_orbits, stabiliser
+
+    net = load_graph("cycle:6")  # dihedral group of order 12 acting on the 6 edges
+    perms = edge_automorphisms(net)
+    assert (edge_orbits(perms) == 0).all()  # edge-transitive
+    one = np.array([0])
+    stab = stabiliser(perms, one, np.zeros(0, dtype=np.int64))
+    assert len(stab) == 2  # the identity and the reflection through edge 0
+    assert all(p[0] == 0 for p in stab)
+    labels = edge_orbits(stab)
+    assert len(set(labels.tolist())) == 4  # {e0}, the opposite edge, two pairs

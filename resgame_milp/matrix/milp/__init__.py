@@ -281,7 +281,7 @@ def milp_matrix(
         "lambda": lam,
         "levels": [
             {k: st["stats"][k] for k in ("master", "lp", "separations", "augment", "seconds")}
-            | {k: st["stats"].get(k, 0) for k in ("exact_lp", "extensions", "automorphisms")}
+            | {k: st["stats"].get(k, 0) for k in ("exact_lp", "extensions", "automorphisms", "orbital_nodes")}
             | {"alpha": list(st["alpha"]), "done": st["done"], "certificates": len(st["pool"])}
             for st in states
         ],

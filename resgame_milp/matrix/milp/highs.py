@@ -125,6 +125,14 @@ class CoverMaster:
         self.target_rows.extend(range(self.n_rows, self.n_rows + k))
         self.n_rows += k
 
+    def set_fixings(self, ones: np.ndarray, zeros: np.ndarray) -> None:
+        """Bounds y_e = 1 on ``ones``, y_e = 0 on ``zeros``, 0 ≤ y_e ≤ 1 elsewhere."""
+        lower = np.zeros(self.m)
+        upper = np.ones(self.m)
+        lower[ones] = 1.0
+        upper[zeros] = 0.0
+        self.h.changeColsBounds(self.m, np.arange(self.m, dtype=np.int32), lower, upper)
+
     def set_targets(self, tau: float, lb: float) -> None:
         self.tau = float(tau)
         idx = np.array([0, *self.target_rows], dtype=np.int32)

@@ -33,7 +33,7 @@ import numpy as np
 from ...graphs import Network
 from .graphops import EdgeGraph
 from .highs import INFEASIBLE, OPTIMAL, TIME_LIMIT, CoverMaster, solve_augmentation, solve_kcut
-from .symmetry import OrbitPool, edge_automorphisms
+from .symmetry import OrbitPool, edge_automorphisms, edge_orbits, stabiliser
 
 EPS = 1e-6
 #: How column 0 (level 0) is solved when the frontier DP does not apply: "partition" MILP
@@ -51,6 +51,13 @@ ORBIT_ROWS = 40
 #: integer candidate fails, and the most LP rounds it may take.
 EXACT_LP = True
 EXACT_LP_ROUNDS = 1000
+#: Orbital branch-and-bound (our own, on the master LP with exact separation at every node)
+#: when HiGHS's branch-and-bound does not finish a target quickly and the automorphism group
+#: has at least this many elements; the most nodes it may use per size before handing back.
+ORBITAL_MIN_GROUP = 48
+ORBITAL_NODES = 5000
+#: Seconds HiGHS's own branch-and-bound gets on a target before the orbital one takes over.
+MIP_FIRST_SECONDS = 1.0
 #: Run that exact LP phase before the first integer master when the primal heuristic fails.
 EXACT_BEFORE_MIP = True
 
@@ -521,6 +528,139 @@ def _extend_previous(
     return None
 
 
+class _OutOfTime(Exception):
+    pass
+
+
+def _check_attack(
+    eg: EdgeGraph,
+    k: int,
+    tau: int,
+    attacked: np.ndarray,
+    state: dict,
+    master: Any,
+    orbit: OrbitPool,
+    deadline: float | None,
+    stats: dict,
+    augment: Any,
+) -> np.ndarray | None:
+    """The restoration if ρ_t(attacked) ≥ τ (exact), else None after pooling a violated row."""
+    if _add_images(state, master, orbit, attacked.astype(float), tau):
+        return None
+    stats["separations"] += 1
+    s = certificate_heuristic(eg, attacked, k)
+    if int(np.sum(s & attacked)) < tau:
+        _add_cert(state, master, orbit, minimalise(eg, s, k, attacked))
+        return None
+    status, rho, restore, _ = exact_restore(eg, attacked, k, state["cuts"], deadline, stats, augment)
+    if status != OPTIMAL:
+        raise _OutOfTime
+    if rho >= tau:
+        return restore
+    _add_cert(state, master, orbit, minimalise(eg, ~attacked | restore, k, attacked))
+    return None
+
+
+def _node_lp(
+    eg: EdgeGraph,
+    k: int,
+    tau: int,
+    size: int,
+    state: dict,
+    master: Any,
+    orbit: OrbitPool,
+    deadline: float | None,
+    stats: dict,
+    augment: Any,
+) -> np.ndarray | None:
+    """The master LP at the current bounds, separated exactly; None when no attack of ``size``
+    edges can satisfy it (LP infeasible or above ``size``), else the fractional point."""
+    m = eg.m
+    for _ in range(EXACT_LP_ROUNDS):
+        rem = _remaining(deadline)
+        if rem is not None and rem <= 0:
+            raise _OutOfTime
+        sol = master.solve(integer=False, time_limit=rem)
+        stats["lp"] += 1
+        if sol.status == INFEASIBLE:
+            return None
+        if sol.status != OPTIMAL:
+            raise _OutOfTime
+        if sol.objective > size + EPS:
+            return None
+        y = np.clip(sol.x, 0.0, 1.0)
+        if _add_images(state, master, orbit, y, tau):
+            continue
+        s = certificate_heuristic(eg, y > 0.5, k, weight=y + 1e-9 * np.arange(m)[::-1])
+        if float(y[s].sum()) < tau - EPS:
+            _add_cert(state, master, orbit, minimalise(eg, s, k, y > 0.5))
+            continue
+        stats["exact_lp"] = stats.get("exact_lp", 0) + 1
+        status, cert = weighted_certificate(eg, y, k, tau - EPS, state["cuts"], deadline, stats, augment)
+        if status == TIME_LIMIT:
+            raise _OutOfTime
+        if status == OPTIMAL and float(y[cert].sum()) < tau - EPS:
+            _add_cert(state, master, orbit, cert)
+            continue
+        return y
+    raise _OutOfTime  # pragma: no cover - EXACT_LP_ROUNDS is far above what any graph needed
+
+
+def _orbital_search(
+    eg: EdgeGraph,
+    k: int,
+    tau: int,
+    size: int,
+    state: dict,
+    master: Any,
+    orbit: OrbitPool,
+    deadline: float | None,
+    stats: dict,
+    augment: Any,
+) -> tuple[str, np.ndarray | None, np.ndarray | None]:
+    """Is there an attack of exactly ``size`` edges with ρ_t ≥ τ? Orbital branching.
+
+    Depth-first branch-and-bound on the master LP, every node separated exactly, branching on
+    an orbit O of the edges under the automorphisms that keep the node's fixings: one child
+    fixes a representative e ∈ O to 1 (by symmetry it stands for every attack using some edge
+    of O), the other fixes all of O to 0 (Ostrowski, Linderoth, Rossi and Smriglio, "Orbital
+    branching", Math. Program. 2011). Every row found is global, so the pool only grows.
+    Returns ("found", attack, restore), ("infeasible", None, None) or ("gave_up", None, None)
+    after ORBITAL_NODES nodes; raises _OutOfTime at the deadline.
+    """
+    perms = orbit.perms
+    empty = np.zeros(0, dtype=np.int64)
+    stack: list[tuple[np.ndarray, np.ndarray]] = [(empty, empty)]
+    nodes = 0
+    try:
+        while stack:
+            ones, zeros = stack.pop()
+            nodes += 1
+            stats["orbital_nodes"] = stats.get("orbital_nodes", 0) + 1
+            if nodes > ORBITAL_NODES:
+                return "gave_up", None, None
+            master.set_fixings(ones, zeros)
+            y = _node_lp(eg, k, tau, size, state, master, orbit, deadline, stats, augment)
+            if y is None:
+                continue
+            frac = (y > EPS) & (y < 1 - EPS)
+            if not frac.any():
+                attacked = y > 0.5
+                restore = _check_attack(eg, k, tau, attacked, state, master, orbit, deadline, stats, augment)
+                if restore is not None:
+                    return "found", attacked, restore
+                stack.append((ones, zeros))  # a row was added: solve this node again
+                continue
+            e = int(np.flatnonzero(frac)[np.argmax(y[frac])])
+            label = edge_orbits(stabiliser(perms, ones, zeros))
+            orb = np.flatnonzero(label == label[e])
+            stack.append((ones, np.union1d(zeros, orb)))
+            stack.append((np.union1d(ones, [e]), zeros))
+        return "infeasible", None, None
+    finally:
+        master.set_fixings(empty, empty)
+
+
 def _solve_tau(
     eg: EdgeGraph,
     k: int,
@@ -548,6 +688,8 @@ def _solve_tau(
         return stop
     exact_done = not EXACT_LP
     tried_extend = False
+    orbital_ok = hasattr(master, "set_fixings") and len(orbit.perms) >= ORBITAL_MIN_GROUP
+    orbital_tried = use_orbital = False
     while True:
         if lb > m:
             state["done"] = True
@@ -566,7 +708,34 @@ def _solve_tau(
                 if lb2 > lb:
                     lb, tried_extend = lb2, False
                 continue
-        stop, sol = _master_step(master, True, deadline, state, tau, lb, stats)
+        if use_orbital:
+            use_orbital = False
+            try:
+                verdict, attack, restore = _orbital_search(
+                    eg, k, tau, lb, state, master, orbit, deadline, stats, augment
+                )
+            except _OutOfTime:
+                state["pending"] = {"tau": tau, "lower": lb}
+                return TIME_LIMIT
+            if verdict == "found":
+                return _accept(state, np.flatnonzero(attack).tolist(), np.flatnonzero(restore).tolist(), m)
+            if verdict == "infeasible":  # proven: no attack of lb edges forces τ restorations
+                lb += 1
+                if lb >= hint_ub:
+                    return _accept(state, hint["attack"][tau - 1], [], m)
+                continue
+        short = orbital_ok and exact_done and not orbital_tried
+        mip_deadline = deadline
+        if short:  # HiGHS first, briefly; a symmetric proof it cannot finish goes to orbital B&B
+            mip_deadline = time.time() + MIP_FIRST_SECONDS
+            if deadline is not None:
+                mip_deadline = min(mip_deadline, deadline)
+        stop, sol = _master_step(master, True, mip_deadline, state, tau, lb, stats)
+        real_time_left = deadline is None or time.time() < deadline
+        if short and real_time_left and (stop == TIME_LIMIT or (stop is None and sol.status == TIME_LIMIT)):
+            state["pending"] = None  # only the short budget ran out
+            orbital_tried = use_orbital = True
+            continue
         if stop is not None:
             return stop
         if sol.status != OPTIMAL:
