@@ -242,3 +242,21 @@ def test_stabiliser_and_orbits():
     assert all(p[0] == 0 for p in stab)
     labels = edge_orbits(stab)
     assert len(set(labels.tolist())) == 4  # {e0}, the opposite edge, two pairs
+
+
+def test_master_time_limit_counts_from_this_solve():
+    """HiGHS compares time_limit with the object's accumulated run clock; a long-lived master
+    must add its budget to what earlier solves used, or it stops early with "time_limit"."""
+    from resgame_milp.matrix.milp.highs import CoverMaster
+
+    master = CoverMaster(6)
+    master.add([np.arange(3, dtype=np.int32), np.arange(3, 6, dtype=np.int32)])
+    master.set_targets(1, 0)
+    for _ in range(3):
+        master.solve(integer=True)
+    used = master.h.getRunTime()
+    sol = master.solve(integer=False, time_limit=5.0)
+    assert sol.status == "optimal"
+    limit = master.h.getOptionValue("time_limit")
+    limit = limit[1] if isinstance(limit, tuple) else limit
+    assert used + 5.0 - 1e-9 <= limit <= master.h.getRunTime() + 5.0

@@ -148,7 +148,11 @@ class CoverMaster:
 
     def solve(self, integer: bool, time_limit: float | None = None, start: np.ndarray | None = None) -> Solve:
         self._set_integer(integer)
-        self.h.setOptionValue("time_limit", INF if time_limit is None else max(time_limit, 1e-3))
+        # HiGHS compares time_limit with the run clock of this object, which accumulates over
+        # all earlier runs: the budget of this solve goes on top of what was used so far
+        # (found when a level stopped with "time_limit" 55 s before its deadline)
+        used = self.h.getRunTime()
+        self.h.setOptionValue("time_limit", INF if time_limit is None else used + max(time_limit, 1e-3))
         if integer and start is not None:
             sol = highspy.HighsSolution()
             sol.col_value = list(map(float, start))
