@@ -26,6 +26,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -112,6 +113,23 @@ def minimalise(eg: EdgeGraph, s: np.ndarray, k: int, attacked: np.ndarray) -> np
     return eg.reverse_delete(s, k, order)
 
 
+def _cut_rows(
+    eg: EdgeGraph, cuts: list[list[int]], k: int, columns: np.ndarray, pos: np.ndarray
+) -> tuple[list[np.ndarray], list[int]]:
+    """Rows Σ_{e ∈ δ(U) ∩ C} x_e ≥ k − |δ(U) \\ C| of the augmentation MILP for every node set U
+    in ``cuts`` still short of k (C = ``columns``, the edges it may choose; ``pos`` numbers them)."""
+    rows, rhs = [], []
+    for nodes in cuts:
+        side = np.zeros(eg.n, dtype=bool)
+        side[nodes] = True
+        cross = eg.crossing(side)
+        need = k - int(np.sum(cross & ~columns))
+        if need > 0:
+            rows.append(pos[np.flatnonzero(cross & columns)])
+            rhs.append(need)
+    return rows, rhs
+
+
 def exact_restore(
     eg: EdgeGraph,
     attacked: np.ndarray,
@@ -131,15 +149,7 @@ def exact_restore(
     pos[idx] = np.arange(idx.size)
     kept = ~attacked
     while True:
-        rows, rhs = [], []
-        for nodes in cuts:
-            side = np.zeros(eg.n, dtype=bool)
-            side[nodes] = True
-            cross = eg.crossing(side)
-            need = k - int(np.sum(cross & kept))
-            if need > 0:
-                rows.append(pos[np.flatnonzero(cross & attacked)])
-                rhs.append(need)
+        rows, rhs = _cut_rows(eg, cuts, k, attacked, pos)
         stats["augment"] = stats.get("augment", 0) + 1
         rem = _remaining(deadline)
         if rem is not None and rem <= 0:
@@ -180,15 +190,7 @@ def weighted_certificate(
     cost = y[idx]
     empty = np.zeros(eg.m, dtype=bool)
     while True:
-        rows, rhs = [], []
-        for nodes in cuts:
-            side = np.zeros(eg.n, dtype=bool)
-            side[nodes] = True
-            cross = eg.crossing(side)
-            need = k - int(np.sum(cross & free))
-            if need > 0:
-                rows.append(pos[np.flatnonzero(cross & heavy)])
-                rhs.append(need)
+        rows, rhs = _cut_rows(eg, cuts, k, heavy, pos)
         stats["augment"] = stats.get("augment", 0) + 1
         rem = _remaining(deadline)
         if rem is not None and rem <= 0:
@@ -409,20 +411,61 @@ def _accept(state: dict, attack: list[int], restore: list[int], m: int) -> str:
     return OPTIMAL
 
 
-def _lp_phase(
-    eg: EdgeGraph,
-    k: int,
-    tau: int,
-    lb: int,
-    state: dict,
-    master: Any,
-    orbit: OrbitPool,
-    deadline: float | None,
-    stats: dict,
-    augment: Any,
-    hint_ub: int,
-    exact: bool,
-) -> tuple[str | None, int]:
+@dataclass
+class _Target:
+    """Everything one target τ of one level works with (passed to its helpers as one value)."""
+
+    eg: EdgeGraph
+    k: int
+    tau: int
+    state: dict
+    master: Any
+    orbit: OrbitPool
+    deadline: float | None
+    stats: dict
+    augment: Any
+    hint_ub: int
+
+    def unpack(self) -> tuple:
+        return (
+            self.eg,
+            self.k,
+            self.tau,
+            self.state,
+            self.master,
+            self.orbit,
+            self.deadline,
+            self.stats,
+            self.augment,
+            self.hint_ub,
+        )
+
+
+def _separate_point(ctx: _Target, y: np.ndarray, exact: bool) -> bool | None:
+    """Pool a certificate row violated by the fractional point y: images of pooled rows first,
+    then reverse-delete on y, then (``exact``) the minimum-weight certificate MILP. True when a
+    row was added; False when none exists (exact) or none was found (heuristic only); None
+    when the exact separation ran out of time."""
+    eg, k, tau, state, master, orbit, deadline, stats, augment, _ = ctx.unpack()
+    if _add_images(state, master, orbit, y, tau):
+        return True
+    s = certificate_heuristic(eg, y > 0.5, k, weight=y + 1e-9 * np.arange(eg.m)[::-1])
+    if float(y[s].sum()) < tau - EPS:
+        _add_cert(state, master, orbit, minimalise(eg, s, k, y > 0.5))
+        return True
+    if not exact:
+        return False
+    stats["exact_lp"] = stats.get("exact_lp", 0) + 1
+    status, cert = weighted_certificate(eg, y, k, tau - EPS, state["cuts"], deadline, stats, augment)
+    if status == TIME_LIMIT:
+        return None
+    if status == OPTIMAL and float(y[cert].sum()) < tau - EPS:
+        _add_cert(state, master, orbit, cert)
+        return True
+    return False
+
+
+def _lp_phase(ctx: _Target, lb: int, exact: bool) -> tuple[str | None, int]:
     """Raise the lower bound ``lb`` on α_t(τ) by the LP relaxation of the master.
 
     Any subset of certificate rows gives a relaxation, so ⌈LP⌉ is a valid lower bound at
@@ -433,6 +476,7 @@ def _lp_phase(
     tried, where the heuristic rows alone stall at the trivial α_1(τ−1) + 1).
     Returns (a status to return from the target now, or None; the new lb).
     """
+    eg, k, tau, state, master, orbit, deadline, stats, augment, hint_ub = ctx.unpack()
     m = eg.m
     for _ in range(EXACT_LP_ROUNDS if exact else 40):
         stop, sol = _master_step(master, False, deadline, state, tau, lb, stats)
@@ -443,22 +487,46 @@ def _lp_phase(
         lb = max(lb, math.ceil(sol.objective - EPS))
         if lb >= hint_ub:
             return _accept(state, state["hint"]["attack"][tau - 1], [], m), lb
-        y = np.clip(sol.x, 0.0, 1.0)
-        if _add_images(state, master, orbit, y, tau):
-            continue
-        s = certificate_heuristic(eg, y > 0.5, k, weight=y + 1e-9 * np.arange(m)[::-1])
-        if float(y[s].sum()) < tau - EPS:
-            _add_cert(state, master, orbit, minimalise(eg, s, k, y > 0.5))
-            continue
-        if not exact:
-            break
-        stats["exact_lp"] = stats.get("exact_lp", 0) + 1
-        status, cert = weighted_certificate(eg, y, k, tau - EPS, state["cuts"], deadline, stats, augment)
-        if status == OPTIMAL and float(y[cert].sum()) < tau - EPS:
-            _add_cert(state, master, orbit, cert)
+        if _separate_point(ctx, np.clip(sol.x, 0.0, 1.0), exact):
             continue
         break
     return None, lb
+
+
+class _OutOfTime(Exception):
+    pass
+
+
+def _check_attack(ctx: _Target, attacked: np.ndarray, extra: bool = False) -> np.ndarray | None:
+    """The restoration if ρ_t(attacked) ≥ τ (exact), else None after pooling violated rows:
+    images of pooled rows, the reverse-delete certificate (with ``extra``, also up to
+    EXTRA_CERTS randomised orders of it: more rows per expensive master solve), or the
+    certificate left by the exact restoration. Raises _OutOfTime at the deadline."""
+    eg, k, tau, state, master, orbit, deadline, stats, augment, hint_ub = ctx.unpack()
+    if _add_images(state, master, orbit, attacked.astype(float), tau):
+        return None
+    stats["separations"] += 1
+    s = certificate_heuristic(eg, attacked, k)
+    if int(np.sum(s & attacked)) < tau:
+        _add_cert(state, master, orbit, minimalise(eg, s, k, attacked))
+        if extra:
+            rng = np.random.default_rng(len(state["pool"]))
+            seen = {tuple(state["pool"][-1])}
+            for _ in range(EXTRA_CERTS):
+                weight = attacked + 0.5 * rng.random(eg.m)
+                more = minimalise(eg, certificate_heuristic(eg, attacked, k, weight=weight), k, attacked)
+                key = tuple(np.flatnonzero(more).tolist())
+                if int(np.sum(more & attacked)) < tau and key not in seen:
+                    seen.add(key)
+                    _add_cert(state, master, orbit, more)
+        return None
+    status, rho, restore, _ = exact_restore(eg, attacked, k, state["cuts"], deadline, stats, augment)
+    if status != OPTIMAL:
+        raise _OutOfTime
+    if rho >= tau:
+        return restore
+    _add_cert(state, master, orbit, minimalise(eg, ~attacked | restore, k, attacked))
+    return None
 
 
 def _extension_pairs(inc: np.ndarray, base: np.ndarray, tau: int, j: int) -> list[tuple[int, ...]]:
@@ -481,26 +549,14 @@ def _extension_pairs(inc: np.ndarray, base: np.ndarray, tau: int, j: int) -> lis
     return [(int(free[x]), int(free[y])) for x, y in zip(a.tolist(), b.tolist(), strict=True)]
 
 
-def _extend_previous(
-    eg: EdgeGraph,
-    k: int,
-    tau: int,
-    lb: int,
-    state: dict,
-    master: Any,
-    orbit: OrbitPool,
-    deadline: float | None,
-    stats: dict,
-    augment: Any,
-    hint_ub: int,
-    tries: int = 6,
-) -> str | None:
+def _extend_previous(ctx: _Target, lb: int, tries: int = 6) -> str | None:
     """Primal heuristic before the integer master: the witness of τ − 1 plus one or two edges.
 
     α_t(τ) ≥ lb is proven, so an attack of exactly lb edges with ρ_t ≥ τ settles the target.
     Candidates must already meet every pooled row (a matrix product picks the pairs); each is
     then checked like a master solution, and every failure adds rows to the master.
     """
+    eg, k, tau, state, master, orbit, deadline, stats, augment, hint_ub = ctx.unpack()
     if not state["attack"]:
         return None
     base = np.zeros(eg.m, dtype=bool)
@@ -513,69 +569,19 @@ def _extend_previous(
         attacked = base.copy()
         attacked[list(cand)] = True
         stats["extensions"] = stats.get("extensions", 0) + 1
-        if _add_images(state, master, orbit, attacked.astype(float), tau):
-            continue
-        s = certificate_heuristic(eg, attacked, k)
-        if int(np.sum(s & attacked)) < tau:
-            _add_cert(state, master, orbit, minimalise(eg, s, k, attacked))
-            continue
-        status, rho, restore, _ = exact_restore(eg, attacked, k, state["cuts"], deadline, stats, augment)
-        if status != OPTIMAL:
-            return None
-        if rho >= tau:
+        try:
+            restore = _check_attack(ctx, attacked)
+        except _OutOfTime:
+            return None  # the caller meets the deadline at its next solve
+        if restore is not None:
             return _accept(state, np.flatnonzero(attacked).tolist(), np.flatnonzero(restore).tolist(), eg.m)
-        _add_cert(state, master, orbit, minimalise(eg, ~attacked | restore, k, attacked))
     return None
 
 
-class _OutOfTime(Exception):
-    pass
-
-
-def _check_attack(
-    eg: EdgeGraph,
-    k: int,
-    tau: int,
-    attacked: np.ndarray,
-    state: dict,
-    master: Any,
-    orbit: OrbitPool,
-    deadline: float | None,
-    stats: dict,
-    augment: Any,
-) -> np.ndarray | None:
-    """The restoration if ρ_t(attacked) ≥ τ (exact), else None after pooling a violated row."""
-    if _add_images(state, master, orbit, attacked.astype(float), tau):
-        return None
-    stats["separations"] += 1
-    s = certificate_heuristic(eg, attacked, k)
-    if int(np.sum(s & attacked)) < tau:
-        _add_cert(state, master, orbit, minimalise(eg, s, k, attacked))
-        return None
-    status, rho, restore, _ = exact_restore(eg, attacked, k, state["cuts"], deadline, stats, augment)
-    if status != OPTIMAL:
-        raise _OutOfTime
-    if rho >= tau:
-        return restore
-    _add_cert(state, master, orbit, minimalise(eg, ~attacked | restore, k, attacked))
-    return None
-
-
-def _node_lp(
-    eg: EdgeGraph,
-    k: int,
-    tau: int,
-    size: int,
-    state: dict,
-    master: Any,
-    orbit: OrbitPool,
-    deadline: float | None,
-    stats: dict,
-    augment: Any,
-) -> np.ndarray | None:
+def _node_lp(ctx: _Target, size: int) -> np.ndarray | None:
     """The master LP at the current bounds, separated exactly; None when no attack of ``size``
     edges can satisfy it (LP infeasible or above ``size``), else the fractional point."""
-    m = eg.m
+    eg, k, tau, state, master, orbit, deadline, stats, augment, hint_ub = ctx.unpack()
     for _ in range(EXACT_LP_ROUNDS):
         rem = _remaining(deadline)
         if rem is not None and rem <= 0:
@@ -589,35 +595,16 @@ def _node_lp(
         if sol.objective > size + EPS:
             return None
         y = np.clip(sol.x, 0.0, 1.0)
-        if _add_images(state, master, orbit, y, tau):
-            continue
-        s = certificate_heuristic(eg, y > 0.5, k, weight=y + 1e-9 * np.arange(m)[::-1])
-        if float(y[s].sum()) < tau - EPS:
-            _add_cert(state, master, orbit, minimalise(eg, s, k, y > 0.5))
-            continue
-        stats["exact_lp"] = stats.get("exact_lp", 0) + 1
-        status, cert = weighted_certificate(eg, y, k, tau - EPS, state["cuts"], deadline, stats, augment)
-        if status == TIME_LIMIT:
+        added = _separate_point(ctx, y, True)
+        if added is None:
             raise _OutOfTime
-        if status == OPTIMAL and float(y[cert].sum()) < tau - EPS:
-            _add_cert(state, master, orbit, cert)
+        if added:
             continue
         return y
     raise _OutOfTime  # pragma: no cover - EXACT_LP_ROUNDS is far above what any graph needed
 
 
-def _orbital_search(
-    eg: EdgeGraph,
-    k: int,
-    tau: int,
-    size: int,
-    state: dict,
-    master: Any,
-    orbit: OrbitPool,
-    deadline: float | None,
-    stats: dict,
-    augment: Any,
-) -> tuple[str, np.ndarray | None, np.ndarray | None]:
+def _orbital_search(ctx: _Target, size: int) -> tuple[str, np.ndarray | None, np.ndarray | None]:
     """Is there an attack of exactly ``size`` edges with ρ_t ≥ τ? Orbital branching.
 
     Depth-first branch-and-bound on the master LP, every node separated exactly, branching on
@@ -628,6 +615,7 @@ def _orbital_search(
     Returns ("found", attack, restore), ("infeasible", None, None) or ("gave_up", None, None)
     after ORBITAL_NODES nodes; raises _OutOfTime at the deadline.
     """
+    eg, k, tau, state, master, orbit, deadline, stats, augment, hint_ub = ctx.unpack()
     perms = orbit.perms
     empty = np.zeros(0, dtype=np.int64)
     stack: list[tuple[np.ndarray, np.ndarray]] = [(empty, empty)]
@@ -640,13 +628,13 @@ def _orbital_search(
             if nodes > ORBITAL_NODES:
                 return "gave_up", None, None
             master.set_fixings(ones, zeros)
-            y = _node_lp(eg, k, tau, size, state, master, orbit, deadline, stats, augment)
+            y = _node_lp(ctx, size)
             if y is None:
                 continue
             frac = (y > EPS) & (y < 1 - EPS)
             if not frac.any():
                 attacked = y > 0.5
-                restore = _check_attack(eg, k, tau, attacked, state, master, orbit, deadline, stats, augment)
+                restore = _check_attack(ctx, attacked)
                 if restore is not None:
                     return "found", attacked, restore
                 stack.append((ones, zeros))  # a row was added: solve this node again
@@ -681,9 +669,8 @@ def _solve_tau(
     # (it is not passed as a MIP start: measured, that slows HiGHS down several times)
     if lb >= hint_ub:
         return _accept(state, hint["attack"][tau - 1], [], m)
-    args = (eg, k, tau)
-    rest = (state, master, orbit, deadline, stats, augment, hint_ub)
-    stop, lb = _lp_phase(*args, lb, *rest, exact=False)
+    ctx = _Target(eg, k, tau, state, master, orbit, deadline, stats, augment, hint_ub)
+    stop, lb = _lp_phase(ctx, lb, exact=False)
     if stop is not None:
         return stop
     exact_done = not EXACT_LP
@@ -697,12 +684,12 @@ def _solve_tau(
         master.set_targets(tau, lb)
         if not tried_extend:
             tried_extend = True
-            stop = _extend_previous(*args, lb, *rest)
+            stop = _extend_previous(ctx, lb)
             if stop is not None:
                 return stop
             if EXACT_BEFORE_MIP and not exact_done:
                 exact_done = True
-                stop, lb2 = _lp_phase(*args, lb, *rest, exact=True)
+                stop, lb2 = _lp_phase(ctx, lb, exact=True)
                 if stop is not None:
                     return stop
                 if lb2 > lb:
@@ -711,9 +698,7 @@ def _solve_tau(
         if use_orbital:
             use_orbital = False
             try:
-                verdict, attack, restore = _orbital_search(
-                    eg, k, tau, lb, state, master, orbit, deadline, stats, augment
-                )
+                verdict, attack, restore = _orbital_search(ctx, lb)
             except _OutOfTime:
                 state["pending"] = {"tau": tau, "lower": lb}
                 return TIME_LIMIT
@@ -747,33 +732,16 @@ def _solve_tau(
         lb = max(lb, size)
         if lb >= hint_ub:
             return _accept(state, hint["attack"][tau - 1], [], m)
-        if _add_images(state, master, orbit, attacked.astype(float), tau):
-            continue
-        stats["separations"] += 1
-        s = certificate_heuristic(eg, attacked, k)
-        if int(np.sum(s & attacked)) < tau:
-            _add_cert(state, master, orbit, minimalise(eg, s, k, attacked))
-            # more violated rows per (expensive) master solve: other orders of the attack
-            rng = np.random.default_rng(len(state["pool"]))
-            seen = {tuple(state["pool"][-1])}
-            for _ in range(EXTRA_CERTS):
-                weight = attacked + 0.5 * rng.random(m)
-                extra = minimalise(eg, certificate_heuristic(eg, attacked, k, weight=weight), k, attacked)
-                key = tuple(np.flatnonzero(extra).tolist())
-                if int(np.sum(extra & attacked)) < tau and key not in seen:
-                    seen.add(key)
-                    _add_cert(state, master, orbit, extra)
-        else:
-            status, rho, restore, _ = exact_restore(eg, attacked, k, state["cuts"], deadline, stats, augment)
-            if status != OPTIMAL:
-                state["pending"] = {"tau": tau, "lower": lb}
-                return TIME_LIMIT
-            if rho >= tau:
-                return _accept(state, np.flatnonzero(attacked).tolist(), np.flatnonzero(restore).tolist(), m)
-            _add_cert(state, master, orbit, minimalise(eg, ~attacked | restore, k, attacked))
+        try:
+            restore = _check_attack(ctx, attacked, extra=True)
+        except _OutOfTime:
+            state["pending"] = {"tau": tau, "lower": lb}
+            return TIME_LIMIT
+        if restore is not None:
+            return _accept(state, np.flatnonzero(attacked).tolist(), np.flatnonzero(restore).tolist(), m)
         if not exact_done:
             # the master's first candidate failed: α_t(τ) may exceed lb, so tighten the LP first
             exact_done = True
-            stop, lb = _lp_phase(*args, lb, *rest, exact=True)
+            stop, lb = _lp_phase(ctx, lb, exact=True)
             if stop is not None:
                 return stop
