@@ -16,6 +16,8 @@ back to the k-cut MILP. Witness cut sets are recovered by backtracking the store
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+
 import numpy as np
 
 from .graphops import EdgeGraph
@@ -31,10 +33,10 @@ def _growth(nb: set[int], done: list[bool], left: list[int], w: int) -> tuple[in
     return (int(left[w] > 0) - closes, -sum(1 for x in nb if done[x]))
 
 
-def _order(eg: EdgeGraph, tries: int = 12) -> tuple[list[int], int]:
-    """A node order with a small maximum frontier (greedy, several starts)."""
-    nbrs = [set() for _ in range(eg.n)]
-    for a, b in zip(eg.u.tolist(), eg.v.tolist(), strict=True):
+def node_order(n: int, edges: Iterable[tuple[int, int]], tries: int = 12) -> tuple[list[int], int]:
+    """A node order with a small maximum frontier (greedy, several starts), and that width."""
+    nbrs: list[set[int]] = [set() for _ in range(n)]
+    for a, b in edges:
         nbrs[a].add(b)
         nbrs[b].add(a)
     deg = np.array([len(x) for x in nbrs])
@@ -43,7 +45,7 @@ def _order(eg: EdgeGraph, tries: int = 12) -> tuple[list[int], int]:
     )
     best: tuple[list[int], int] | None = None
     for s in dict.fromkeys(int(x) for x in starts):
-        done = [False] * eg.n
+        done = [False] * n
         left = [len(x) for x in nbrs]  # unprocessed neighbours
         order = []
         frontier: set[int] = set()
@@ -57,9 +59,9 @@ def _order(eg: EdgeGraph, tries: int = 12) -> tuple[list[int], int]:
             frontier.add(cur)
             frontier = {x for x in frontier if left[x] > 0}
             width = max(width, len(frontier) + 1)
-            if len(order) == eg.n:
+            if len(order) == n:
                 break
-            cand = {w for x in frontier for w in nbrs[x] if not done[w]} or {i for i in range(eg.n) if not done[i]}
+            cand = {w for x in frontier for w in nbrs[x] if not done[w]} or {i for i in range(n) if not done[i]}
 
             cur = min(cand, key=lambda w: (_growth(nbrs[w], done, left, w), w))
         if best is None or width < best[1]:
@@ -77,7 +79,7 @@ def column0_by_dp(eg: EdgeGraph) -> tuple[np.ndarray, list[np.ndarray]] | None:
     """(kmax, witnesses): kmax[a] = most components after deleting exactly a edges, and for
     every k = 2..n an edge mask of a minimum k-way cut. None if the graph is too wide."""
     m = eg.m
-    order, width = _order(eg)
+    order, width = node_order(eg.n, zip(eg.u.tolist(), eg.v.tolist(), strict=True))
     if width > MAX_FRONTIER:
         return None
     pos = {v: i for i, v in enumerate(order)}

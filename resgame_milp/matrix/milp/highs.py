@@ -182,9 +182,9 @@ def solve_augmentation(
     """min Σ c_i x_i  s.t.  Σ_{i ∈ row} x_i ≥ rhs_row,  x ∈ {0,1}^{m_attacked} (columns = attacked
     edges; c = 1 unless ``cost`` is given, as in the LP phase's weighted separation).
 
-    With ``cutoff`` only solutions of cost below it are wanted: the first one found is
-    returned with status "optimal" (it need not be the cheapest), and "infeasible" means
-    proven that none exists."""
+    With ``cutoff`` only solutions of cost below it are wanted (HiGHS ``objective_bound``): the
+    cheapest one is returned with status "optimal" (the deepest row for the LP phase), and
+    "infeasible" means proven that none exists."""
     if not cut_rows:  # nothing to repair (HiGHS reports an empty model as "empty", not optimal)
         return Solve(OPTIMAL if cutoff is None or cutoff > 0 else INFEASIBLE, 0.0, 0.0, np.zeros(m_attacked))
     if m_attacked == 0:  # rows to satisfy and no column to do it
@@ -194,7 +194,6 @@ def solve_augmentation(
         h.setOptionValue("mip_abs_gap", 1e-7)
     if cutoff is not None:
         h.setOptionValue("objective_bound", float(cutoff))
-        pass  # the cheapest below the cutoff (the deepest row), not the first found
     lp = highspy.HighsLp()
     lp.num_col_ = m_attacked
     lp.num_row_ = len(cut_rows)
@@ -222,7 +221,7 @@ def solve_augmentation(
     st = _status(h)
     info = h.getInfo()
     if cutoff is not None and st != TIME_LIMIT:
-        # solution limit or optimal with a solution below the cutoff: found; otherwise none exists
+        # a solution below the cutoff: found; otherwise the bound proved that none exists
         found = info.primal_solution_status == 2 and info.objective_function_value < cutoff
         st = OPTIMAL if found else INFEASIBLE
     x = np.asarray(h.getSolution().col_value, dtype=float) if st in (OPTIMAL, TIME_LIMIT) else np.zeros(m_attacked)

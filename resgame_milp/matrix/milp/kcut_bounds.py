@@ -145,23 +145,15 @@ class BoundaryDP:
     """
 
     def __init__(self, n: int, edges: list[tuple[int, int]], max_width: int = MAX_BOUNDARY_WIDTH):
-        from .column0_dp import _order
+        from .column0_dp import node_order
 
         self.n = n
         self.beta: np.ndarray | None = None
-        if n == 1:
-            self.beta = np.zeros(2, dtype=np.int64)
-            self._ops: list[tuple] = [("intro", 0, 0), ("forget", 0, 0, np.array([[False, True]]))]
-            return
         nbrs: list[list[int]] = [[] for _ in range(n)]
         for a, b in edges:
             nbrs[a].append(b)
             nbrs[b].append(a)
-        shim = EdgeGraph.__new__(EdgeGraph)
-        shim.n = n
-        shim.u = np.array([a for a, _ in edges], dtype=np.int32)
-        shim.v = np.array([b for _, b in edges], dtype=np.int32)
-        order, width = _order(shim)
+        order, width = node_order(n, edges)
         if width > max_width:
             return
         pos = {v: i for i, v in enumerate(order)}

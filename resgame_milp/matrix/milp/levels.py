@@ -425,6 +425,7 @@ class _Target:
     stats: dict
     augment: Any
     hint_ub: int
+    hint_attack: list[list[int]]  # column 0's witnesses: α_t(τ) ≤ α_0(τ) with the same attack
 
     def unpack(self) -> tuple:
         return (
@@ -486,7 +487,7 @@ def _lp_phase(ctx: _Target, lb: int, exact: bool) -> tuple[str | None, int]:
             break
         lb = max(lb, math.ceil(sol.objective - EPS))
         if lb >= hint_ub:
-            return _accept(state, state["hint"]["attack"][tau - 1], [], m), lb
+            return _accept(state, ctx.hint_attack[tau - 1], [], m), lb
         if _separate_point(ctx, np.clip(sol.x, 0.0, 1.0), exact):
             continue
         break
@@ -664,12 +665,11 @@ def _solve_tau(
     m = eg.m
     # Column 0 bounds every level: ρ_t ≥ ρ_0, so α_t(τ) ≤ α_0(τ) with the same witness.
     hint = state.get("hint") or {"alpha": [], "attack": []}
-    state["hint"] = hint
     hint_ub = hint["alpha"][tau - 1] if tau <= len(hint["alpha"]) else m + 1
     # (it is not passed as a MIP start: measured, that slows HiGHS down several times)
     if lb >= hint_ub:
         return _accept(state, hint["attack"][tau - 1], [], m)
-    ctx = _Target(eg, k, tau, state, master, orbit, deadline, stats, augment, hint_ub)
+    ctx = _Target(eg, k, tau, state, master, orbit, deadline, stats, augment, hint_ub, hint["attack"])
     stop, lb = _lp_phase(ctx, lb, exact=False)
     if stop is not None:
         return stop

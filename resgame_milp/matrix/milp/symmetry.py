@@ -16,6 +16,7 @@ certificate incidence matrix.
 
 from __future__ import annotations
 
+import functools
 import time
 
 import numpy as np
@@ -147,12 +148,14 @@ def _in_orbit(gens: list[np.ndarray], v: int, w: int, n: int) -> bool:
     return False
 
 
+@functools.lru_cache(maxsize=8)
 def edge_automorphisms(net: Network, max_group: int = MAX_GROUP, seconds: float = SEARCH_SECONDS) -> np.ndarray:
-    """Automorphisms of ``net`` as edge permutations, shape (g, M), identity first.
+    """Automorphisms of ``net`` as edge permutations, shape (g, M), identity first (read-only).
 
     Generators come from :func:`vertex_automorphism_generators` (time-bounded); the group they
     generate is closed under composition up to ``max_group`` elements (a subgroup at worst,
-    which is enough: every element gives valid rows).
+    which is enough: every element gives valid rows). Cached per process, so the levels of
+    one matrix search once, not once each.
     """
     index = {e: i for i, e in enumerate(net.edges)}
     ident = tuple(range(net.m))
@@ -161,7 +164,9 @@ def edge_automorphisms(net: Network, max_group: int = MAX_GROUP, seconds: float 
         gens.append(np.asarray([index[(min(p[a], p[b]), max(p[a], p[b]))] for a, b in net.edges]))
     group = _closure(gens, max_group) if gens else {ident}
     rest = sorted(group - {ident})
-    return np.asarray([ident, *rest], dtype=np.int32).reshape(-1, net.m)
+    perms = np.asarray([ident, *rest], dtype=np.int32).reshape(-1, net.m)
+    perms.setflags(write=False)  # shared through the cache
+    return perms
 
 
 def _closure(gens: list[np.ndarray], max_group: int) -> set[tuple[int, ...]]:
