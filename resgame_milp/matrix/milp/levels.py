@@ -369,22 +369,6 @@ def _solve_column0(
             on_progress(state)
 
 
-def _add_cert(state: dict, master: Any, orbit: OrbitPool, s: np.ndarray) -> None:
-    idx = np.flatnonzero(s).astype(np.int32)
-    if orbit.add(idx):
-        state["pool"].append(idx.tolist())
-        master.add([idx])
-
-
-def _add_images(state: dict, master: Any, orbit: OrbitPool, y: np.ndarray, tau: int) -> bool:
-    """Add the images of pooled certificates that ``y`` violates; True if there were any."""
-    rows = orbit.violated(y, tau, ORBIT_ROWS)
-    if rows:
-        state["pool"].extend(r.tolist() for r in rows)
-        master.add(rows)
-    return bool(rows)
-
-
 def _master_step(
     master: Any, integer: bool, deadline: float | None, state: dict, tau: int, lb: int, stats: dict
 ) -> tuple[str | None, Any]:
@@ -427,19 +411,20 @@ class _Target:
     hint_ub: int
     hint_attack: list[list[int]]  # column 0's witnesses: α_t(τ) ≤ α_0(τ) with the same attack
 
-    def unpack(self) -> tuple:
-        return (
-            self.eg,
-            self.k,
-            self.tau,
-            self.state,
-            self.master,
-            self.orbit,
-            self.deadline,
-            self.stats,
-            self.augment,
-            self.hint_ub,
-        )
+    def add_cert(self, s: np.ndarray) -> None:
+        """Pool certificate S (an edge mask) in the level state, the orbit pool and the master."""
+        idx = np.flatnonzero(s).astype(np.int32)
+        if self.orbit.add(idx):
+            self.state["pool"].append(idx.tolist())
+            self.master.add([idx])
+
+    def add_images(self, y: np.ndarray) -> bool:
+        """Pool the images of pooled certificates that ``y`` violates; True if there were any."""
+        rows = self.orbit.violated(y, self.tau, ORBIT_ROWS)
+        if rows:
+            self.state["pool"].extend(r.tolist() for r in rows)
+            self.master.add(rows)
+        return bool(rows)
 
 
 def _separate_point(ctx: _Target, y: np.ndarray, exact: bool) -> bool | None:
@@ -447,21 +432,22 @@ def _separate_point(ctx: _Target, y: np.ndarray, exact: bool) -> bool | None:
     then reverse-delete on y, then (``exact``) the minimum-weight certificate MILP. True when a
     row was added; False when none exists (exact) or none was found (heuristic only); None
     when the exact separation ran out of time."""
-    eg, k, tau, state, master, orbit, deadline, stats, augment, _ = ctx.unpack()
-    if _add_images(state, master, orbit, y, tau):
+    if ctx.add_images(y):
         return True
-    s = certificate_heuristic(eg, y > 0.5, k, weight=y + 1e-9 * np.arange(eg.m)[::-1])
-    if float(y[s].sum()) < tau - EPS:
-        _add_cert(state, master, orbit, minimalise(eg, s, k, y > 0.5))
+    s = certificate_heuristic(ctx.eg, y > 0.5, ctx.k, weight=y + 1e-9 * np.arange(ctx.eg.m)[::-1])
+    if float(y[s].sum()) < ctx.tau - EPS:
+        ctx.add_cert(minimalise(ctx.eg, s, ctx.k, y > 0.5))
         return True
     if not exact:
         return False
-    stats["exact_lp"] = stats.get("exact_lp", 0) + 1
-    status, cert = weighted_certificate(eg, y, k, tau - EPS, state["cuts"], deadline, stats, augment)
+    ctx.stats["exact_lp"] = ctx.stats.get("exact_lp", 0) + 1
+    status, cert = weighted_certificate(
+        ctx.eg, y, ctx.k, ctx.tau - EPS, ctx.state["cuts"], ctx.deadline, ctx.stats, ctx.augment
+    )
     if status == TIME_LIMIT:
         return None
-    if status == OPTIMAL and float(y[cert].sum()) < tau - EPS:
-        _add_cert(state, master, orbit, cert)
+    if status == OPTIMAL and float(y[cert].sum()) < ctx.tau - EPS:
+        ctx.add_cert(cert)
         return True
     return False
 
@@ -477,17 +463,16 @@ def _lp_phase(ctx: _Target, lb: int, exact: bool) -> tuple[str | None, int]:
     tried, where the heuristic rows alone stall at the trivial α_1(τ−1) + 1).
     Returns (a status to return from the target now, or None; the new lb).
     """
-    eg, k, tau, state, master, orbit, deadline, stats, augment, hint_ub = ctx.unpack()
-    m = eg.m
+    m = ctx.eg.m
     for _ in range(EXACT_LP_ROUNDS if exact else 40):
-        stop, sol = _master_step(master, False, deadline, state, tau, lb, stats)
+        stop, sol = _master_step(ctx.master, False, ctx.deadline, ctx.state, ctx.tau, lb, ctx.stats)
         if stop is not None:
             return stop, lb
         if sol.status != OPTIMAL:
             break
         lb = max(lb, math.ceil(sol.objective - EPS))
-        if lb >= hint_ub:
-            return _accept(state, ctx.hint_attack[tau - 1], [], m), lb
+        if lb >= ctx.hint_ub:
+            return _accept(ctx.state, ctx.hint_attack[ctx.tau - 1], [], m), lb
         if _separate_point(ctx, np.clip(sol.x, 0.0, 1.0), exact):
             continue
         break
@@ -503,30 +488,33 @@ def _check_attack(ctx: _Target, attacked: np.ndarray, extra: bool = False) -> np
     images of pooled rows, the reverse-delete certificate (with ``extra``, also up to
     EXTRA_CERTS randomised orders of it: more rows per expensive master solve), or the
     certificate left by the exact restoration. Raises _OutOfTime at the deadline."""
-    eg, k, tau, state, master, orbit, deadline, stats, augment, hint_ub = ctx.unpack()
-    if _add_images(state, master, orbit, attacked.astype(float), tau):
+    if ctx.add_images(attacked.astype(float)):
         return None
-    stats["separations"] += 1
-    s = certificate_heuristic(eg, attacked, k)
-    if int(np.sum(s & attacked)) < tau:
-        _add_cert(state, master, orbit, minimalise(eg, s, k, attacked))
+    ctx.stats["separations"] += 1
+    s = certificate_heuristic(ctx.eg, attacked, ctx.k)
+    if int(np.sum(s & attacked)) < ctx.tau:
+        ctx.add_cert(minimalise(ctx.eg, s, ctx.k, attacked))
         if extra:
-            rng = np.random.default_rng(len(state["pool"]))
-            seen = {tuple(state["pool"][-1])}
+            rng = np.random.default_rng(len(ctx.state["pool"]))
+            seen = {tuple(ctx.state["pool"][-1])}
             for _ in range(EXTRA_CERTS):
-                weight = attacked + 0.5 * rng.random(eg.m)
-                more = minimalise(eg, certificate_heuristic(eg, attacked, k, weight=weight), k, attacked)
+                weight = attacked + 0.5 * rng.random(ctx.eg.m)
+                more = minimalise(
+                    ctx.eg, certificate_heuristic(ctx.eg, attacked, ctx.k, weight=weight), ctx.k, attacked
+                )
                 key = tuple(np.flatnonzero(more).tolist())
-                if int(np.sum(more & attacked)) < tau and key not in seen:
+                if int(np.sum(more & attacked)) < ctx.tau and key not in seen:
                     seen.add(key)
-                    _add_cert(state, master, orbit, more)
+                    ctx.add_cert(more)
         return None
-    status, rho, restore, _ = exact_restore(eg, attacked, k, state["cuts"], deadline, stats, augment)
+    status, rho, restore, _ = exact_restore(
+        ctx.eg, attacked, ctx.k, ctx.state["cuts"], ctx.deadline, ctx.stats, ctx.augment
+    )
     if status != OPTIMAL:
         raise _OutOfTime
-    if rho >= tau:
+    if rho >= ctx.tau:
         return restore
-    _add_cert(state, master, orbit, minimalise(eg, ~attacked | restore, k, attacked))
+    ctx.add_cert(minimalise(ctx.eg, ~attacked | restore, ctx.k, attacked))
     return None
 
 
@@ -557,38 +545,36 @@ def _extend_previous(ctx: _Target, lb: int, tries: int = 6) -> str | None:
     Candidates must already meet every pooled row (a matrix product picks the pairs); each is
     then checked like a master solution, and every failure adds rows to the master.
     """
-    eg, k, tau, state, master, orbit, deadline, stats, augment, hint_ub = ctx.unpack()
-    if not state["attack"]:
+    if not ctx.state["attack"]:
         return None
-    base = np.zeros(eg.m, dtype=bool)
-    base[state["attack"][-1]] = True
+    base = np.zeros(ctx.eg.m, dtype=bool)
+    base[ctx.state["attack"][-1]] = True
     j = lb - int(base.sum())
-    if j not in (1, 2) or not orbit.rows:
+    if j not in (1, 2) or not ctx.orbit.rows:
         return None
-    inc = orbit.incidence()
-    for cand in _extension_pairs(inc, base.astype(float), tau, j)[:tries]:
+    inc = ctx.orbit.incidence()
+    for cand in _extension_pairs(inc, base.astype(float), ctx.tau, j)[:tries]:
         attacked = base.copy()
         attacked[list(cand)] = True
-        stats["extensions"] = stats.get("extensions", 0) + 1
+        ctx.stats["extensions"] = ctx.stats.get("extensions", 0) + 1
         try:
             restore = _check_attack(ctx, attacked)
         except _OutOfTime:
             return None  # the caller meets the deadline at its next solve
         if restore is not None:
-            return _accept(state, np.flatnonzero(attacked).tolist(), np.flatnonzero(restore).tolist(), eg.m)
+            return _accept(ctx.state, np.flatnonzero(attacked).tolist(), np.flatnonzero(restore).tolist(), ctx.eg.m)
     return None
 
 
 def _node_lp(ctx: _Target, size: int) -> np.ndarray | None:
     """The master LP at the current bounds, separated exactly; None when no attack of ``size``
     edges can satisfy it (LP infeasible or above ``size``), else the fractional point."""
-    eg, k, tau, state, master, orbit, deadline, stats, augment, hint_ub = ctx.unpack()
     for _ in range(EXACT_LP_ROUNDS):
-        rem = _remaining(deadline)
+        rem = _remaining(ctx.deadline)
         if rem is not None and rem <= 0:
             raise _OutOfTime
-        sol = master.solve(integer=False, time_limit=rem)
-        stats["lp"] += 1
+        sol = ctx.master.solve(integer=False, time_limit=rem)
+        ctx.stats["lp"] += 1
         if sol.status == INFEASIBLE:
             return None
         if sol.status != OPTIMAL:
@@ -616,8 +602,7 @@ def _orbital_search(ctx: _Target, size: int) -> tuple[str, np.ndarray | None, np
     Returns ("found", attack, restore), ("infeasible", None, None) or ("gave_up", None, None)
     after ORBITAL_NODES nodes; raises _OutOfTime at the deadline.
     """
-    eg, k, tau, state, master, orbit, deadline, stats, augment, hint_ub = ctx.unpack()
-    perms = orbit.perms
+    perms = ctx.orbit.perms
     empty = np.zeros(0, dtype=np.int64)
     stack: list[tuple[np.ndarray, np.ndarray]] = [(empty, empty)]
     nodes = 0
@@ -625,10 +610,10 @@ def _orbital_search(ctx: _Target, size: int) -> tuple[str, np.ndarray | None, np
         while stack:
             ones, zeros = stack.pop()
             nodes += 1
-            stats["orbital_nodes"] = stats.get("orbital_nodes", 0) + 1
+            ctx.stats["orbital_nodes"] = ctx.stats.get("orbital_nodes", 0) + 1
             if nodes > ORBITAL_NODES:
                 return "gave_up", None, None
-            master.set_fixings(ones, zeros)
+            ctx.master.set_fixings(ones, zeros)
             y = _node_lp(ctx, size)
             if y is None:
                 continue
@@ -647,7 +632,7 @@ def _orbital_search(ctx: _Target, size: int) -> tuple[str, np.ndarray | None, np
             stack.append((np.union1d(ones, [e]), zeros))
         return "infeasible", None, None
     finally:
-        master.set_fixings(empty, empty)
+        ctx.master.set_fixings(empty, empty)
 
 
 def _solve_tau(
