@@ -370,14 +370,24 @@ def _solve_column0(
 
 
 def _master_step(
-    master: Any, integer: bool, deadline: float | None, state: dict, tau: int, lb: int, stats: dict
+    master: Any,
+    integer: bool,
+    deadline: float | None,
+    state: dict,
+    tau: int,
+    lb: int,
+    stats: dict,
+    budget: float | None = None,
 ) -> tuple[str | None, Any]:
-    """One master solve; (status to return now, or None to go on; the solve)."""
+    """One master solve, in at most ``budget`` seconds when given; (status to return now, or
+    None to go on; the solve). Only the deadline stops the target; a spent budget shows as the
+    solve's status "time_limit"."""
     rem = _remaining(deadline)
     if rem is not None and rem <= 0:
         state["pending"] = {"tau": tau, "lower": lb}
         return TIME_LIMIT, None
-    sol = master.solve(integer=integer, time_limit=rem)
+    limit = budget if rem is None else rem if budget is None else min(rem, budget)
+    sol = master.solve(integer=integer, time_limit=limit)
     stats["master" if integer else "lp"] += 1
     if sol.status == INFEASIBLE:  # no attack can force τ restorations: the level is complete
         state["done"] = True
@@ -694,16 +704,11 @@ def _solve_tau(
                 if lb >= hint_ub:
                     return _accept(state, hint["attack"][tau - 1], [], m)
                 continue
+        # HiGHS first, briefly; a symmetric proof it cannot finish goes to orbital B&B
         short = orbital_ok and exact_done and not orbital_tried
-        mip_deadline = deadline
-        if short:  # HiGHS first, briefly; a symmetric proof it cannot finish goes to orbital B&B
-            mip_deadline = time.time() + MIP_FIRST_SECONDS
-            if deadline is not None:
-                mip_deadline = min(mip_deadline, deadline)
-        stop, sol = _master_step(master, True, mip_deadline, state, tau, lb, stats)
-        real_time_left = deadline is None or time.time() < deadline
-        if short and real_time_left and (stop == TIME_LIMIT or (stop is None and sol.status == TIME_LIMIT)):
-            state["pending"] = None  # only the short budget ran out
+        budget = MIP_FIRST_SECONDS if short else None
+        stop, sol = _master_step(master, True, deadline, state, tau, lb, stats, budget)
+        if stop is None and short and sol.status == TIME_LIMIT and (deadline is None or time.time() < deadline):
             orbital_tried = use_orbital = True
             continue
         if stop is not None:
