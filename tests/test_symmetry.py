@@ -159,6 +159,13 @@ VARIANTS = [
     {"EXACT_LP": False},
     {"EXACT_BEFORE_MIP": False},
     {"SYMMETRY": False, "EXACT_LP": False},
+    # lex-leader rows on every symmetric graph, and never
+    {"LEX_MIN_GROUP": 2},
+    {"LEX_MIN_GROUP": 0},
+    # lex-leader rows with orbital branching (which switches them off and back on)
+    {"LEX_MIN_GROUP": 2, "ORBITAL_MIN_GROUP": 2, "MIP_FIRST_SECONDS": 0.0},
+    {"NODE_EXACT": True, "ORBITAL_MIN_GROUP": 2, "MIP_FIRST_SECONDS": 0.0},
+    {"MORE_MINIMAL": False},
 ]
 
 
@@ -260,3 +267,27 @@ def test_master_time_limit_counts_from_this_solve():
     limit = master.h.getOptionValue("time_limit")
     limit = limit[1] if isinstance(limit, tuple) else limit
     assert used + 5.0 - 1e-9 <= limit <= master.h.getRunTime() + 5.0
+
+
+@pytest.mark.parametrize("spec", ["cycle:6", "complete:4", "hypercube:3", "grid:2x3", "petersen"])
+def test_lex_leader_pairs_keep_the_lex_largest_point_of_every_orbit(spec):
+    """Brute force: for 0/1 points y, the lexicographically largest image of y under the group
+    satisfies y_i ≥ y_j for every pair (so the rows cut off no orbit), and the rows do cut off
+    some points (they are not empty)."""
+    from resgame_milp.matrix.milp.symmetry import lex_leader_pairs
+
+    net = load_graph(spec)
+    perms = edge_automorphisms(net, seconds=10.0)
+    pairs = lex_leader_pairs(perms)
+    assert len(pairs) > 0 and (pairs[:, 0] < pairs[:, 1]).all()
+    rng = np.random.default_rng(5)
+    inv = np.argsort(perms, axis=1)
+    cut = 0
+    for _ in range(300):
+        y = (rng.random(net.m) < rng.random()).astype(int)
+        images = y[inv]  # (g y)_e = y_{g^-1(e)}
+        best = max(map(tuple, images.tolist()))
+        lead = np.asarray(best)
+        assert (lead[pairs[:, 0]] >= lead[pairs[:, 1]]).all(), (spec, y)
+        cut += bool((y[pairs[:, 0]] < y[pairs[:, 1]]).any())
+    assert cut > 0

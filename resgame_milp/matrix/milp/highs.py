@@ -112,8 +112,31 @@ class CoverMaster:
         self.h.passModel(lp)
         self.n_rows = 1
         self.target_rows: list[int] = []
+        self.order_rows = np.zeros(0, dtype=np.int32)
+        self.order_active = False
         self.tau = 0.0
         self.integer = True
+
+    def add_order(self, pairs: np.ndarray) -> None:
+        """Symmetry-breaking rows y_i − y_j ≥ 0 for the pairs (i, j) (see
+        :func:`~.symmetry.lex_leader_pairs`), added switched off: :meth:`use_order` switches
+        them on and off."""
+        k = len(pairs)
+        if not k:
+            return
+        starts = np.arange(0, 2 * k, 2, dtype=np.int32)
+        index = np.asarray(pairs, dtype=np.int32).ravel()
+        value = np.tile([1.0, -1.0], k)
+        self.h.addRows(k, np.full(k, -INF), np.full(k, INF), index.size, starts, index, value)
+        self.order_rows = np.arange(self.n_rows, self.n_rows + k, dtype=np.int32)
+        self.n_rows += k
+
+    def use_order(self, active: bool) -> None:
+        k = self.order_rows.size
+        self.order_active = active
+        if k:
+            lower = np.zeros(k) if active else np.full(k, -INF)
+            self.h.changeRowsBounds(k, self.order_rows, lower, np.full(k, INF))
 
     def add(self, rows: list[np.ndarray]) -> None:
         """Certificate rows Σ_{e∈S} y_e ≥ τ (their right-hand side follows :meth:`set_targets`)."""

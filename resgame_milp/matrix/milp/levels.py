@@ -34,7 +34,7 @@ import numpy as np
 from ...graphs import Network
 from .graphops import EdgeGraph
 from .highs import INFEASIBLE, OPTIMAL, TIME_LIMIT, CoverMaster, solve_augmentation, solve_kcut
-from .symmetry import OrbitPool, edge_automorphisms, edge_orbits, stabiliser
+from .symmetry import OrbitPool, edge_automorphisms, edge_orbits, lex_leader_pairs, stabiliser
 
 EPS = 1e-6
 #: How column 0 (level 0) is solved when the frontier DP does not apply: "partition" MILP
@@ -42,6 +42,8 @@ EPS = 1e-6
 COLUMN0 = "partition"
 #: Extra randomised certificates added per integer master round (levels t >= 1).
 EXTRA_CERTS = 8
+#: Also pool other minimal certificates inside the one an exactly checked attack misses.
+MORE_MINIMAL = True
 #: Try the frontier DP (column0_dp.py) for column 0 first.
 USE_DP = True
 #: Use graph automorphisms to add the images of pooled certificates (symmetry.py).
@@ -57,10 +59,23 @@ EXACT_LP_ROUNDS = 1000
 #: has at least this many elements; the most nodes it may use per size before handing back.
 ORBITAL_MIN_GROUP = 48
 ORBITAL_NODES = 5000
-#: Seconds HiGHS's own branch-and-bound gets on a target before the orbital one takes over.
-MIP_FIRST_SECONDS = 1.0
+#: Separate the LP of every orbital node exactly (else images and reverse-delete only: any
+#: subset of rows still gives a valid bound, and an integer node is checked exactly anyway).
+#: Measured on the icosahedron, level 1: 13.8 s exact, 4.5 s heuristic (more nodes, but
+#: each one far cheaper).
+NODE_EXACT = False
+#: Seconds HiGHS's own branch-and-bound gets on one lower bound of a target, summed over its
+#: re-solves, before the orbital one takes over (K7 level 2: 45 re-solves of 0.02–0.7 s each
+#: at one lower bound, each cutting off one failed candidate; 11 s before, 2.2 s now).
+MIP_FIRST_SECONDS = 0.3
 #: Run that exact LP phase before the first integer master when the primal heuristic fails.
 EXACT_BEFORE_MIP = True
+#: Lex-leader symmetry-breaking rows in the master when the group has at least this many
+#: elements (0 = never). Orbital branching switches them off (it assumes a symmetric node
+#: problem). Measured (process time, same run): K7 14.0 → 12.0 s, icosahedron 36 → 26 s,
+#: K5,5 6.4 → 4.9 s, dodecahedron 1.44 → 1.01 s; but hypercube:4 1.45 → 3.4 s. On grids
+#: (8 automorphisms) they made grid:6x6 1.7× slower, hence the threshold.
+LEX_MIN_GROUP = 48
 
 
 def new_level_state(t: int) -> dict[str, Any]:
@@ -237,6 +252,9 @@ def solve_level(
     perms = edge_automorphisms(net) if SYMMETRY else np.arange(m, dtype=np.int32)[None, :]
     stats["automorphisms"] = len(perms)
     orbit = OrbitPool(perms, m)
+    if LEX_MIN_GROUP and len(perms) >= LEX_MIN_GROUP and hasattr(master, "add_order"):
+        master.add_order(lex_leader_pairs(perms))
+        master.use_order(True)
     for s in state["pool"]:
         orbit.add(np.asarray(s, dtype=np.int32))
     try:
@@ -525,7 +543,23 @@ def _check_attack(ctx: _Target, attacked: np.ndarray, extra: bool = False) -> np
     if rho >= ctx.tau:
         return restore
     ctx.add_cert(minimalise(ctx.eg, ~attacked | restore, ctx.k, attacked))
+    if extra and MORE_MINIMAL:
+        _more_minimal(ctx, ~attacked | restore, attacked)
     return None
+
+
+def _more_minimal(ctx: _Target, superset: np.ndarray, attacked: np.ndarray) -> None:
+    """Pool up to EXTRA_CERTS more minimal certificates inside ``superset``, a certificate that
+    the attack meets fewer than τ times: every subset of it is violated by the attack too,
+    and different deletion orders of its unattacked edges give different rows (measured on a
+    random 4-regular graph with 16 nodes: one row per failed master before, 70 masters on one
+    target)."""
+    rng = np.random.default_rng(len(ctx.state["pool"]))
+    kept = np.flatnonzero(superset & ~attacked)
+    hit = np.flatnonzero(superset & attacked)
+    for _ in range(EXTRA_CERTS):
+        order = np.concatenate([hit, rng.permutation(kept)])
+        ctx.add_cert(ctx.eg.reverse_delete(superset, ctx.k, order))
 
 
 def _extension_pairs(inc: np.ndarray, base: np.ndarray, tau: int, j: int) -> list[tuple[int, ...]]:
@@ -577,7 +611,7 @@ def _extend_previous(ctx: _Target, lb: int, tries: int = 6) -> str | None:
 
 
 def _node_lp(ctx: _Target, size: int) -> np.ndarray | None:
-    """The master LP at the current bounds, separated exactly; None when no attack of ``size``
+    """The master LP at the current bounds, separated (exactly with NODE_EXACT); None when no attack of ``size``
     edges can satisfy it (LP infeasible or above ``size``), else the fractional point."""
     for _ in range(EXACT_LP_ROUNDS):
         rem = _remaining(ctx.deadline)
@@ -592,7 +626,7 @@ def _node_lp(ctx: _Target, size: int) -> np.ndarray | None:
         if sol.objective > size + EPS:
             return None
         y = np.clip(sol.x, 0.0, 1.0)
-        added = _separate_point(ctx, y, True)
+        added = _separate_point(ctx, y, NODE_EXACT)
         if added is None:
             raise _OutOfTime
         if added:
@@ -604,7 +638,8 @@ def _node_lp(ctx: _Target, size: int) -> np.ndarray | None:
 def _orbital_search(ctx: _Target, size: int) -> tuple[str, np.ndarray | None, np.ndarray | None]:
     """Is there an attack of exactly ``size`` edges with ρ_t ≥ τ? Orbital branching.
 
-    Depth-first branch-and-bound on the master LP, every node separated exactly, branching on
+    Depth-first branch-and-bound on the master LP (rows from pooled images and reverse-delete
+    at every node, exact separation with NODE_EXACT; integer nodes are checked exactly), branching on
     an orbit O of the edges under the automorphisms that keep the node's fixings: one child
     fixes a representative e ∈ O to 1 (by symmetry it stands for every attack using some edge
     of O), the other fixes all of O to 0 (Ostrowski, Linderoth, Rossi and Smriglio, "Orbital
@@ -616,6 +651,9 @@ def _orbital_search(ctx: _Target, size: int) -> tuple[str, np.ndarray | None, np
     empty = np.zeros(0, dtype=np.int64)
     stack: list[tuple[np.ndarray, np.ndarray]] = [(empty, empty)]
     nodes = 0
+    lex = getattr(ctx.master, "order_active", False)
+    if lex:
+        ctx.master.use_order(False)
     try:
         while stack:
             ones, zeros = stack.pop()
@@ -643,6 +681,8 @@ def _orbital_search(ctx: _Target, size: int) -> tuple[str, np.ndarray | None, np
         return "infeasible", None, None
     finally:
         ctx.master.set_fixings(empty, empty)
+        if lex:
+            ctx.master.use_order(True)
 
 
 def _solve_tau(
@@ -671,11 +711,15 @@ def _solve_tau(
     exact_done = not EXACT_LP
     tried_extend = False
     orbital_ok = hasattr(master, "set_fixings") and len(orbit.perms) >= ORBITAL_MIN_GROUP
-    orbital_tried = use_orbital = False
+    use_orbital = False
+    # HiGHS's seconds on the current lb, and the lb at which orbital B&B gave up (if any)
+    mip_spent, mip_lb, gave_up_lb = 0.0, lb, -1
     while True:
         if lb > m:
             state["done"] = True
             return OPTIMAL
+        if lb != mip_lb:
+            mip_spent, mip_lb = 0.0, lb
         master.set_targets(tau, lb)
         if not tried_extend:
             tried_extend = True
@@ -704,15 +748,25 @@ def _solve_tau(
                 if lb >= hint_ub:
                     return _accept(state, hint["attack"][tau - 1], [], m)
                 continue
-        # HiGHS first, briefly; a symmetric proof it cannot finish goes to orbital B&B
-        short = orbital_ok and exact_done and not orbital_tried
-        budget = MIP_FIRST_SECONDS if short else None
+            gave_up_lb = lb
+        # HiGHS first, for MIP_FIRST_SECONDS in all on this lb (one long solve or many short
+        # re-solves that each find a candidate that fails); then a symmetric proof goes to
+        # orbital B&B
+        short = orbital_ok and exact_done and gave_up_lb != lb
+        budget = max(MIP_FIRST_SECONDS - mip_spent, 0.05) if short else None
+        started = time.perf_counter()
         stop, sol = _master_step(master, True, deadline, state, tau, lb, stats, budget)
-        if stop is None and short and sol.status == TIME_LIMIT and (deadline is None or time.time() < deadline):
-            orbital_tried = use_orbital = True
-            continue
+        mip_spent += time.perf_counter() - started
         if stop is not None:
             return stop
+        out_of_budget = (
+            short
+            and (mip_spent >= MIP_FIRST_SECONDS or sol.status == TIME_LIMIT)
+            and (deadline is None or time.time() < deadline)
+        )
+        if out_of_budget and sol.status == TIME_LIMIT:
+            use_orbital = True
+            continue
         if sol.status != OPTIMAL:
             bound = sol.bound if math.isfinite(sol.bound) else lb
             state["pending"] = {"tau": tau, "lower": max(lb, math.ceil(bound - EPS))}
@@ -729,6 +783,7 @@ def _solve_tau(
             return TIME_LIMIT
         if restore is not None:
             return _accept(state, np.flatnonzero(attacked).tolist(), np.flatnonzero(restore).tolist(), m)
+        use_orbital = out_of_budget and size == lb
         if not exact_done:
             # the master's first candidate failed: α_t(τ) may exceed lb, so tighten the LP first
             exact_done = True

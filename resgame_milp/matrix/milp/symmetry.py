@@ -276,3 +276,26 @@ def edge_orbits(perms: np.ndarray) -> np.ndarray:
     src = np.tile(np.arange(m), len(perms))
     graph = coo_matrix((np.ones(src.size), (src, perms.ravel())), shape=(m, m))
     return connected_components(graph, directed=False)[1]
+
+
+def lex_leader_pairs(perms: np.ndarray) -> np.ndarray:
+    """Pairs (i, j), i < j, with y_i ≥ y_j valid for the lexicographically largest point of
+    every orbit: shape (p, 2).
+
+    For g in the pointwise stabiliser of edges 0..i−1, y ≥_lex g(y) compares first at i, so
+    y_i ≥ y_{g(i)} for every j = g(i) in the orbit of i under that stabiliser (the
+    "first moved point" form of lex-leader symmetry breaking; Margot, "Symmetry in integer
+    linear programming", 2010). Any set of group elements gives valid pairs; orbits are taken
+    under the group the kept elements generate, so a capped closure still gives whole orbits
+    of a subgroup.
+    """
+    m = perms.shape[1]
+    pairs: list[tuple[int, int]] = []
+    cur = np.asarray(perms)
+    for i in range(m):
+        if len(cur) <= 1:
+            break
+        label = edge_orbits(cur)
+        pairs.extend((i, int(j)) for j in np.flatnonzero(label == label[i]) if j != i)
+        cur = cur[cur[:, i] == i]
+    return np.asarray(pairs, dtype=np.int32).reshape(-1, 2)
