@@ -166,11 +166,16 @@ VARIANTS = [
     {"LEX_MIN_GROUP": 2, "ORBITAL_MIN_GROUP": 2, "MIP_FIRST_SECONDS": 0.0},
     {"NODE_EXACT": True, "ORBITAL_MIN_GROUP": 2, "MIP_FIRST_SECONDS": 0.0},
     {"MORE_MINIMAL": False},
+    {"SMALL_MASTER_EDGES": 64},  # the bitmask master (the default on these graphs)
+    {"SMALL_MASTER_EDGES": 64, "SMALL_MASTER_NODES": 3},  # gives up almost at once
 ]
 
 
 @pytest.mark.parametrize("variant", VARIANTS, ids=lambda v: ",".join(f"{k}={x}" for k, x in v.items()))
 def test_engine_variants_equal_enumeration(monkeypatch, variant):
+    # these graphs are small enough for the bitmask master, which would bypass every switch
+    # below: the HiGHS path is what they change
+    monkeypatch.setattr(levels, "SMALL_MASTER_EDGES", 0)
     for name, value in variant.items():
         monkeypatch.setattr(levels, name, value)
     nets = small_networks(77, 40, max_nodes=7, max_edges=12)
@@ -226,6 +231,7 @@ def test_no_time_gives_the_identity_only():
 
 
 def test_orbital_search_is_exercised(monkeypatch):
+    monkeypatch.setattr(levels, "SMALL_MASTER_EDGES", 0)
     monkeypatch.setattr(levels, "ORBITAL_MIN_GROUP", 2)
     monkeypatch.setattr(levels, "MIP_FIRST_SECONDS", 0.0)
     total = 0

@@ -281,7 +281,10 @@ def milp_matrix(
         "lambda": lam,
         "levels": [
             {k: st["stats"][k] for k in ("master", "lp", "separations", "augment", "seconds")}
-            | {k: st["stats"].get(k, 0) for k in ("exact_lp", "extensions", "automorphisms", "orbital_nodes")}
+            | {
+                k: st["stats"].get(k, 0)
+                for k in ("exact_lp", "extensions", "automorphisms", "orbital_nodes", "small_master")
+            }
             | {"alpha": list(st["alpha"]), "done": st["done"], "certificates": len(st["pool"])}
             for st in states
         ],

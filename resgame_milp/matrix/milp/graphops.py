@@ -45,6 +45,7 @@ class EdgeGraph:
         self.m = net.m
         self.u = np.array([e[0] for e in net.edges], dtype=np.int32)
         self.v = np.array([e[1] for e in net.edges], dtype=np.int32)
+        self._ends = [(int(a), int(b)) for a, b in net.edges]  # plain ints: the path loops index these
         self.adj: list[list[tuple[int, int, int]]] = [[] for _ in range(self.n)]
         for e, (a, b) in enumerate(net.edges):
             self.adj[a].append((b, e, 1))
@@ -75,14 +76,16 @@ class EdgeGraph:
             if not hit:
                 return found, [p != -2 for p in prev_e]
             y = t
+            ends = self._ends
             while y != s:
                 e = prev_e[y]
-                if self.v[e] == y:
+                a, b = ends[e]
+                if b == y:
                     flow[e] += 1
-                    y = int(self.u[e])
+                    y = a
                 else:
                     flow[e] -= 1
-                    y = int(self.v[e])
+                    y = b
         return k, None
 
     def components(self, mask: np.ndarray) -> tuple[int, np.ndarray]:
@@ -139,7 +142,7 @@ class EdgeGraph:
             if not alive[e]:
                 continue
             alive[e] = False
-            got, _ = self._paths(alive, int(self.u[e]), int(self.v[e]), k)
+            got, _ = self._paths(alive, *self._ends[e], k)
             if got < k:
                 alive[e] = True
         return np.array(alive, dtype=bool)

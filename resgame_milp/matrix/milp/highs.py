@@ -21,7 +21,14 @@ from dataclasses import dataclass
 import highspy
 import numpy as np
 
+from .cover_bb import min_cover
+
 INF = highspy.kHighsInf
+#: Unit-cost augmentation problems with at most this many columns go to the bitmask
+#: branch-and-bound of :mod:`.cover_bb` first (HiGHS when it gives up; 0 = always HiGHS).
+#: Measured on grid:6x6: with up to 64 columns it gave up on 21 problems of 30–60 columns
+#: and lost 1.2 s; below 30 columns it never gave up.
+SMALL_COVER_COLUMNS = 30
 _banner_done = False
 
 OPTIMAL = "optimal"
@@ -212,6 +219,14 @@ def solve_augmentation(
         return Solve(OPTIMAL if cutoff is None or cutoff > 0 else INFEASIBLE, 0.0, 0.0, np.zeros(m_attacked))
     if m_attacked == 0:  # rows to satisfy and no column to do it
         return Solve(INFEASIBLE, np.inf, np.inf, np.zeros(0))
+    if cost is None and cutoff is None and m_attacked <= SMALL_COVER_COLUMNS:
+        try:
+            got = min_cover(m_attacked, cut_rows, rhs)
+        except ValueError:
+            return Solve(INFEASIBLE, np.inf, np.inf, np.zeros(m_attacked))
+        if got is not None:
+            size = float(got.sum())
+            return Solve(OPTIMAL, size, size, got.astype(float))
     h = new_highs()
     if cost is not None:  # fractional costs: the edge-count gap of new_highs does not apply
         h.setOptionValue("mip_abs_gap", 1e-7)

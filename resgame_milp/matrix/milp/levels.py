@@ -23,6 +23,7 @@ written to the cache after every τ and resumed after an interruption.
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
 from collections.abc import Callable
@@ -32,6 +33,7 @@ from typing import Any
 import numpy as np
 
 from ...graphs import Network
+from .cover_bb import min_cover
 from .graphops import EdgeGraph
 from .highs import INFEASIBLE, OPTIMAL, TIME_LIMIT, CoverMaster, solve_augmentation, solve_kcut
 from .symmetry import OrbitPool, edge_automorphisms, edge_orbits, lex_leader_pairs, stabiliser
@@ -42,6 +44,10 @@ EPS = 1e-6
 COLUMN0 = "partition"
 #: Extra randomised certificates added per integer master round (levels t >= 1).
 EXTRA_CERTS = 8
+#: Graphs with at most this many edges solve each target's integer master by the bitmask
+#: branch-and-bound of cover_bb (no HiGHS call), for at most this many nodes per solve.
+SMALL_MASTER_EDGES = 24
+SMALL_MASTER_NODES = 500
 #: Also pool other minimal certificates inside the one an exactly checked attack misses.
 MORE_MINIMAL = True
 #: Try the frontier DP (column0_dp.py) for column 0 first.
@@ -492,6 +498,8 @@ def _lp_phase(ctx: _Target, lb: int, exact: bool) -> tuple[str | None, int]:
     Returns (a status to return from the target now, or None; the new lb).
     """
     m = ctx.eg.m
+    if not exact and not ctx.orbit.rows:  # no rows: the LP optimum is lb itself
+        return None, lb
     for _ in range(EXACT_LP_ROUNDS if exact else 40):
         stop, sol = _master_step(ctx.master, False, ctx.deadline, ctx.state, ctx.tau, lb, ctx.stats)
         if stop is not None:
@@ -562,6 +570,39 @@ def _more_minimal(ctx: _Target, superset: np.ndarray, attacked: np.ndarray) -> N
         ctx.add_cert(ctx.eg.reverse_delete(superset, ctx.k, order))
 
 
+def _small_master(ctx: _Target, lb: int) -> tuple[str | None, int]:
+    """Row generation with the integer master solved by :func:`~.cover_bb.min_cover` (small
+    graphs: a HiGHS call costs more than the search). Each optimum of the pooled rows is a
+    proven lower bound; a candidate that passes the exact check is α_t(τ). Returns (a status
+    to return now, or None when the search gave up and the HiGHS path takes over; the lb)."""
+    m = ctx.eg.m
+    while True:
+        if _remaining(ctx.deadline) is not None and _remaining(ctx.deadline) <= 0:
+            ctx.state["pending"] = {"tau": ctx.tau, "lower": lb}
+            return TIME_LIMIT, lb
+        rows = [*ctx.orbit.rows, np.arange(m)]
+        need = np.array([float(ctx.tau)] * len(ctx.orbit.rows) + [float(lb)])
+        try:
+            got = min_cover(m, rows, need, node_limit=SMALL_MASTER_NODES)
+        except ValueError:  # no attack at all meets the rows: τ restorations cannot be forced
+            ctx.state["done"] = True
+            return OPTIMAL, lb
+        ctx.stats["small_master"] = ctx.stats.get("small_master", 0) + 1
+        if got is None:  # too big for the search: HiGHS for the rest of this level
+            ctx.stats["small_master_gave_up"] = 1
+            return None, lb
+        lb = max(lb, int(got.sum()))
+        if lb >= ctx.hint_ub:
+            return _accept(ctx.state, ctx.hint_attack[ctx.tau - 1], [], m), lb
+        try:
+            restore = _check_attack(ctx, got, extra=True)
+        except _OutOfTime:
+            ctx.state["pending"] = {"tau": ctx.tau, "lower": lb}
+            return TIME_LIMIT, lb
+        if restore is not None:
+            return _accept(ctx.state, np.flatnonzero(got).tolist(), np.flatnonzero(restore).tolist(), m), lb
+
+
 def _extension_pairs(inc: np.ndarray, base: np.ndarray, tau: int, j: int) -> list[tuple[int, ...]]:
     """Sets of j ∈ {1, 2} edges outside ``base`` that lift every pooled row to at least τ."""
     need = tau - inc @ base
@@ -594,10 +635,13 @@ def _extend_previous(ctx: _Target, lb: int, tries: int = 6) -> str | None:
     base = np.zeros(ctx.eg.m, dtype=bool)
     base[ctx.state["attack"][-1]] = True
     j = lb - int(base.sum())
-    if j not in (1, 2) or not ctx.orbit.rows:
+    if j not in (1, 2):
         return None
-    inc = ctx.orbit.incidence()
-    for cand in _extension_pairs(inc, base.astype(float), ctx.tau, j)[:tries]:
+    if ctx.orbit.rows:
+        cands = _extension_pairs(ctx.orbit.incidence(), base.astype(float), ctx.tau, j)[:tries]
+    else:  # no rows yet (the top level often has none): every set of j edges qualifies
+        cands = list(itertools.islice(itertools.combinations(np.flatnonzero(~base).tolist(), j), tries))
+    for cand in cands:
         attacked = base.copy()
         attacked[list(cand)] = True
         ctx.stats["extensions"] = ctx.stats.get("extensions", 0) + 1
@@ -705,6 +749,11 @@ def _solve_tau(
     if lb >= hint_ub:
         return _accept(state, hint["attack"][tau - 1], [], m)
     ctx = _Target(eg, k, tau, state, master, orbit, deadline, stats, augment, hint_ub, hint["attack"])
+    # (highspy only: with --solver NAME every master goes to that solver, as asked)
+    if m <= SMALL_MASTER_EDGES and isinstance(master, CoverMaster) and not stats.get("small_master_gave_up"):
+        stop, lb = _small_master(ctx, lb)
+        if stop is not None:
+            return stop
     stop, lb = _lp_phase(ctx, lb, exact=False)
     if stop is not None:
         return stop
