@@ -30,6 +30,9 @@ GRAPHS = [
     "grid:6x6",
     "hypercube:5",
     "grid:8x8",
+    # dense graphs (not in the list): high λ means many levels and large certificates
+    "complete:7",
+    "icosahedron",
 ]
 
 

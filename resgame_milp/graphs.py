@@ -11,7 +11,7 @@ graphs are validated and put in canonical form:
   not merged: merging would silently change the edge count |E| that the game is played on).
 
 Named graphs (``paper-fig1``, ``path:N``, ``cycle:N``, ``complete:N``, ``star:N``,
-``petersen``, ``dodecahedron``, ``hypercube:D``, ``grid:RxC``, ``random-regular:D:N:SEED``,
+``petersen``, ``dodecahedron``, ``icosahedron``, ``hypercube:D``, ``grid:RxC``, ``random-regular:D:N:SEED``,
 ``karate``) and files (edge list, GraphML, GML, node-link JSON) are read by
 :func:`load_graph`.
 
@@ -40,7 +40,7 @@ from .errors import GraphError
 PAPER_FIG1_EDGES: tuple[tuple[int, int], ...] = ((1, 2), (1, 3), (2, 3), (3, 4), (1, 4))
 
 NAMED_GRAPHS_HELP = (
-    "paper-fig1, path:N, cycle:N, complete:N, star:N, petersen, dodecahedron, "
+    "paper-fig1, path:N, cycle:N, complete:N, star:N, petersen, dodecahedron, icosahedron, "
     "hypercube:D, grid:RxC, random-regular:D:N:SEED, karate"
 )
 
@@ -193,6 +193,8 @@ def named_graph(spec: str) -> nx.Graph:
         return nx.petersen_graph()
     if head == "dodecahedron" and not rest:
         return nx.dodecahedral_graph()
+    if head == "icosahedron" and not rest:
+        return nx.icosahedral_graph()
     if head == "karate" and not rest:
         return nx.karate_club_graph()
     if head == "hypercube" and rest:

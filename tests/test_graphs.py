@@ -17,6 +17,7 @@ from resgame_milp.graphs import as_network, load_graph
         ("star:5", 5, 4),
         ("petersen", 10, 15),
         ("dodecahedron", 20, 30),
+        ("icosahedron", 12, 30),
         ("hypercube:3", 8, 12),
         ("grid:3x4", 12, 17),
         ("random-regular:3:10:1", 10, 15),
