@@ -29,6 +29,9 @@ INF = highspy.kHighsInf
 #: Measured on grid:6x6: with up to 64 columns it gave up on 21 problems of 30–60 columns
 #: and lost 1.2 s; below 30 columns it never gave up.
 SMALL_COVER_COLUMNS = 30
+#: Nodes it may use first. Measured on hypercube:4 (137 problems): with 4,000 nodes it gave
+#: up on 18 and those cost 0.42 s; with 300 it gave up on 40, at 0.06 s in all.
+SMALL_COVER_NODES = 500
 _banner_done = False
 
 OPTIMAL = "optimal"
@@ -221,7 +224,7 @@ def solve_augmentation(
         return Solve(INFEASIBLE, np.inf, np.inf, np.zeros(0))
     if cost is None and cutoff is None and m_attacked <= SMALL_COVER_COLUMNS:
         try:
-            got = min_cover(m_attacked, cut_rows, rhs)
+            got = min_cover(m_attacked, cut_rows, rhs, node_limit=SMALL_COVER_NODES)
         except ValueError:
             return Solve(INFEASIBLE, np.inf, np.inf, np.zeros(m_attacked))
         if got is not None:
