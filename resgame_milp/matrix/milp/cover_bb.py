@@ -10,7 +10,8 @@ graph with 10 nodes: 84 calls at 2–6 ms each, most of the matrix's time). The 
 branches on the unmet row with the least slack, one child per column of that row (earlier
 columns banned in later children, so no cover is visited twice), and prunes with
 size + (largest unmet need) ≥ best. It gives up after ``node_limit`` nodes, and the caller
-then asks HiGHS.
+then asks HiGHS. The attacker's integer master on small graphs has the same form (rows =
+pooled certificates, need τ; :func:`~.levels._small_master`) and uses it too.
 """
 
 from __future__ import annotations

@@ -142,6 +142,7 @@ class CoverMaster:
         self.n_rows += k
 
     def use_order(self, active: bool) -> None:
+        """Switch the symmetry-breaking rows on (lower bound 0) or off (−∞)."""
         k = self.order_rows.size
         self.order_active = active
         if k:

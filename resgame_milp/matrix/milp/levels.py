@@ -60,7 +60,7 @@ ORBIT_ROWS = 40
 #: integer candidate fails, and the most LP rounds it may take.
 EXACT_LP = True
 EXACT_LP_ROUNDS = 1000
-#: Orbital branch-and-bound (our own, on the master LP with exact separation at every node)
+#: Orbital branch-and-bound (our own, on the master LP; see NODE_EXACT for its separation)
 #: when HiGHS's branch-and-bound does not finish a target quickly and the automorphism group
 #: has at least this many elements; the most nodes it may use per size before handing back.
 ORBITAL_MIN_GROUP = 48
@@ -368,7 +368,7 @@ def _solve_column0(
             if ub > lb:
                 rem = _remaining(deadline)
                 if rem is not None and rem <= 0:
-                    state["pending"] = {"tau": tau, "lower": lb}
+                    _pause(state, tau, lb)
                     return
                 c_split, lab_split = eg.components(~(split[eg.u] != split[eg.v]))
                 start = np.array([np.flatnonzero(lab_split == lab_split[x])[0] for x in range(net.n)])
@@ -376,7 +376,7 @@ def _solve_column0(
                 stats["master"] += 1
                 if sol.status != OPTIMAL:
                     bound = sol.bound if math.isfinite(sol.bound) else lb
-                    state["pending"] = {"tau": tau, "lower": max(lb, math.ceil(bound - EPS))}
+                    _pause(state, tau, max(lb, math.ceil(bound - EPS)))
                     return
                 labels, cut_value = lab, int(round(sol.objective))
         attacked = labels[eg.u] != labels[eg.v]
@@ -408,8 +408,7 @@ def _master_step(
     solve's status "time_limit"."""
     rem = _remaining(deadline)
     if rem is not None and rem <= 0:
-        state["pending"] = {"tau": tau, "lower": lb}
-        return TIME_LIMIT, None
+        return _pause(state, tau, lb), None
     limit = budget if rem is None else rem if budget is None else min(rem, budget)
     sol = master.solve(integer=integer, time_limit=limit)
     stats["master" if integer else "lp"] += 1
@@ -417,6 +416,12 @@ def _master_step(
         state["done"] = True
         return OPTIMAL, sol
     return None, sol
+
+
+def _pause(state: dict, tau: int, lower: int) -> str:
+    """Stop inside target τ with the proven lower bound ``lower`` kept for the resume."""
+    state["pending"] = {"tau": tau, "lower": lower}
+    return TIME_LIMIT
 
 
 def _accept(state: dict, attack: list[int], restore: list[int], m: int) -> str:
@@ -444,6 +449,10 @@ class _Target:
     augment: Any
     hint_ub: int
     hint_attack: list[list[int]]  # column 0's witnesses: α_t(τ) ≤ α_0(τ) with the same attack
+
+    def accept_hint(self) -> str:
+        """Settle τ with column 0's witness (once the lower bound has reached α_0(τ))."""
+        return _accept(self.state, self.hint_attack[self.tau - 1], [], self.eg.m)
 
     def add_cert(self, s: np.ndarray) -> None:
         """Pool certificate S (an edge mask) in the level state, the orbit pool and the master."""
@@ -497,7 +506,6 @@ def _lp_phase(ctx: _Target, lb: int, exact: bool) -> tuple[str | None, int]:
     tried, where the heuristic rows alone stall at the trivial α_1(τ−1) + 1).
     Returns (a status to return from the target now, or None; the new lb).
     """
-    m = ctx.eg.m
     if not exact and not ctx.orbit.rows:  # no rows: the LP optimum is lb itself
         return None, lb
     for _ in range(EXACT_LP_ROUNDS if exact else 40):
@@ -508,7 +516,7 @@ def _lp_phase(ctx: _Target, lb: int, exact: bool) -> tuple[str | None, int]:
             break
         lb = max(lb, math.ceil(sol.objective - EPS))
         if lb >= ctx.hint_ub:
-            return _accept(ctx.state, ctx.hint_attack[ctx.tau - 1], [], m), lb
+            return ctx.accept_hint(), lb
         if _separate_point(ctx, np.clip(sol.x, 0.0, 1.0), exact):
             continue
         break
@@ -530,17 +538,14 @@ def _check_attack(ctx: _Target, attacked: np.ndarray, extra: bool = False) -> np
     s = certificate_heuristic(ctx.eg, attacked, ctx.k)
     if int(np.sum(s & attacked)) < ctx.tau:
         ctx.add_cert(minimalise(ctx.eg, s, ctx.k, attacked))
-        if extra:
+        if extra:  # (add_cert skips certificates already pooled)
             rng = np.random.default_rng(len(ctx.state["pool"]))
-            seen = {tuple(ctx.state["pool"][-1])}
             for _ in range(EXTRA_CERTS):
                 weight = attacked + 0.5 * rng.random(ctx.eg.m)
                 more = minimalise(
                     ctx.eg, certificate_heuristic(ctx.eg, attacked, ctx.k, weight=weight), ctx.k, attacked
                 )
-                key = tuple(np.flatnonzero(more).tolist())
-                if int(np.sum(more & attacked)) < ctx.tau and key not in seen:
-                    seen.add(key)
+                if int(np.sum(more & attacked)) < ctx.tau:
                     ctx.add_cert(more)
         return None
     status, rho, restore, _ = exact_restore(
@@ -550,18 +555,18 @@ def _check_attack(ctx: _Target, attacked: np.ndarray, extra: bool = False) -> np
         raise _OutOfTime
     if rho >= ctx.tau:
         return restore
-    ctx.add_cert(minimalise(ctx.eg, ~attacked | restore, ctx.k, attacked))
+    missed = ~attacked | restore  # a certificate the attack meets fewer than τ times
+    ctx.add_cert(minimalise(ctx.eg, missed, ctx.k, attacked))
     if extra and MORE_MINIMAL:
-        _more_minimal(ctx, ~attacked | restore, attacked)
+        _more_minimal(ctx, missed, attacked)
     return None
 
 
 def _more_minimal(ctx: _Target, superset: np.ndarray, attacked: np.ndarray) -> None:
     """Pool up to EXTRA_CERTS more minimal certificates inside ``superset``, a certificate that
     the attack meets fewer than τ times: every subset of it is violated by the attack too,
-    and different deletion orders of its unattacked edges give different rows (measured on a
-    random 4-regular graph with 16 nodes: one row per failed master before, 70 masters on one
-    target)."""
+    and different deletion orders of its unattacked edges give different rows (measured in
+    one run on grid:6x6: 6.1 s without them, 2.2 s with them)."""
     rng = np.random.default_rng(len(ctx.state["pool"]))
     kept = np.flatnonzero(superset & ~attacked)
     hit = np.flatnonzero(superset & attacked)
@@ -577,9 +582,9 @@ def _small_master(ctx: _Target, lb: int) -> tuple[str | None, int]:
     to return now, or None when the search gave up and the HiGHS path takes over; the lb)."""
     m = ctx.eg.m
     while True:
-        if _remaining(ctx.deadline) is not None and _remaining(ctx.deadline) <= 0:
-            ctx.state["pending"] = {"tau": ctx.tau, "lower": lb}
-            return TIME_LIMIT, lb
+        rem = _remaining(ctx.deadline)
+        if rem is not None and rem <= 0:
+            return _pause(ctx.state, ctx.tau, lb), lb
         rows = [*ctx.orbit.rows, np.arange(m)]
         need = np.array([float(ctx.tau)] * len(ctx.orbit.rows) + [float(lb)])
         try:
@@ -593,12 +598,11 @@ def _small_master(ctx: _Target, lb: int) -> tuple[str | None, int]:
             return None, lb
         lb = max(lb, int(got.sum()))
         if lb >= ctx.hint_ub:
-            return _accept(ctx.state, ctx.hint_attack[ctx.tau - 1], [], m), lb
+            return ctx.accept_hint(), lb
         try:
             restore = _check_attack(ctx, got, extra=True)
         except _OutOfTime:
-            ctx.state["pending"] = {"tau": ctx.tau, "lower": lb}
-            return TIME_LIMIT, lb
+            return _pause(ctx.state, ctx.tau, lb), lb
         if restore is not None:
             return _accept(ctx.state, np.flatnonzero(got).tolist(), np.flatnonzero(restore).tolist(), m), lb
 
@@ -746,9 +750,9 @@ def _solve_tau(
     hint = state.get("hint") or {"alpha": [], "attack": []}
     hint_ub = hint["alpha"][tau - 1] if tau <= len(hint["alpha"]) else m + 1
     # (it is not passed as a MIP start: measured, that slows HiGHS down several times)
-    if lb >= hint_ub:
-        return _accept(state, hint["attack"][tau - 1], [], m)
     ctx = _Target(eg, k, tau, state, master, orbit, deadline, stats, augment, hint_ub, hint["attack"])
+    if lb >= hint_ub:
+        return ctx.accept_hint()
     # (highspy only: with --solver NAME every master goes to that solver, as asked)
     if m <= SMALL_MASTER_EDGES and isinstance(master, CoverMaster) and not stats.get("small_master_gave_up"):
         stop, lb = _small_master(ctx, lb)
@@ -788,14 +792,13 @@ def _solve_tau(
             try:
                 verdict, attack, restore = _orbital_search(ctx, lb)
             except _OutOfTime:
-                state["pending"] = {"tau": tau, "lower": lb}
-                return TIME_LIMIT
+                return _pause(state, tau, lb)
             if verdict == "found":
                 return _accept(state, np.flatnonzero(attack).tolist(), np.flatnonzero(restore).tolist(), m)
             if verdict == "infeasible":  # proven: no attack of lb edges forces τ restorations
                 lb += 1
                 if lb >= hint_ub:
-                    return _accept(state, hint["attack"][tau - 1], [], m)
+                    return ctx.accept_hint()
                 continue
             gave_up_lb = lb
         # HiGHS first, for MIP_FIRST_SECONDS in all on this lb (one long solve or many short
@@ -818,18 +821,16 @@ def _solve_tau(
             continue
         if sol.status != OPTIMAL:
             bound = sol.bound if math.isfinite(sol.bound) else lb
-            state["pending"] = {"tau": tau, "lower": max(lb, math.ceil(bound - EPS))}
-            return TIME_LIMIT
+            return _pause(state, tau, max(lb, math.ceil(bound - EPS)))
         attacked = sol.x > 0.5
         size = int(attacked.sum())
         lb = max(lb, size)
         if lb >= hint_ub:
-            return _accept(state, hint["attack"][tau - 1], [], m)
+            return ctx.accept_hint()
         try:
             restore = _check_attack(ctx, attacked, extra=True)
         except _OutOfTime:
-            state["pending"] = {"tau": tau, "lower": lb}
-            return TIME_LIMIT
+            return _pause(state, tau, lb)
         if restore is not None:
             return _accept(state, np.flatnonzero(attacked).tolist(), np.flatnonzero(restore).tolist(), m)
         use_orbital = out_of_budget and size == lb
