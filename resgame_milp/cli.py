@@ -18,7 +18,10 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from .errors import InputError
+from .game.params import AXES
 
 EXIT_INPUT = 2
 
@@ -129,6 +132,44 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--format", choices=["table", "json"], default="table")
     p.add_argument("--plot", default=None, help="write a PNG of states, energies, strategies and λ̂")
     p.add_argument("--game-solver", choices=["closed_form", "backward_induction", "continuous"], default="closed_form")
+    _matrix_options(p)
+
+    p = sub.add_parser("sweep", help="strategy map: one game over a grid of parameters (Figs. 2, 9, 10)")
+    p.add_argument("scenario", help="a scenario .toml file or a name in models/")
+    p.add_argument("--x", required=True, help="NAME:START:STOP:NUM, NAME one of " + ", ".join(AXES))
+    p.add_argument("--y", default=None, help="second axis, NAME:START:STOP:NUM (omit for a 1-D sweep)")
+    p.add_argument("--game", type=int, default=1, help="which game of the scenario (its energy state; default 1)")
+    p.add_argument("--format", choices=["table", "json", "csv"], default="table")
+    p.add_argument("--plot", default=None, help="write the map (.png, .pdf or .svg)")
+    p.add_argument(
+        "--game-solver",
+        choices=["closed_form", "backward_induction"],
+        default="closed_form",
+        help="what the map shows (the other is computed and compared unless --no-check)",
+    )
+    p.add_argument("--no-check", action="store_true", help="skip the cell-by-cell backward-induction check")
+    p.add_argument("--no-boundaries", action="store_true", help="skip the exact boundary polylines")
+    _matrix_options(p)
+
+    p = sub.add_parser("thresholds", help="exact critical β^A and β^D of one game (Corollaries 3.5, 3.6)")
+    p.add_argument("scenario", help="a scenario .toml file or a name in models/")
+    p.add_argument("--game", type=int, default=1, help="which game of the scenario (default 1)")
+    p.add_argument(
+        "--along",
+        action="append",
+        default=[],
+        metavar="NAME:LO:HI",
+        help="also give the exact equilibrium pieces along another parameter (repeatable)",
+    )
+    p.add_argument("--format", choices=["table", "json"], default="table")
+    _matrix_options(p)
+
+    p = sub.add_parser("compare", help="several topologies under one scenario's players")
+    p.add_argument("graphs", nargs="+", help="named graphs or graph files")
+    p.add_argument("--scenario", required=True, help="the players' parameters, x0 and ε (a .toml or a name)")
+    p.add_argument("--x0-seed", type=int, default=0, help="seed of the x0 draw for graphs other than the scenario's")
+    p.add_argument("--format", choices=["table", "json"], default="table")
+    p.add_argument("--plot", default=None, help="write a comparison figure (.png, .pdf or .svg)")
     _matrix_options(p)
 
     p = sub.add_parser("reproduce", help="the main job: reproduce Section V into a directory")
@@ -279,6 +320,289 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _check_plot_path(path: str | None) -> None:
+    """Reject a plot path before any work (format by suffix, an existing directory)."""
+    if path is None:
+        return
+    from .plotting import figure_format
+
+    figure_format(path)
+    parent = Path(path).parent
+    if not parent.is_dir():
+        raise InputError(f"--plot: directory {str(parent)!r} does not exist")
+
+
+def _scenario_matrix(args: argparse.Namespace):
+    from .graphs import load_graph
+    from .scenarios import load_scenario
+
+    scen = load_scenario(args.scenario)
+    return scen, _get_matrix(args, load_graph(scen.graph))
+
+
+def _map_rows(res: Any, max_rows: int = 40, max_cols: int = 100) -> list[str]:
+    """A character map of a sweep: rows from the largest y down."""
+    from .game.vectorized import STRATEGIES
+
+    char = {"1": "1", "2a": "a", "2b": "b", "3": "3", "other": "o"}
+    codes = res.codes()
+    ny, nx = codes.shape
+    rows = sorted(set(np.linspace(0, ny - 1, min(ny, max_rows)).round().astype(int).tolist()), reverse=True)
+    cols = sorted(set(np.linspace(0, nx - 1, min(nx, max_cols)).round().astype(int).tolist()))
+    out = []
+    for j in rows:
+        line = "".join("." if codes[j, i] < 0 else char[STRATEGIES[int(codes[j, i])]] for i in cols)
+        ylab = f"{res.y.values[j]:9.4g}" if res.y is not None else " " * 9
+        out.append(f"{ylab} |{line}")
+    xs = res.x.values
+    out.append(" " * 10 + "+" + "-" * len(cols))
+    out.append(" " * 11 + f"{res.x.name} = {xs[cols[0]]:.4g} .. {xs[cols[-1]]:.4g}")
+    if len(cols) < nx or len(rows) < ny:
+        out.append(" " * 11 + f"(showing {len(rows)} of {ny} rows, {len(cols)} of {nx} columns)")
+    return out
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    from .sweeps import Axis, check_axes, sweep
+
+    x = Axis.parse(args.x, "--x")
+    y = Axis.parse(args.y, "--y") if args.y is not None else None
+    check_axes(x, y)
+    _check_plot_path(args.plot)
+    scen, mat = _scenario_matrix(args)
+    res = sweep(
+        mat,
+        scen.attacker,
+        scen.defender,
+        x,
+        y,
+        game=args.game,
+        solver=args.game_solver,
+        check=not args.no_check,
+        boundaries=not args.no_boundaries,
+        progress=not args.quiet and sys.stderr.isatty(),
+    )
+    bad = int((~res.valid).sum())
+    if bad:
+        reasons = "; ".join(f"{rule}: {k}" for rule, k in res.broken.items())
+        print(
+            f"resgame: warning: {bad} of {res.valid.size} cells break the model and are null ({reasons})",
+            file=sys.stderr,
+        )
+    if args.plot is not None:
+        from .plotting import plot_sweep
+
+        plot_sweep(res, args.plot, title=f"{scen.name}, game {args.game}: {mat.network.name}")
+    if args.format == "json":
+        print(json.dumps(res.to_json(), allow_nan=False))
+    elif args.format == "csv":
+        sys.stdout.write(_sweep_csv(res))
+    else:
+        _print_sweep(res, scen)
+    return 0
+
+
+def _sweep_csv(res: Any) -> str:
+    from .game.vectorized import STRATEGIES
+
+    buf = io.StringIO()
+    names = [res.x.name] + ([res.y.name] if res.y is not None else [])
+    cols = [
+        "strategy",
+        "m_attack",
+        "m_recover",
+        "attack_duration",
+        "recover_duration",
+        "utility_attack",
+        "utility_defend",
+    ]
+    buf.write(",".join(names + cols) + "\n")
+    ok = res.valid.reshape(res.shape)
+    r = res.result
+    ny, nx = res.shape
+    for j in range(ny):
+        for i in range(nx):
+            k = j * nx + i
+            coords = [repr(float(res.x.values[i]))] + ([repr(float(res.y.values[j]))] if res.y is not None else [])
+            if not ok[j, i]:
+                cells = [""] * len(cols)
+            else:
+                cells = [
+                    STRATEGIES[int(r.strategy[k])],
+                    str(int(r.m_attack[k])),
+                    str(int(r.m_recover[k])),
+                    repr(float(r.attack_duration[k])),
+                    repr(float(r.recover_duration[k])),
+                    repr(float(r.utility_attacker[k])),
+                    repr(float(r.utility_defender[k])),
+                ]
+            buf.write(",".join(coords + cells) + "\n")
+    return buf.getvalue()
+
+
+def _print_sweep(res: Any, scen: Any) -> None:
+    from collections import Counter
+
+    from .game.params import SYMBOLS, available_energies
+    from .plotting import _label_text
+
+    st = res.state
+    e_a, e_d = available_energies(res.params, st)
+    print(f"sweep of game {st.game} of {scen.name} (graph {res.matrix.network.name}, |E| = {res.matrix.size})")
+    axes = [res.x] + ([res.y] if res.y is not None else [])
+    print(
+        "axes: "
+        + "; ".join(
+            f"{SYMBOLS[a.name]} ({a.name}): {a.values.size} values {a.values[0]:g}..{a.values[-1]:g}" for a in axes
+        )
+    )
+    print(
+        f"energy state: t_k = {st.start:.6g}, spent before it: attacker {st.spent_attacker:.6g}, defender {st.spent_defender:.6g}"
+    )
+    print(f"  at the scenario's parameters: E^A = {e_a:.6g} at τ^A, E^D = {e_d:.6g} at τ^A + γ^D")
+    if res.agrees is not None:
+        n_ok = int(res.valid.sum())
+        same = int(res.agrees[res.valid].sum())
+        verdict = "agrees on all" if same == n_ok else f"DIFFERS on {n_ok - same} of"
+        print(f"backward induction (paper durations) {verdict} {n_ok} valid cells")
+    print("map (1 = Comb. Str. 1, a = 2a, b = 2b, 3 = 3, . = invalid):")
+    for line in _map_rows(res):
+        print(line)
+    counts = Counter(tuple(int(v) for v in lab) for lab in res.labels().reshape(-1, 3))
+    print("regions:")
+    for lab, k in sorted(counts.items()):
+        print(f"  {_label_text(lab):40s} {k:8d} cells")
+    if res.y is None and res.breakpoints:
+        print("exact pieces along " + SYMBOLS[res.x.name] + ":")
+        for q in res.breakpoints:
+            print(f"  ({q.lo:.10g}, {q.hi:.10g}]  {q.label}")
+    elif res.boundaries:
+        pairs = Counter(" | ".join(str(b) for b in bd.between) for bd in res.boundaries)
+        print(f"boundaries: {len(res.boundaries)} polylines (exact points on grid lines):")
+        for pair, k in pairs.items():
+            print(f"  {pair}: {k}")
+    if res.proposition_37 is not None:
+        p37 = np.asarray(res.proposition_37)
+        codes = np.asarray(res.codes()).ravel()
+        inside = p37 >= 0
+        agree = int((p37[inside] == codes[inside]).sum())
+        print(f"Proposition 3.7 (n = 2): agrees on {agree} of {int(inside.sum())} cells where it applies (Δ^A > γ^D)")
+
+
+def _along_spec(text: str) -> tuple[str, float, float]:
+    parts = text.split(":")
+    if len(parts) != 3 or parts[0] not in AXES:
+        raise InputError(f"--along must be NAME:LO:HI with NAME one of {', '.join(AXES)}, got {text!r}")
+    try:
+        lo, hi = float(parts[1]), float(parts[2])
+    except ValueError:
+        raise InputError(f"--along: LO and HI must be numbers, got {text!r}") from None
+    if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+        raise InputError(f"--along: need finite LO < HI, got {text!r}")
+    return parts[0], lo, hi
+
+
+def cmd_thresholds(args: argparse.Namespace) -> int:
+    from .thresholds import critical_costs
+
+    along = [_along_spec(a) for a in args.along]
+    scen, mat = _scenario_matrix(args)
+    rep = critical_costs(mat, scen.attacker, scen.defender, game=args.game, along=along)
+    if args.format == "json":
+        print(json.dumps(rep.to_json(), allow_nan=False))
+        return 0
+    _print_thresholds(rep, scen)
+    return 0
+
+
+def _fmt_opt(x: float | None) -> str:
+    return "none" if x is None else f"{x:.10g}"
+
+
+def _print_thresholds(rep: Any, scen: Any) -> None:
+    from .game.params import SYMBOLS
+
+    print(f"thresholds for game {rep.state.game} of {scen.name} (graph {rep.graph})")
+    print(f"energy available: E^A = {rep.energy_attack:.6g} at τ^A, E^D = {rep.energy_defend:.6g} at τ^A + γ^D")
+    for cc, who, verb in ((rep.attacker, "attacker", "attacks"), (rep.defender, "defender", "recovers")):
+        fixed = ", ".join(f"{SYMBOLS[k]} = {v:g}" for k, v in cc.fixed.items())
+        sym = SYMBOLS[cc.name]
+        print(f"{who}: critical {sym} = {_fmt_opt(cc.critical)}  ({fixed})   corollary bound: {cc.corollary_bound:g}")
+        if cc.name == "beta_a":
+            ent = ", ".join(f"λ̂_G({e['m_attack']},0) = {e['lambda_hat']}" for e in cc.closed_form_entries)
+            print(f"  closed form max_m −λ̂_G(m,0)/m = {_fmt_opt(cc.closed_form)} ({ent}); the same for every β^D")
+        else:
+            ent = ", ".join(
+                f"λ̂_G({e['m_attack']},{e['m_recover']}) = {e['lambda_hat']}, λ̂_G({e['m_attack']},0) = {e['lambda_hat_attacked']}"
+                for e in cc.closed_form_entries
+            )
+            print(
+                f"  no recovery is a best response above β^D = {_fmt_opt(cc.closed_form)} ({ent or 'no attack it can answer'})"
+            )
+        print(f"  why: {cc.determined_by}")
+        if cc.acting_intervals:
+            iv = ", ".join(f"({a:.10g}, {b:.10g}]" for a, b in cc.acting_intervals)
+            print(f"  the {who} {verb} in equilibrium for {sym} in {iv}")
+        if cc.threat_intervals:
+            iv = ", ".join(f"({a:.10g}, {b:.10g}]" for a, b in cc.threat_intervals)
+            print(f"  its threat alone cuts the attack short (Comb. Str. 2b) for {sym} in {iv}")
+        print(
+            f"  exact pieces along {sym} ({'verified' if cc.line.verified else 'NOT VERIFIED'} against the vectorised solver):"
+        )
+        for q in cc.line.pieces:
+            print(f"    ({q.lo:.10g}, {q.hi:.10g}]  {q.label}")
+    for line in rep.extra:
+        print(f"exact pieces along {SYMBOLS[line.name]} ({'verified' if line.verified else 'NOT VERIFIED'}):")
+        for q in line.pieces:
+            print(f"    ({q.lo:.10g}, {q.hi:.10g}]  {q.label}")
+
+
+def cmd_compare(args: argparse.Namespace) -> int:
+    from .compare import compare
+    from .graphs import load_graph
+    from .scenarios import load_scenario
+
+    _check_plot_path(args.plot)
+    scen = load_scenario(args.scenario)
+    for g in args.graphs:
+        load_graph(g)  # every graph checked before any work
+    results = compare(args.graphs, scen, lambda net: _get_matrix(args, net), seed=args.x0_seed)
+    if args.plot is not None:
+        from .plotting import plot_compare
+
+        plot_compare(results, args.plot, title=f"players of {scen.name}")
+    if args.format == "json":
+        print(json.dumps({"scenario": scen.name, "topologies": [r.to_json() for r in results]}, allow_nan=False))
+        return 0
+    print(f"players of {scen.name}: " + ", ".join(f"{k} = {v:g}" for k, v in _player_summary(scen).items()))
+    print(
+        f"{'graph':22s} {'n':>4s} {'|E|':>4s} {'λ':>2s}  {'min cut for k = 2,3,..':24s} {'β^A*':>7s} {'β^D*':>7s} {'β^D_resp':>8s}  {'game 1':18s} {'T*':>8s} {'free':>7s} {'bound':>8s}"
+    )
+    for r in results:
+        cuts = " ".join(str(c) for c in r.cuts[:7]) + (" …" if len(r.cuts) > 7 else "")
+        g = r.first_game
+        g1 = f"{g['strategy']} ({g['m_attack']}/{g['m_recover']})"
+        t = f"{r.consensus_time:8.3f}" if r.consensus_time is not None else "     n/a"
+        print(
+            f"{r.spec:22s} {r.network.n:4d} {r.network.m:4d} {r.lam:2d}  {cuts:24s} {_fmt_short(r.beta_a_critical):>7s} "
+            f"{_fmt_short(r.beta_d_critical):>7s} {_fmt_short(r.beta_d_response):>8s}  {g1:18s} {t} "
+            f"{r.consensus_time_attack_free:7.3f} {r.consensus_time_bound:8.1f}"
+        )
+    print("x0: " + "; ".join(sorted({r.x0_rule for r in results})))
+    print("game 1 column: combined strategy (m^A/m^D); T* under the equilibrium, free = attack-free, bound = Prop. 4.1")
+    return 0
+
+
+def _fmt_short(x: float | None) -> str:
+    return "-" if x is None else f"{x:.4g}"
+
+
+def _player_summary(scen: Any) -> dict[str, float]:
+    from .game.params import player_parameters
+
+    return player_parameters(scen.attacker, scen.defender)
+
+
 def cmd_reproduce(args: argparse.Namespace) -> int:
     from .reproduce import reproduce
 
@@ -288,7 +612,15 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
     return 0
 
 
-COMMANDS = {"matrix": cmd_matrix, "game": cmd_game, "simulate": cmd_simulate, "reproduce": cmd_reproduce}
+COMMANDS = {
+    "matrix": cmd_matrix,
+    "game": cmd_game,
+    "simulate": cmd_simulate,
+    "sweep": cmd_sweep,
+    "thresholds": cmd_thresholds,
+    "compare": cmd_compare,
+    "reproduce": cmd_reproduce,
+}
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -12,7 +12,7 @@ graphs are validated and put in canonical form:
 
 Named graphs (``paper-fig1``, ``path:N``, ``cycle:N``, ``complete:N``, ``star:N``,
 ``petersen``, ``dodecahedron``, ``icosahedron``, ``hypercube:D``, ``grid:RxC``, ``random-regular:D:N:SEED``,
-``karate``) and files (edge list, GraphML, GML, node-link JSON) are read by
+``karate``, the IEEE ``ieee14`` and ``ieee30`` bus systems) and files (edge list, GraphML, GML, node-link JSON) are read by
 :func:`load_graph`.
 
 >>> net = load_graph("paper-fig1")
@@ -39,9 +39,24 @@ from .errors import GraphError
 #: The graph of the paper's Fig. 1: edges e12, e13, e23, e34, e14.
 PAPER_FIG1_EDGES: tuple[tuple[int, int], ...] = ((1, 2), (1, 3), (2, 3), (3, 4), (1, 4))
 
+#: Branches of the IEEE 14-bus and 30-bus test systems (the University of Washington Power
+#: Systems Test Case Archive, as distributed with MATPOWER's case14 and case_ieee30): the
+#: topology only, one (from bus, to bus) pair per line. Neither has parallel lines.
+IEEE14_EDGES: tuple[tuple[int, int], ...] = (
+    (1, 2), (1, 5), (2, 3), (2, 4), (2, 5), (3, 4), (4, 5), (4, 7), (4, 9), (5, 6),
+    (6, 11), (6, 12), (6, 13), (7, 8), (7, 9), (9, 10), (9, 14), (10, 11), (12, 13), (13, 14),
+)  # fmt: skip
+IEEE30_EDGES: tuple[tuple[int, int], ...] = (
+    (1, 2), (1, 3), (2, 4), (3, 4), (2, 5), (2, 6), (4, 6), (5, 7), (6, 7), (6, 8), (6, 9),
+    (6, 10), (9, 11), (9, 10), (4, 12), (12, 13), (12, 14), (12, 15), (12, 16), (14, 15),
+    (16, 17), (15, 18), (18, 19), (19, 20), (10, 20), (10, 17), (10, 21), (10, 22), (21, 22),
+    (15, 23), (22, 24), (23, 24), (24, 25), (25, 26), (25, 27), (28, 27), (27, 29), (27, 30),
+    (29, 30), (8, 28), (6, 28),
+)  # fmt: skip
+
 NAMED_GRAPHS_HELP = (
     "paper-fig1, path:N, cycle:N, complete:N, star:N, petersen, dodecahedron, icosahedron, "
-    "hypercube:D, grid:RxC, random-regular:D:N:SEED, karate"
+    "hypercube:D, grid:RxC, random-regular:D:N:SEED, karate, ieee14, ieee30"
 )
 
 
@@ -197,6 +212,10 @@ def named_graph(spec: str) -> nx.Graph:
         return nx.icosahedral_graph()
     if head == "karate" and not rest:
         return nx.karate_club_graph()
+    if head in ("ieee14", "ieee30") and not rest:
+        g = nx.Graph()
+        g.add_edges_from(IEEE14_EDGES if head == "ieee14" else IEEE30_EDGES)
+        return g
     if head == "hypercube" and rest:
         d = _int_arg(spec, rest, "D", 1)
         return nx.convert_node_labels_to_integers(nx.hypercube_graph(d), ordering="sorted")

@@ -4,9 +4,14 @@ players' energies, strategies and λ̂ against time. Needs the ``plot`` extra (m
 from __future__ import annotations
 
 import os
+import sys
 import tempfile
 from pathlib import Path
+from typing import Any
 
+import numpy as np
+
+from .errors import InputError
 from .simulation import SimulationResult
 
 
@@ -40,13 +45,25 @@ def _energy_curves(sim: SimulationResult) -> tuple[list[float], list[float], lis
 
 
 def plot_simulation(sim: SimulationResult, path: str | Path, title: str = "", t_max: float | None = None) -> Path:
-    """Write a 4-panel PNG; the file appears only once complete (atomic rename)."""
+    """Write :func:`simulation_figure` (format by suffix); the file appears only once complete."""
+    return save_figure(simulation_figure(sim, title, t_max), path)
+
+
+def _pyplot():  # noqa: ANN202 - matplotlib.pyplot
+    """pyplot, with a non-interactive backend unless one was chosen already (notebooks)."""
     import matplotlib
 
-    matplotlib.use("Agg")
+    if "matplotlib.pyplot" not in sys.modules:
+        matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    path = Path(path)
+    return plt
+
+
+def simulation_figure(sim: SimulationResult, title: str = "", t_max: float | None = None):  # noqa: ANN201
+    """States with attack (red) and recovery (green) intervals, energies, strategies and λ̂
+    against time: the paper's Figs. 3–8."""
+    plt = _pyplot()
     t_end = t_max if t_max is not None else sim.simulated_until
     fig, axes = plt.subplots(4, 1, figsize=(8, 10), sharex=True, height_ratios=[3, 1.4, 1.4, 1.4])
     ax = axes[0]
@@ -100,13 +117,211 @@ def plot_simulation(sim: SimulationResult, path: str | Path, title: str = "", t_
     axes[3].set_xlabel("time t")
     axes[3].set_xlim(0, t_end)
     fig.tight_layout()
-    fd, tmp = tempfile.mkstemp(suffix=".png", dir=path.parent if str(path.parent) else ".")
+    return fig
+
+
+#: Figure formats by file suffix (matplotlib writes each natively).
+FORMATS = {".png": "png", ".pdf": "pdf", ".svg": "svg"}
+
+
+def figure_format(path: str | Path, option: str = "--plot") -> str:
+    """The format a plot path names by its suffix; other suffixes are input errors."""
+    fmt = FORMATS.get(Path(path).suffix.lower())
+    if fmt is None:
+        raise InputError(f"{option} must end in .png, .pdf or .svg, got {str(path)!r}")
+    return fmt
+
+
+def save_figure(fig, path: str | Path) -> Path:  # noqa: ANN001 - a matplotlib Figure
+    """Write ``fig`` in the format its suffix names; the file appears only once complete."""
+    plt = _pyplot()
+
+    path = Path(path)
+    fmt = figure_format(path)
+    fd, tmp = tempfile.mkstemp(suffix=f".{fmt}", dir=path.parent if str(path.parent) else ".")
     os.close(fd)
     try:
-        fig.savefig(tmp, dpi=110)
+        fig.savefig(tmp, dpi=110, format=fmt)
         os.replace(tmp, path)
     finally:
         plt.close(fig)
         if os.path.exists(tmp):
             os.unlink(tmp)
     return path
+
+
+#: Colours of the four combined strategies (shaded by m^A, m^D within one strategy).
+STRATEGY_COLOURS = {"1": "#bdbdbd", "2a": "#e9c46a", "2b": "#f4a261", "3": "#2a9d8f", "other": "#9c6ade"}
+_MARKERS = {"1": "x", "2a": "^", "2b": "o", "3": "s", "other": "D"}
+
+
+def _shade(hex_colour: str, k: int, n: int):  # noqa: ANN202 - an RGB tuple
+    """The k-th of n shades of one colour, light to dark."""
+    import matplotlib.colors as mcolors
+
+    rgb = mcolors.to_rgb(hex_colour)
+    if n <= 1:
+        return rgb
+    f = 0.6 + 0.6 * k / (n - 1)  # < 1 lighter, > 1 darker
+    if f <= 1:
+        return tuple(1 - (1 - c) * f for c in rgb)
+    return tuple(c * (2 - f) for c in rgb)
+
+
+def _label_colours(labels: list[tuple[int, int, int]]) -> dict[tuple[int, int, int], Any]:
+    from .game.vectorized import STRATEGIES
+
+    out: dict[tuple[int, int, int], Any] = {}
+    for code in sorted({lab[0] for lab in labels}):
+        same = sorted(lab for lab in labels if lab[0] == code)
+        for k, lab in enumerate(same):
+            out[lab] = (1.0, 1.0, 1.0) if code < 0 else _shade(STRATEGY_COLOURS[STRATEGIES[code]], k, len(same))
+    return out
+
+
+def _label_text(lab: tuple[int, int, int]) -> str:
+    from .game.vectorized import STRATEGIES
+
+    c, ma, md = lab
+    if c < 0:
+        return "invalid parameters"
+    s = STRATEGIES[c]
+    if s == "1":
+        return "Comb. Str. 1 (no attack)"
+    return f"Comb. Str. {s}: m^A = {ma}" + (f", m^D = {md}" if md else "")
+
+
+def plot_sweep(res: Any, path: str | Path, title: str = "") -> Path:
+    """Write :func:`sweep_figure` (format by suffix)."""
+    return save_figure(sweep_figure(res, title), path)
+
+
+def sweep_figure(res: Any, title: str = ""):  # noqa: ANN201 - a matplotlib Figure
+    """A strategy map like the paper's Figs. 2, 9 and 10.
+
+    2-D: cells coloured by combined strategy (shades for m^A, m^D), markers on a coarse lattice
+    as in Figs. 9–10, the exact boundary polylines in black, Corollaries 3.5/3.6's lines where an
+    axis is β^D or β^A, and for n = 2 Proposition 3.7's regions (dashed red). 1-D: the regions
+    along the axis with the exact breakpoints, and both players' utilities.
+    """
+    plt = _pyplot()
+    from matplotlib.colors import ListedColormap
+    from matplotlib.patches import Patch
+
+    from .game.vectorized import STRATEGIES
+
+    labels = res.labels()
+    flat = [tuple(int(v) for v in lab) for lab in labels.reshape(-1, 3)]
+    uniq = sorted(set(flat))
+    colours = _label_colours(uniq)
+    index = {lab: k for k, lab in enumerate(uniq)}
+    img = np.array([index[lab] for lab in flat]).reshape(labels.shape[:2])
+    cmap = ListedColormap([colours[lab] for lab in uniq])
+    xs = res.x.values
+    from .game.params import SYMBOLS
+
+    if res.y is None:
+        fig, (ax, ax2) = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True, height_ratios=[1, 2])
+        ax.pcolormesh(
+            xs, [0, 1], np.vstack([img[0], img[0]]), cmap=cmap, vmin=-0.5, vmax=len(uniq) - 0.5, shading="nearest"
+        )
+        for bp in res.breakpoints[1:]:
+            ax.axvline(bp.lo, color="k", lw=1)
+            ax2.axvline(bp.lo, color="k", lw=0.6, ls=":")
+        ax.set_yticks([])
+        ok = res.valid.reshape(res.shape)[0]
+        ua = np.where(ok, res.result.utility_attacker, np.nan)
+        ud = np.where(ok, res.result.utility_defender, np.nan)
+        ax2.plot(xs, ua, color="red", label="U^A (attacker)")
+        ax2.plot(xs, ud, color="green", label="U^D (defender)")
+        ax2.axhline(0, color="gray", lw=0.5)
+        ax2.set_xlabel(SYMBOLS[res.x.name])
+        ax2.set_ylabel("utility")
+        ax2.legend(fontsize=7)
+        handles = [Patch(color=colours[lab], label=_label_text(lab)) for lab in uniq]
+        ax.legend(handles=handles, fontsize=7, loc="upper left", bbox_to_anchor=(1.0, 1.0))
+        ax.set_title(title or "Equilibrium along one parameter (black: exact breakpoints)")
+        fig.tight_layout()
+        return fig
+    ys = res.y.values
+    fig, ax = plt.subplots(figsize=(9, 6))
+    ax.pcolormesh(xs, ys, img, cmap=cmap, vmin=-0.5, vmax=len(uniq) - 0.5, shading="nearest")
+    # markers on a coarse lattice, as in Figs. 9 and 10
+    step_x = max(1, xs.size // 16)
+    step_y = max(1, ys.size // 16)
+    for j in range(0, ys.size, step_y):
+        for i in range(0, xs.size, step_x):
+            c = int(labels[j, i, 0])
+            if c >= 0:
+                ax.plot(xs[i], ys[j], _MARKERS[STRATEGIES[c]], ms=4, mfc="none", mec="k", mew=0.5, alpha=0.6)
+    for b in res.boundaries:
+        px, py = zip(*b.points, strict=True)
+        ax.plot(px, py, color="k", lw=1.3)
+    extra = []
+    for axis, setter in ((res.x, ax.axvline), (res.y, ax.axhline)):
+        if axis.name == "beta_a" and axis.values.min() <= 1 <= axis.values.max():
+            setter(1.0, color="k", ls=":", lw=1)
+            extra.append(plt.Line2D([], [], color="k", ls=":", label="Corollary 3.6: β^A = 1"))
+        if axis.name == "beta_d" and axis.values.min() <= 2 <= axis.values.max():
+            setter(2.0, color="k", ls="-.", lw=1)
+            extra.append(plt.Line2D([], [], color="k", ls="-.", label="Corollary 3.5: β^D = 2"))
+    if res.proposition_37 is not None:
+        p37 = np.asarray(res.proposition_37, dtype=float).reshape(res.shape)
+        p37 = np.where(p37 < 0, np.nan, p37)
+        if np.isfinite(p37).any() and np.nanmax(p37) > np.nanmin(p37):
+            ax.contour(xs, ys, p37, levels=[0.5, 1.5, 2.5], colors="red", linestyles="--", linewidths=1.2)
+            extra.append(plt.Line2D([], [], color="red", ls="--", label="Proposition 3.7 (n = 2)"))
+    ax.set_xlabel(SYMBOLS[res.x.name])
+    ax.set_ylabel(SYMBOLS[res.y.name])
+    handles = [Patch(color=colours[lab], label=_label_text(lab)) for lab in uniq]
+    handles.append(plt.Line2D([], [], color="k", lw=1.3, label="exact boundaries"))
+    ax.legend(handles=handles + extra, fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    ax.set_title(title or "Optimal combined strategy (Theorem 3.3)")
+    fig.tight_layout()
+    return fig
+
+
+def plot_compare(results: list[Any], path: str | Path, title: str = "") -> Path:
+    """Write :func:`compare_figure` (format by suffix)."""
+    return save_figure(compare_figure(results, title), path)
+
+
+def compare_figure(results: list[Any], title: str = ""):  # noqa: ANN201 - a matplotlib Figure
+    """Topologies side by side: column-0 profile, consensus times, critical costs."""
+    plt = _pyplot()
+
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.8))
+    ax = axes[0]
+    for r in results:
+        m = len(r.column0) - 1
+        ax.step(np.arange(m + 1) / max(m, 1), r.column0, where="post", label=f"{r.spec} (λ = {r.lam})")
+    ax.axhline(0, color="gray", lw=0.5)
+    ax.set_xlabel("attacked fraction m^A / |E|")
+    ax.set_ylabel("λ̂_G(m^A, 0)")
+    ax.set_title("Column 0: how far each attack size goes")
+    ax.legend(fontsize=7)
+    ax = axes[1]
+    k = np.arange(len(results))
+    t = [r.consensus_time if r.consensus_time is not None else np.nan for r in results]
+    ax.bar(k - 0.2, t, width=0.4, color="#e76f51", label="T* under the equilibrium")
+    ax.bar(k + 0.2, [r.consensus_time_attack_free for r in results], width=0.4, color="#2a9d8f", label="attack-free")
+    ax.set_xticks(k, [r.spec for r in results], rotation=45, ha="right", fontsize=7)
+    ax.set_ylabel("consensus time")
+    ax.set_title("Consensus time")
+    ax.legend(fontsize=7)
+    ax = axes[2]
+    ba = [r.beta_a_critical if r.beta_a_critical is not None else np.nan for r in results]
+    bd = [r.beta_d_critical if r.beta_d_critical is not None else np.nan for r in results]
+    br = [r.beta_d_response if r.beta_d_response is not None else np.nan for r in results]
+    ax.plot(k, ba, "o", color="red", label="critical β^A")
+    ax.plot(k, bd, "s", color="green", label="critical β^D (equilibrium)")
+    ax.plot(k, br, "_", color="green", ms=14, mew=2, label="β^D above which no recovery pays")
+    ax.axhline(1, color="red", ls=":", lw=1, label="Corollary 3.6 (1)")
+    ax.axhline(2, color="green", ls=":", lw=1, label="Corollary 3.5 (2)")
+    ax.set_xticks(k, [r.spec for r in results], rotation=45, ha="right", fontsize=7)
+    ax.set_title("Critical unit costs (game 1)")
+    ax.legend(fontsize=7)
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    return fig

@@ -29,7 +29,8 @@ class GameRecord:
     Times: ``start`` = t_k, ``attack_start`` = τ^A_k, ``attack_end`` = τ̄^A_k,
     ``recover_start`` = τ^D_k, ``recover_end`` = τ̄^D_k, ``end`` = t̄_k. Energies are the
     remaining energies κ^p + ρ^p t_k − (spent) at t_k; ``energy_*_available`` the numerators
-    of eq. (en.a) used by the game.
+    of eq. (en.a) used by the game; ``spent_*`` the energy spent in games 1..k−1 (exact sums,
+    the energy state from which a sweep re-solves game k with other parameters).
     """
 
     k: int
@@ -49,6 +50,8 @@ class GameRecord:
     lambda_hat_attacked: int
     lambda_hat_recovered: int
     edge_level_gap: bool
+    spent_attacker: float = 0.0
+    spent_defender: float = 0.0
 
     def to_json(self, matrix: LambdaHatMatrix) -> dict[str, Any]:
         net = matrix.network
@@ -178,6 +181,8 @@ def iter_games(
             lambda_hat_attacked=lam_a,
             lambda_hat_recovered=lam_d,
             edge_level_gap=bool(lam_d != values[a, d] or lam_a != values[a, 0]),
+            spent_attacker=spent_a,
+            spent_defender=spent_d,
         )
         spent_a += attacker.beta * a * res.attack_duration
         spent_d += defender.beta * d * res.recover_duration

@@ -17,6 +17,7 @@ follow Table IV (Comb. Str. 2a). Every argmax over m breaks ties toward more edg
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 from .instance import GameInstance, GameResult, better, tied
 
@@ -34,26 +35,48 @@ def _argmax_m(values: dict[int, float]) -> tuple[int, float]:
 def defender_recovery(inst: GameInstance, m: int) -> tuple[int, float, float] | None:
     """eq. (ex4a): (m^{D3*}(m), ξ, Û^{D3}) for δ^A = Δ^A(m); None when Δ^A(m) ≤ γ^D."""
     v = inst.values
-    window = float(inst.delta_attack[m]) - inst.gamma_defend
+    # durations are used as given (no float()): the same code runs on traced numbers
+    # (piecewise.py) to find where the equilibrium changes along a parameter
+    window = inst.delta_attack[m] - inst.gamma_defend
     if window <= 0 or tied(window, 0.0):
         return None
     v0 = float(v[m, 0])
     best: tuple[int, float, float] | None = None
     for d in range(1, m + 1):
-        xi = min(float(inst.delta_defend[d]), window)
+        xi = min(inst.delta_defend[d], window)
         phi = float(v[m, d]) - v0 - inst.beta_defend * d
-        u = phi * xi + v0 * float(inst.delta_attack[m])
+        u = phi * xi + v0 * inst.delta_attack[m]
         if best is None or better(u, (d,), best[2], (best[0],)):
             best = (d, xi, u)
     return best
 
 
-def _recovers(inst: GameInstance, m: int) -> bool:
-    r = defender_recovery(inst, m)
-    if r is None:
+Recovery = tuple[int, float, float] | None
+
+
+def _recovery_table(inst: GameInstance) -> Callable[[int], Recovery]:
+    """defender_recovery(inst, m), computed at most once per m and only when asked for.
+
+    An instance may answer itself through a ``recovery(m)`` method: the traced game of
+    :mod:`.piecewise` does, to reuse a response over the parameter interval where it is proven
+    to keep its form.
+    """
+    own = getattr(inst, "recovery", None)
+    cache: dict[int, Recovery] = {}
+
+    def get(m: int) -> Recovery:
+        if m not in cache:
+            cache[m] = own(m) if own is not None else defender_recovery(inst, m)
+        return cache[m]
+
+    return get
+
+
+def _recovers(inst: GameInstance, m: int, rec: Recovery) -> bool:
+    if rec is None:
         return False
-    u_no = float(inst.values[m, 0]) * float(inst.delta_attack[m])
-    return r[2] > u_no or tied(r[2], u_no)  # tie: "choose more edges" -> recover
+    u_no = float(inst.values[m, 0]) * inst.delta_attack[m]
+    return rec[2] > u_no or tied(rec[2], u_no)  # tie: "choose more edges" -> recover
 
 
 def solve_game_closed_form(inst: GameInstance) -> GameResult:
@@ -61,15 +84,16 @@ def solve_game_closed_form(inst: GameInstance) -> GameResult:
     v = inst.values
     size = inst.size
     da, gd, ba = inst.delta_attack, inst.gamma_defend, inst.beta_attack
+    recovery = _recovery_table(inst)
 
     def s0(m: int) -> float:
         return -float(v[m, 0]) - ba * m
 
-    u2a = {m: s0(m) * float(da[m]) for m in range(1, size + 1)}
+    u2a = {m: s0(m) * da[m] for m in range(1, size + 1)}
     m2a, c2a = _argmax_m(u2a)
-    rec_m2a = defender_recovery(inst, m2a)
+    rec_m2a = recovery(m2a)
     ud3_2 = rec_m2a[2] if rec_m2a is not None else NEG
-    ud2a = float(v[m2a, 0]) * float(da[m2a])
+    ud2a = float(v[m2a, 0]) * da[m2a]
     conditions: dict[str, float | int | bool] = {
         "U_A2a*": c2a,
         "m_A2a*": m2a,
@@ -83,11 +107,11 @@ def solve_game_closed_form(inst: GameInstance) -> GameResult:
         elif strategy == "2b":
             dur, d, ddur = gd, 0, 0.0
         elif strategy == "2a":
-            dur, d, ddur = float(da[m]), 0, 0.0
+            dur, d, ddur = da[m], 0, 0.0
         else:
-            rec = defender_recovery(inst, m)
+            rec = recovery(m)
             assert rec is not None
-            dur, d, ddur = float(da[m]), rec[0], rec[1]
+            dur, d, ddur = da[m], rec[0], rec[1]
         ua, ud = inst.utilities(m, dur, d, ddur) if m else (0.0, 0.0)
         return GameResult(
             strategy=strategy,
@@ -106,19 +130,19 @@ def solve_game_closed_form(inst: GameInstance) -> GameResult:
 
     if c2a < 0 and not tied(c2a, 0.0):
         return result("1", 0, "1) U_A2a* < 0")
-    if not _recovers(inst, m2a):
+    if not _recovers(inst, m2a, rec_m2a):
         conditions["defender_recovers_at_m_A2a*"] = False
         return result("2a", m2a, "2)a) U_A2a* >= 0 and U_D3_2 < U_D2a")
     conditions["defender_recovers_at_m_A2a*"] = True
-    recovered = {m: _recovers(inst, m) for m in range(1, size + 1)}
+    recovered = {m: _recovers(inst, m, recovery(m)) for m in range(1, size + 1)}
     m0, c0 = _argmax_m({m: u2a[m] for m in recovered if not recovered[m]})
-    feasible_2b = {m: s0(m) * gd for m in range(1, size + 1) if float(da[m]) > gd and not tied(float(da[m]), gd)}
+    feasible_2b = {m: s0(m) * gd for m in range(1, size + 1) if da[m] > gd and not tied(da[m], gd)}
     m2b, c2b = _argmax_m(feasible_2b)
     u3 = {}
     for m, rec in recovered.items():
         if rec:
-            d, xi, _ = defender_recovery(inst, m)  # type: ignore[misc]
-            u3[m] = inst.utilities(m, float(da[m]), d, xi)[0]
+            d, xi, _ = recovery(m)  # type: ignore[misc]
+            u3[m] = inst.utilities(m, da[m], d, xi)[0]
     m3, c3 = _argmax_m(u3)
     conditions.update({"U_A0": c0, "m_A0": m0, "U_A2b*": c2b, "m_A2b*": m2b, "U_A3*": c3, "m_A3*": m3})
 

@@ -32,18 +32,56 @@ TOL = 1e-9
 PRIORITY = {"1": 0, "other": 1, "2b": 2, "2a": 3, "3": 4}
 
 
-def tied(u: float, v: float) -> bool:
-    """True when two utilities are equal up to the package-wide tolerance."""
+def tied(u: Any, v: Any) -> bool:
+    """True when two utilities are equal up to the package-wide tolerance.
+
+    Numbers that record the comparisons made on them (:class:`~.piecewise.Traced`, used to
+    find where the equilibrium changes along a parameter) answer through their own hook, which
+    records ``u - v`` and then applies this same rule to their values.
+    """
+    hook = getattr(u, "traced_tied", None) or getattr(v, "traced_tied", None)
+    if hook is not None:
+        return hook(u, v)
     if not (np.isfinite(u) and np.isfinite(v)):
         return bool(u == v)
     return abs(u - v) <= TOL * (1.0 + max(abs(u), abs(v)))
 
 
-def better(u: float, key: tuple[float, ...], best_u: float, best_key: tuple[float, ...]) -> bool:
+def better(u: Any, key: tuple[Any, ...], best_u: Any, best_key: tuple[Any, ...]) -> bool:
     """Is (u, key) preferred to (best_u, best_key)? Higher utility, then larger key."""
     if tied(u, best_u):
         return key > best_key
     return u > best_u
+
+
+def tied_array(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """:func:`tied` elementwise over arrays (the same rule, the same floating-point operations)."""
+    u = np.asarray(u, dtype=float)
+    v = np.asarray(v, dtype=float)
+    with np.errstate(invalid="ignore", over="ignore"):
+        finite = np.isfinite(u) & np.isfinite(v)
+        close = np.abs(u - v) <= TOL * (1.0 + np.maximum(np.abs(u), np.abs(v)))
+    return np.where(finite, close, u == v)
+
+
+def better_array(u: np.ndarray, best_u: np.ndarray, key_greater: np.ndarray | bool) -> np.ndarray:
+    """:func:`better` elementwise: ``key_greater`` is the (already compared) key order."""
+    with np.errstate(invalid="ignore"):
+        return np.where(tied_array(u, best_u), key_greater, np.asarray(u) > np.asarray(best_u))
+
+
+def game_utilities(
+    values: np.ndarray, m_a: int, d_a: Any, m_d: int, d_d: Any, beta_attack: Any, beta_defend: Any
+) -> tuple[Any, Any]:
+    """(U^A, U^D) of eqs. (ua) and (ud) for one attack (m_a, d_a) and recovery (m_d, d_d).
+
+    Written once for floats, numpy arrays (one value per parameter cell) and traced numbers.
+    """
+    v0 = float(values[m_a, 0])
+    vd = float(values[m_a, m_d])
+    u_a = -v0 * (d_a - d_d) - vd * d_d - beta_attack * m_a * d_a
+    u_d = v0 * (d_a - d_d) + vd * d_d - beta_defend * m_d * d_d
+    return u_a, u_d
 
 
 @dataclass(frozen=True)
@@ -121,12 +159,7 @@ class GameInstance:
 
     def utilities(self, m_a: int, d_a: float, m_d: int, d_d: float) -> tuple[float, float]:
         """(U^A, U^D) of eqs. (ua) and (ud)."""
-        v = self.values
-        v0 = float(v[m_a, 0])
-        vd = float(v[m_a, m_d])
-        u_a = -v0 * (d_a - d_d) - vd * d_d - self.beta_attack * m_a * d_a
-        u_d = v0 * (d_a - d_d) + vd * d_d - self.beta_defend * m_d * d_d
-        return u_a, u_d
+        return game_utilities(self.values, m_a, d_a, m_d, d_d, self.beta_attack, self.beta_defend)
 
 
 @dataclass(frozen=True)
