@@ -265,11 +265,14 @@ def sweep_figure(res: Any, title: str = ""):  # noqa: ANN201 - a matplotlib Figu
         if axis.name == "beta_d" and axis.values.min() <= 2 <= axis.values.max():
             setter(2.0, color="k", ls="-.", lw=1)
             extra.append(plt.Line2D([], [], color="k", ls="-.", label="Corollary 3.5: β^D = 2"))
-    if res.proposition_37 is not None:
-        p37 = np.asarray(res.proposition_37, dtype=float).reshape(res.shape)
-        p37 = np.where(p37 < 0, np.nan, p37)
-        if np.isfinite(p37).any() and np.nanmax(p37) > np.nanmin(p37):
-            ax.contour(xs, ys, p37, levels=[0.5, 1.5, 2.5], colors="red", linestyles="--", linewidths=1.2)
+    if res.proposition_37_lines is not None:
+        drawn = False
+        for fn in res.proposition_37_lines.values():
+            f = np.asarray(fn, dtype=float).reshape(res.shape)
+            if np.isfinite(f).any() and np.nanmin(f) < 0 < np.nanmax(f):
+                ax.contour(xs, ys, f, levels=[0.0], colors="red", linestyles="--", linewidths=1.2)
+                drawn = True
+        if drawn:
             extra.append(plt.Line2D([], [], color="red", ls="--", label="Proposition 3.7 (n = 2)"))
     ax.set_xlabel(SYMBOLS[res.x.name])
     ax.set_ylabel(SYMBOLS[res.y.name])

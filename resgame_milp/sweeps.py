@@ -138,6 +138,9 @@ class SweepResult:
     breakpoints: list[Piece] = field(default_factory=list)
     proposition_37: np.ndarray | None = None
     stats: Mapping[str, Any] = field(default_factory=dict)
+    #: for n = 2, the continuous functions whose zero sets are Proposition 3.7's boundaries:
+    #: β^A − 1, β^D − 2 and β^A − (1 − 2ξ/(Δ^A − γ^D)), per cell (NaN where they do not apply)
+    proposition_37_lines: Mapping[str, np.ndarray] | None = None
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -212,6 +215,21 @@ def _cell_parameters(base: Mapping[str, float], x: Axis, y: Axis | None) -> dict
     return p
 
 
+def proposition_37_lines(grid: Any, valid: np.ndarray) -> dict[str, np.ndarray]:
+    """Proposition 3.7's boundaries as zero sets of continuous functions of the cell (n = 2)."""
+    ba, bd = grid.beta_attack, grid.beta_defend
+    da, dd, gd = grid.delta_attack[:, 1], grid.delta_defend[:, 1], grid.gamma_defend
+    window = da - gd
+    with np.errstate(divide="ignore", invalid="ignore"):
+        line = 1 - 2 * np.minimum(dd, window) / window
+    attack = valid & (ba <= 1)
+    return {
+        "beta_a = 1": np.where(valid, ba - 1, np.nan),
+        "beta_d = 2": np.where(attack, bd - 2, np.nan),
+        "3 | 2b": np.where(attack & (bd <= 2) & (window > 0), ba - line, np.nan),
+    }
+
+
 def proposition_37_prediction(p: Mapping[str, np.ndarray], grid: Any) -> np.ndarray:
     """Proposition 3.7's strategy code per cell (n = 2), −1 where its assumption Δ^A > γ^D fails.
 
@@ -264,11 +282,14 @@ def sweep(
     bi = solve_grid_backward_induction(grid) if (check or solver == "backward_induction") else None
     shown = cf if solver == "closed_form" else bi
     agrees = cf.same_outcome(bi) if (check and bi is not None) else None
-    p37 = None
+    p37 = p37_lines = None
     if matrix.size == 1:
         flat = {k: np.asarray(v, dtype=float).ravel() for k, v in p.items()}
         p37 = np.where(valid, proposition_37_prediction(flat, grid), -1)
-    res = SweepResult(matrix, base, state, x, y, shown, valid, broken, agrees, proposition_37=p37)  # type: ignore[arg-type]
+        p37_lines = proposition_37_lines(grid, valid)
+    res = SweepResult(
+        matrix, base, state, x, y, shown, valid, broken, agrees, proposition_37=p37, proposition_37_lines=p37_lines
+    )  # type: ignore[arg-type]
     if not boundaries or solver != "closed_form":
         return res
     stats = PieceSearch()
@@ -294,6 +315,7 @@ def sweep(
         bps,
         p37,
         {"traced_evaluations": stats.evaluations},
+        p37_lines,
     )
 
 

@@ -19,17 +19,9 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 
-from .instance import GameInstance, GameResult, better, tied
+from .instance import GameInstance, GameResult, argmax_more_edges, better, tied
 
 NEG = -math.inf
-
-
-def _argmax_m(values: dict[int, float]) -> tuple[int, float]:
-    best_m, best_u = 0, NEG
-    for m, u in values.items():
-        if best_m == 0 or better(u, (m,), best_u, (best_m,)):
-            best_m, best_u = m, u
-    return best_m, best_u
 
 
 def defender_recovery(inst: GameInstance, m: int) -> tuple[int, float, float] | None:
@@ -90,7 +82,7 @@ def solve_game_closed_form(inst: GameInstance) -> GameResult:
         return -float(v[m, 0]) - ba * m
 
     u2a = {m: s0(m) * da[m] for m in range(1, size + 1)}
-    m2a, c2a = _argmax_m(u2a)
+    m2a, c2a = argmax_more_edges(u2a)
     rec_m2a = recovery(m2a)
     ud3_2 = rec_m2a[2] if rec_m2a is not None else NEG
     ud2a = float(v[m2a, 0]) * da[m2a]
@@ -116,11 +108,11 @@ def solve_game_closed_form(inst: GameInstance) -> GameResult:
         return GameResult(
             strategy=strategy,
             m_attack=m,
-            attack_duration=dur,
+            attack_duration=float(dur),
             m_recover=d,
-            recover_duration=ddur,
-            utility_attacker=ua,
-            utility_defender=ud,
+            recover_duration=float(ddur),
+            utility_attacker=float(ua),
+            utility_defender=float(ud),
             lambda_attacked=float(v[m, 0]),
             lambda_recovered=float(v[m, d]),
             method="closed_form",
@@ -135,15 +127,15 @@ def solve_game_closed_form(inst: GameInstance) -> GameResult:
         return result("2a", m2a, "2)a) U_A2a* >= 0 and U_D3_2 < U_D2a")
     conditions["defender_recovers_at_m_A2a*"] = True
     recovered = {m: _recovers(inst, m, recovery(m)) for m in range(1, size + 1)}
-    m0, c0 = _argmax_m({m: u2a[m] for m in recovered if not recovered[m]})
+    m0, c0 = argmax_more_edges({m: u2a[m] for m in recovered if not recovered[m]})
     feasible_2b = {m: s0(m) * gd for m in range(1, size + 1) if da[m] > gd and not tied(da[m], gd)}
-    m2b, c2b = _argmax_m(feasible_2b)
+    m2b, c2b = argmax_more_edges(feasible_2b)
     u3 = {}
     for m, rec in recovered.items():
         if rec:
             d, xi, _ = recovery(m)  # type: ignore[misc]
             u3[m] = inst.utilities(m, da[m], d, xi)[0]
-    m3, c3 = _argmax_m(u3)
+    m3, c3 = argmax_more_edges(u3)
     conditions.update({"U_A0": c0, "m_A0": m0, "U_A2b*": c2b, "m_A2b*": m2b, "U_A3*": c3, "m_A3*": m3})
 
     def geq(x: float, y: float) -> bool:

@@ -15,6 +15,7 @@ and between candidate classes the order implied by the conditions of Theorem 3.3
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -42,7 +43,7 @@ def tied(u: Any, v: Any) -> bool:
     hook = getattr(u, "traced_tied", None) or getattr(v, "traced_tied", None)
     if hook is not None:
         return hook(u, v)
-    if not (np.isfinite(u) and np.isfinite(v)):
+    if not (math.isfinite(u) and math.isfinite(v)):
         return bool(u == v)
     return abs(u - v) <= TOL * (1.0 + max(abs(u), abs(v)))
 
@@ -52,6 +53,24 @@ def better(u: Any, key: tuple[Any, ...], best_u: Any, best_key: tuple[Any, ...])
     if tied(u, best_u):
         return key > best_key
     return u > best_u
+
+
+def argmax_more_edges(values: Mapping[int, Any]) -> tuple[int, Any]:
+    """(m, values[m]) maximising ``values`` over edge counts m, ties to the larger m ("choose
+    more edges"); (0, −inf) when empty. A scan in increasing m with :func:`better`.
+
+    On traced numbers (:mod:`.piecewise`) the same scan runs on their values, and only each
+    candidate's difference to the winner is recorded: the winner keeps winning while none of
+    those changes sign, and the scan's comparisons with earlier leaders would add nothing.
+    """
+    hook = next((u.traced_argmax for u in values.values() if hasattr(u, "traced_argmax")), None)
+    if hook is not None:
+        return hook(values)
+    best_m, best_u = 0, -np.inf
+    for m, u in values.items():
+        if best_m == 0 or better(u, (m,), best_u, (best_m,)):
+            best_m, best_u = m, u
+    return best_m, best_u
 
 
 def tied_array(u: np.ndarray, v: np.ndarray) -> np.ndarray:

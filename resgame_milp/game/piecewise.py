@@ -33,13 +33,17 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from .closed_form import defender_recovery, solve_game_closed_form
-from .instance import game_utilities, tied
+from .instance import argmax_more_edges, game_utilities, tied
 from .params import NO_ENERGY_DURATION, EnergyState, available_energies
 
 _ONE = np.ones(1)
 
 
 def _pmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    if a.size == 1:
+        return a[0] * b
+    if b.size == 1:
+        return b[0] * a
     return np.convolve(a, b)
 
 
@@ -155,6 +159,21 @@ class Traced:
         return self._cmp(other, lambda a, b: a == b)
 
     __hash__ = None  # type: ignore[assignment]
+
+    @staticmethod
+    def traced_argmax(values: Mapping[int, Any]) -> tuple[int, Any]:
+        """instance.argmax_more_edges on traced numbers: scan the values, record the winner's
+        differences to every other candidate."""
+        best, _ = argmax_more_edges({m: float(u) for m, u in values.items()})
+        win = values[best]
+        for m, u in values.items():
+            if m == best:
+                continue
+            if isinstance(u, Traced):
+                u._record(win)
+            elif isinstance(win, Traced):
+                win._record(u)
+        return best, win
 
     @staticmethod
     def traced_tied(u: Any, v: Any) -> bool:

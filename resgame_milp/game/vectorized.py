@@ -159,22 +159,72 @@ def _argmax_m(u: dict[int, np.ndarray], allowed: dict[int, np.ndarray], cells: i
     return best_m, best_u
 
 
+def _subset(grid: GameGrid, idx: np.ndarray) -> GameGrid:
+    return GameGrid(
+        grid.values,
+        grid.delta_attack[idx],
+        grid.delta_defend[idx],
+        grid.beta_attack[idx],
+        grid.beta_defend[idx],
+        grid.gamma_defend[idx],
+    )
+
+
+def _recovers(grid: GameGrid, m: int, rec: tuple[np.ndarray, ...]) -> np.ndarray:
+    """closed_form._recovers: the defender's best response to m is to recover (tie: recover)."""
+    valid, _, _, u = rec
+    u_no = float(np.asarray(grid.values)[m, 0]) * grid.delta_attack[:, m]
+    return valid & ((u > u_no) | tied_array(u, u_no))
+
+
 def solve_grid_closed_form(grid: GameGrid) -> GridResult:
-    """Theorem 3.3 in every cell (see :func:`~.closed_form.solve_game_closed_form`)."""
+    """Theorem 3.3 in every cell (see :func:`~.closed_form.solve_game_closed_form`).
+
+    Like the scalar code, a cell stops at point 1 (no attack) or point 2a (no recovery against
+    m^{A2a*}) before any other defender response is computed: the responses to every m are only
+    computed for the cells that reach the later points.
+    """
     v = np.asarray(grid.values, dtype=float)
     size, cells = grid.size, grid.cells
-    da, gd, ba = grid.delta_attack, grid.gamma_defend, grid.beta_attack
+    da, ba = grid.delta_attack, grid.beta_attack
     everywhere = np.ones(cells, dtype=bool)
     u2a = {m: (-float(v[m, 0]) - ba * m) * da[:, m] for m in range(1, size + 1)}
     m2a, c2a = _argmax_m(u2a, dict.fromkeys(u2a, everywhere), cells)
+    with np.errstate(invalid="ignore"):
+        no_attack = (c2a < 0) & ~tied_array(c2a, 0.0)
+    code = np.full(cells, CODE["1"], dtype=np.int64)
+    m = np.zeros(cells, dtype=np.int64)
+    d = np.zeros(cells, dtype=np.int64)
+    ddur = np.zeros(cells)
+    # point 2a: no recovery against m^{A2a*}
+    later = np.zeros(cells, dtype=bool)
+    for a in np.unique(m2a[~no_attack]):
+        idx = np.flatnonzero(~no_attack & (m2a == a))
+        rec = _recovers(_subset(grid, idx), int(a), _defender_recovery(_subset(grid, idx), int(a)))
+        code[idx[~rec]], m[idx[~rec]] = CODE["2a"], a
+        later[idx[rec]] = True
+    idx = np.flatnonzero(later)
+    if idx.size:
+        sub = _subset(grid, idx)
+        c, mm, dd, xx = _later_points(sub, {k: u[idx] for k, u in u2a.items()})
+        code[idx], m[idx], d[idx], ddur[idx] = c, mm, dd, xx
+    dur = np.zeros(cells)
+    for a in np.unique(m[m > 0]):
+        sel = m == a
+        dur[sel] = da[sel, a]
+    s2b = code == CODE["2b"]
+    dur[s2b] = grid.gamma_defend[s2b]
+    return _finish(grid, code, m, dur, d, ddur)
+
+
+def _later_points(grid: GameGrid, u2a: dict[int, np.ndarray]) -> tuple[np.ndarray, ...]:
+    """Points 2)b), 3) and 4) of Theorem 3.3 for cells where the defender answers m^{A2a*}:
+    (strategy code, m^A, m^D, δ^D) per cell."""
+    v = np.asarray(grid.values, dtype=float)
+    size, cells = grid.size, grid.cells
+    da, gd, ba = grid.delta_attack, grid.gamma_defend, grid.beta_attack
     recovery = {m: _defender_recovery(grid, m) for m in range(1, size + 1)}
-    recovers = {}
-    for m, (valid, _, _, u) in recovery.items():
-        u_no = float(v[m, 0]) * da[:, m]
-        recovers[m] = valid & ((u > u_no) | tied_array(u, u_no))  # tie: "choose more edges" -> recover
-    rec_at_m2a = np.zeros(cells, dtype=bool)
-    for m in range(1, size + 1):
-        rec_at_m2a |= (m2a == m) & recovers[m]
+    recovers = {m: _recovers(grid, m, rec) for m, rec in recovery.items()}
     m0, c0 = _argmax_m(u2a, {m: ~recovers[m] for m in u2a}, cells)
     u2b = {m: (-float(v[m, 0]) - ba * m) * gd for m in range(1, size + 1)}
     m2b, c2b = _argmax_m(u2b, {m: (da[:, m] > gd) & ~tied_array(da[:, m], gd) for m in u2b}, cells)
@@ -191,35 +241,23 @@ def solve_grid_closed_form(grid: GameGrid) -> GridResult:
             return (x > y) | tied_array(x, y)
 
     with np.errstate(invalid="ignore"):
-        no_attack = (c2a < 0) & ~tied_array(c2a, 0.0)
         c0_over_c3 = (c0 > c3) & ~tied_array(c0, c3)
     three_vs_2b = geq(c3, c2b)
     code = np.full(cells, CODE["2b"], dtype=np.int64)
     m = m2b.copy()
-    # the order of the theorem's points, last assignment first (later lines override)
-    sel = ~three_vs_2b & geq(c0, c2b)
+    sel = ~three_vs_2b & geq(c0, c2b)  # 2)b)I)
     code[sel], m[sel] = CODE["2a"], m0[sel]
-    sel = three_vs_2b & ~c0_over_c3
+    sel = three_vs_2b & ~c0_over_c3  # 4)
     code[sel], m[sel] = CODE["3"], m3[sel]
-    sel = three_vs_2b & c0_over_c3
+    sel = three_vs_2b & c0_over_c3  # 2)b)II)
     code[sel], m[sel] = CODE["2a"], m0[sel]
-    sel = ~rec_at_m2a
-    code[sel], m[sel] = CODE["2a"], m2a[sel]
-    code[no_attack], m[no_attack] = CODE["1"], 0
-    dur = np.zeros(cells)
     d = np.zeros(cells, dtype=np.int64)
     ddur = np.zeros(cells)
-    for a in range(1, size + 1):
-        sel = m == a
-        if not sel.any():
-            continue
-        dur[sel] = da[sel, a]
-        s2b = sel & (code == CODE["2b"])
-        dur[s2b] = gd[s2b]
-        s3 = sel & (code == CODE["3"])
-        _, dbest, xi, _ = recovery[a]
+    for a in np.unique(m[code == CODE["3"]]):
+        s3 = (code == CODE["3"]) & (m == a)
+        _, dbest, xi, _ = recovery[int(a)]
         d[s3], ddur[s3] = dbest[s3], xi[s3]
-    return _finish(grid, code, m, dur, d, ddur)
+    return code, m, d, ddur
 
 
 def _defender_best_response(grid: GameGrid, m: int, d_a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
