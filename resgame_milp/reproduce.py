@@ -29,6 +29,14 @@ PAPER_REPORTS = {
     "paper-complete4": "attacker uses Comb. Str. 2b (attacks for γ^D); faster consensus (Figs. 9-10)",
 }
 
+#: Strategy maps of Sections III and V: (file stem, graph, scenario whose players and game 1 are
+#: used, x axis, y axis, what it shows). The paper prints no axis ranges; these are ours.
+MAPS = (
+    ("fig2-map", "path:2", "paper-fig1-set2", "beta_a:0.4:1.3:91", "beta_d:0.11:3:61", "Fig. 2 (n = 2, Proposition 3.7)"),
+    ("fig9-map", "paper-fig1", "paper-fig1-set1", "delta_a:5.2:120:81", "delta_d:0.02:6:61", "Fig. 9 (Δ^A(1), Δ^D(1))"),
+    ("fig10-map", "paper-fig1", "paper-fig1-set2", "beta_a:0.395:1.2:81", "beta_d:0.11:2.5:61", "Fig. 10 (β^A, β^D)"),
+)
+
 #: The matrix printed in Section II of the paper for the Fig. 1 graph.
 PAPER_FIG1_MATRIX = [
     [2, 0, 0, 0, 0, 0],
@@ -100,12 +108,47 @@ def reproduce(out: Path, get_matrix: Callable[[Any], Any], run: Callable[[Any], 
                 f"{name:16s} T* = {t:>8s}  attack-free = {sim.consensus_time_attack_free:.3f}  bound = {sim.consensus_time_bound:8.1f}  "
                 f"game 1: Comb. Str. {first.strategy} (m^A = {first.m_attack}, m^D = {first.m_recover})"
             )
-        md += ["", "Plots: one PNG per scenario. Differences are explained in docs/paper-notes.md.", ""]
+        md += ["", "## Strategy maps (game 1; black lines in the PNGs are exact boundaries)", ""]
+        md += ["| map | graph | players | regions (strategy: m^A/m^D) | critical β^A, β^D |", "|---|---|---|---|---|"]
+        for stem, graph, scen_name, xs, ys, what in MAPS:
+            line, summary = _strategy_map(tmp, stem, graph, scen_name, xs, ys, what, get_matrix)
+            md.append(line)
+            report.append(summary)
+        md += ["", "Plots: one PNG per scenario and per map. Differences are explained in docs/paper-notes.md.", ""]
         (tmp / "summary.md").write_text("\n".join(md))
         out.mkdir(parents=True, exist_ok=True)
         for f in sorted(tmp.iterdir()):
             shutil.move(str(f), out / f.name)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
-    report.append(f"wrote {out}/summary.md, {len(SCENARIOS)} JSON results and {len(SCENARIOS)} plots")
+    report.append(
+        f"wrote {out}/summary.md, {len(SCENARIOS) + len(MAPS) + 1} JSON results and {len(SCENARIOS) + len(MAPS)} plots"
+    )
     return "\n".join(report)
+
+
+def _strategy_map(
+    tmp: Path, stem: str, graph: str, scen_name: str, xs: str, ys: str, what: str, get_matrix: Callable[[Any], Any]
+) -> tuple[str, str]:
+    """One map of MAPS into ``tmp``: (summary.md table row, terminal line)."""
+    from collections import Counter
+
+    from .plotting import _label_text, plot_sweep
+    from .sweeps import Axis, sweep
+    from .thresholds import critical_costs
+
+    scen = load_scenario(scen_name)
+    mat = get_matrix(load_graph(graph))
+    res = sweep(mat, scen.attacker, scen.defender, Axis.parse(xs, "--x"), Axis.parse(ys, "--y"))
+    (tmp / f"{stem}.json").write_text(json.dumps(res.to_json(), allow_nan=False))
+    plot_sweep(res, tmp / f"{stem}.png", title=f"{what}: {graph}, game 1 of {scen_name}")
+    counts = Counter(tuple(int(v) for v in lab) for lab in res.labels().reshape(-1, 3))
+    regions = "; ".join(f"{_label_text(lab)} ({k})" for lab, k in sorted(counts.items()))
+    rep = critical_costs(mat, scen.attacker, scen.defender)
+    crit = (
+        f"{rep.attacker.critical:.4g}" if rep.attacker.critical is not None else "none",
+        f"{rep.defender.critical:.4g}" if rep.defender.critical is not None else "none",
+    )
+    row = f"| {what} | {graph} | {scen_name} | {regions} | {crit[0]}, {crit[1]} |"
+    line = f"{stem:16s} {len(counts)} regions  critical β^A = {crit[0]}, β^D = {crit[1]}  ({what})"
+    return row, line

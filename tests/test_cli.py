@@ -114,7 +114,8 @@ def test_reproduce_writes_everything(tmp_path, capsys):
     assert code == 0
     names = sorted(p.name for p in out_dir.iterdir())
     assert "summary.md" in names and "paper-fig1-matrix.json" in names
-    assert sum(n.endswith(".png") for n in names) == 4 and sum(n.endswith(".json") for n in names) == 5
+    # 4 scenarios + the Fig. 2, 9 and 10 maps; JSON also for the Fig. 1 matrix
+    assert sum(n.endswith(".png") for n in names) == 7 and sum(n.endswith(".json") for n in names) == 8
     summary = (out_dir / "summary.md").read_text()
     assert "λ̂_G(5,4): 1 → 2" in summary
     assert "paper-fig1-set2" in out

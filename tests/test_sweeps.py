@@ -393,3 +393,22 @@ def test_boundary_polylines_lie_on_label_changes():
             on_lines += 1
             assert set(got) == want, (px, py, got, want)
     assert on_lines >= 20
+
+
+def test_fig9_one_edge_recovery_needs_a_fast_recharging_defender():
+    """docs/paper-notes.md §6: with Section V's defender (β^D = 0.6, ρ^D = 0.1) restoring three
+    edges always beats restoring one against the five-edge attack; with ρ^D = 0.5 both occur."""
+    scen = load_scenario("paper-fig1-set1")
+    mat = lambda_hat_matrix(scen.graph, use_cache=False)
+    x, y = Axis.parse("delta_a:5.2:120:41"), Axis.parse("delta_d:0.02:6:31", "--y")
+    seen = {
+        tuple(int(v) for v in lab)
+        for lab in sweep(mat, scen.attacker, scen.defender, x, y, boundaries=False).labels().reshape(-1, 3)
+    }
+    assert (3, 5, 3) in seen and not any(lab[2] == 1 for lab in seen)
+    fast = PlayerParams(0.6, 1.0, 0.5, 0.3, "D")
+    seen = {
+        tuple(int(v) for v in lab)
+        for lab in sweep(mat, scen.attacker, fast, x, y, boundaries=False).labels().reshape(-1, 3)
+    }
+    assert {(3, 5, 1), (3, 5, 3)} <= seen

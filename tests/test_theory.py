@@ -1,0 +1,132 @@
+"""docs/theory.md checked by brute force on small graphs (all edge subsets)."""
+
+from __future__ import annotations
+
+import itertools
+
+import networkx as nx
+import numpy as np
+import pytest
+
+from resgame_milp.connectivity import components, edge_connectivity, lambda_hat
+from resgame_milp.graphs import as_network, load_graph
+from resgame_milp.matrix.enumeration import enumerate_matrix
+from resgame_milp.thresholds import attack_threshold
+from tests.conftest import small_networks
+
+NETS = small_networks(99, 30, max_nodes=6, max_edges=9)
+
+
+def _subsets(m: int):
+    for r in range(m + 1):
+        yield from itertools.combinations(range(m), r)
+
+
+def _kept(net, removed) -> list[tuple[int, int]]:
+    gone = set(removed)
+    return [e for i, e in enumerate(net.edges) if i not in gone]
+
+
+@pytest.mark.parametrize("net", NETS, ids=lambda n: n.name)
+def test_f2_column0_is_minimum_k_cuts(net):
+    v = enumerate_matrix(net).values
+    lam = int(v[0, 0])
+    # λ_k: fewest removed edges leaving at least k components
+    best = {}
+    for f in _subsets(net.m):
+        c, _ = components(net.n, _kept(net, f))
+        for k in range(2, c + 1):
+            best[k] = min(best.get(k, net.m + 1), len(f))
+    assert best[2] == lam and best[net.n] == net.m
+    for a in range(lam, net.m + 1):
+        k_star = max(k for k, lk in best.items() if lk <= a)
+        assert v[a, 0] == -(k_star - 1)
+
+
+def _certificates(net, k: int) -> list[frozenset[int]]:
+    """All k-certificates (edge sets S with (V, S) k-edge-connected); k = 1: connected spanning."""
+    out = []
+    for s in _subsets(net.m):
+        edges = [net.edges[i] for i in s]
+        if len(edges) < net.n - 1:
+            continue
+        if components(net.n, edges)[0] == 1 and edge_connectivity(net.n, edges) >= k:
+            out.append(frozenset(s))
+    return out
+
+
+def _rho(attack: frozenset[int], certs: list[frozenset[int]]) -> int:
+    return min(len(attack & s) for s in certs)
+
+
+@pytest.mark.parametrize("net", NETS[:12], ids=lambda n: n.name)
+def test_f5_covering_characterisation(net):
+    v = enumerate_matrix(net).values
+    lam = int(v[0, 0])
+    attacks = {a: [frozenset(x) for x in itertools.combinations(range(net.m), a)] for a in range(net.m + 1)}
+    for t in range(1, lam):
+        certs = _certificates(net, t + 1)
+        for a in range(net.m + 1):
+            best = max(_rho(A, certs) for A in attacks[a])  # max over A of min over S of |A ∩ S|
+            for d in range(a + 1):
+                assert (v[a, d] <= t) == (best >= d + 1), (t, a, d)
+
+
+@pytest.mark.parametrize("net", NETS[:12], ids=lambda n: n.name)
+def test_f6_staircases_and_alpha(net):
+    v = enumerate_matrix(net).values
+    lam = int(v[0, 0])
+    m = net.m
+    stairs = []
+    alphas = []
+    for t in range(lam):
+        certs = _certificates(net, t + 1)
+        rho = {A: _rho(A, certs) for a in range(m + 1) for A in map(frozenset, itertools.combinations(range(m), a))}
+        if t == 0:  # ρ_0(A) = components of G − A, minus one
+            assert all(r == components(net.n, _kept(net, A))[0] - 1 for A, r in rho.items())
+        d_t = np.array([max(r for A, r in rho.items() if len(A) == a) - 1 for a in range(m + 1)])
+        assert (d_t[:-1] <= d_t[1:]).all() and (d_t[1:] <= d_t[:-1] + 1).all()
+        alpha = [min(len(A) for A, r in rho.items() if r >= tau) for tau in range(1, max(rho.values()) + 1)]
+        assert all(x < y for x, y in zip(alpha, alpha[1:], strict=False))  # strictly increasing
+        if t >= 1:
+            assert alpha[0] == lam - t  # α_t(1) = λ − t (F1)
+            assert all(d_t[a] <= max(-1, a - lam + t) for a in range(m + 1))  # the time-limit bound
+        stairs.append(d_t)
+        alphas.append(alpha)
+    for t in range(1, lam):
+        assert (stairs[t - 1] <= stairs[t]).all()
+        assert all(x <= y for x, y in zip(alphas[t], alphas[0], strict=False))  # α_t ≤ α_0 (the hint)
+    for a in range(m + 1):  # the value formula of F6 rebuilds the matrix
+        for d in range(a + 1):
+            if d <= stairs[0][a]:
+                want = -(stairs[0][a] + 1) + d
+            else:
+                want = next((t for t in range(1, lam) if d <= stairs[t][a]), lam)
+            assert v[a, d] == want
+
+
+def test_attack_threshold_properties():
+    for net in NETS:
+        v = enumerate_matrix(net).values.astype(float)
+        b, _ = attack_threshold(v)
+        lam = int(v[0, 0])
+        has_bridge = any(True for _ in nx.bridges(net.to_networkx()))
+        assert b <= 1 + 1e-12
+        assert (abs(b - 1) < 1e-12) == has_bridge
+        if lam >= 2:
+            assert b < 2 / lam
+    for n in (3, 4, 5, 6):
+        kn = enumerate_matrix(load_graph(f"complete:{n}")).values.astype(float)
+        assert attack_threshold(kn)[0] == pytest.approx(2 / n)
+        cn = enumerate_matrix(load_graph(f"cycle:{n}")).values.astype(float)
+        assert attack_threshold(cn)[0] == pytest.approx((n - 1) / n)
+
+
+def test_lambda_hat_monotone_under_adding_edges():
+    """The elementary fact every proof above uses."""
+    for net in NETS[:10]:
+        for f in _subsets(net.m):
+            base = lambda_hat(net.n, _kept(net, f))
+            for e in f:
+                assert lambda_hat(net.n, _kept(net, set(f) - {e})) >= base
+    assert as_network([(0, 1)]).m == 1
