@@ -13,25 +13,65 @@ import json
 import math
 import os
 import sys
-import tempfile
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, NoReturn
 
 import numpy as np
 
-from .errors import InputError
+from .errors import InputError, OutputError, ResgameError
 from .game.params import AXES
 
 EXIT_INPUT = 2
+EXIT_INTERNAL = 1
+EXIT_INTERRUPT = 130
+EXIT_TERM = 143
+EXIT_PIPE = 141
 
 
-def _write_atomic(path: Path, text: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
-    with os.fdopen(fd, "w") as fh:
-        fh.write(text)
-    os.replace(tmp, path)
+class _Parser(argparse.ArgumentParser):
+    """argparse with a one-line error (argparse prints its usage block otherwise)."""
+
+    def error(self, message: str) -> NoReturn:
+        sys.stderr.write(f"resgame: error: {self.prog.removeprefix('resgame').strip() or 'resgame'}: {message}\n")
+        raise SystemExit(EXIT_INPUT)
+
+
+class _Terminated(BaseException):
+    """SIGTERM, raised in the main thread so that every ``finally`` cleans up."""
+
+
+class _GuardedStdout(io.TextIOBase):
+    """stdout that reports a failing device (disk full, ...) as an OutputError; a closed pipe
+    stays a BrokenPipeError, which main() turns into a quiet exit as command-line tools do."""
+
+    def __init__(self, inner: Any):
+        self.inner = inner
+
+    def _guard(self, fn: Any, *a: Any) -> Any:
+        try:
+            return fn(*a)
+        except BrokenPipeError:
+            raise
+        except OSError as exc:
+            raise OutputError(f"cannot write to standard output: {exc.strerror or exc}") from None
+
+    def write(self, text: str) -> int:
+        return self._guard(self.inner.write, text)
+
+    def flush(self) -> None:
+        self._guard(self.inner.flush)
+
+    def isatty(self) -> bool:
+        return bool(self.inner.isatty())
+
+    def fileno(self) -> int:
+        return self.inner.fileno()
+
+
+def _print_json(doc: Any) -> None:
+    """Strict JSON on stdout (no NaN or Infinity: non-finite numbers must have become null)."""
+    print(json.dumps(doc, allow_nan=False))
 
 
 def _positive(name: str):  # argparse type factory naming the option in its message
@@ -79,7 +119,7 @@ def _get_matrix(args: argparse.Namespace, graph: Any):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="resgame",
         description="Dynamic resilient network games (Nugraha et al.): λ̂_G, Theorem 3.3, repeated games, consensus.",
     )
@@ -185,7 +225,7 @@ def _fmt(x: float) -> str:
 def cmd_matrix(args: argparse.Namespace) -> int:
     res = _get_matrix(args, args.graph)
     if args.format == "json":
-        print(res.dumps())
+        _print_json(res.to_json())
     elif args.format == "csv":
         m = res.size
         buf = io.StringIO()
@@ -227,7 +267,7 @@ def cmd_game(args: argparse.Namespace) -> int:
     bi = solve_game_backward_induction(inst, durations=args.durations)
     agree = cf.same_outcome(bi)
     if args.format == "json":
-        print(json.dumps({"closed_form": cf.to_json(), "backward_induction": bi.to_json(), "agree": agree}))
+        _print_json({"closed_form": cf.to_json(), "backward_induction": bi.to_json(), "agree": agree})
         return 0
     print(f"Combined Strategy {cf.strategy}   (Theorem 3.3, point {cf.case})")
     print(f"  attacker: m^A = {cf.m_attack}, δ^A = {_fmt(cf.attack_duration)}, U^A = {_fmt(cf.utility_attacker)}")
@@ -311,7 +351,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 
         plot_simulation(sim, args.plot, title=scen.name)
     if args.format == "json":
-        print(json.dumps(sim.to_json()))
+        _print_json(sim.to_json())
     else:
         print(f"scenario {scen.name}: graph {sim.matrix.network.name}, {len(sim.games)} games")
         print(_games_table(sim))
@@ -394,7 +434,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
         plot_sweep(res, args.plot, title=f"{scen.name}, game {args.game}: {mat.network.name}")
     if args.format == "json":
-        print(json.dumps(res.to_json(), allow_nan=False))
+        _print_json(res.to_json())
     elif args.format == "csv":
         sys.stdout.write(_sweep_csv(res))
     else:
@@ -509,7 +549,7 @@ def cmd_thresholds(args: argparse.Namespace) -> int:
     scen, mat = _scenario_matrix(args)
     rep = critical_costs(mat, scen.attacker, scen.defender, game=args.game, along=along)
     if args.format == "json":
-        print(json.dumps(rep.to_json(), allow_nan=False))
+        _print_json(rep.to_json())
         return 0
     _print_thresholds(rep, scen)
     return 0
@@ -572,7 +612,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
 
         plot_compare(results, args.plot, title=f"players of {scen.name}")
     if args.format == "json":
-        print(json.dumps({"scenario": scen.name, "topologies": [r.to_json() for r in results]}, allow_nan=False))
+        _print_json({"scenario": scen.name, "topologies": [r.to_json() for r in results]})
         return 0
     print(f"players of {scen.name}: " + ", ".join(f"{k} = {v:g}" for k, v in _player_summary(scen).items()))
     print(
@@ -623,19 +663,77 @@ COMMANDS = {
 }
 
 
+def _check_common(args: argparse.Namespace) -> None:
+    """Options shared by several commands, checked before any work."""
+    jobs = getattr(args, "jobs", 1)
+    if jobs < 1:
+        raise InputError(f"--jobs must be >= 1, got {jobs}")
+    cpus = os.cpu_count() or 1
+    if jobs > cpus:
+        print(f"resgame: warning: --jobs {jobs} is more than the {cpus} CPUs here; using {cpus}", file=sys.stderr)
+        args.jobs = cpus
+    if getattr(args, "scheduler", None) is not None:
+        from .matrix.milp.parallel import check_scheduler_address
+
+        args.scheduler = check_scheduler_address(args.scheduler)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    if getattr(args, "jobs", 1) < 1:
-        parser.error(f"--jobs must be >= 1, got {args.jobs}")
+    """Run one command; every anticipated failure is one line on stderr (module docstring)."""
+    import signal
+
+    def on_term(signum: int, frame: Any) -> None:
+        raise _Terminated
+
+    previous = signal.signal(signal.SIGTERM, on_term) if _main_thread() else None
+    stdout = sys.stdout
+    sys.stdout = _GuardedStdout(stdout)
     try:
-        return COMMANDS[args.command](args)
-    except InputError as exc:
+        args = build_parser().parse_args(argv)
+        _check_common(args)
+        code = COMMANDS[args.command](args)
+        sys.stdout.flush()
+        return code
+    except ResgameError as exc:
         print(f"resgame: error: {exc}", file=sys.stderr)
         return EXIT_INPUT
     except KeyboardInterrupt:
         print("resgame: interrupted; finished work is kept in the cache", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPT
+    except _Terminated:
+        print("resgame: terminated; finished work is kept in the cache", file=sys.stderr)
+        return EXIT_TERM
+    except BrokenPipeError:
+        _silence_stdout()
+        return EXIT_PIPE
+    except Exception as exc:  # a bug: say so in one line, the traceback on request
+        if os.environ.get("RESGAME_DEBUG"):
+            raise
+        print(
+            f"resgame: internal error: {type(exc).__name__}: {exc} (set RESGAME_DEBUG=1 for the traceback)",
+            file=sys.stderr,
+        )
+        return EXIT_INTERNAL
+    finally:
+        sys.stdout = stdout
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _main_thread() -> bool:
+    import threading
+
+    return threading.current_thread() is threading.main_thread()
+
+
+def _silence_stdout() -> None:
+    """After a closed pipe: point stdout at /dev/null so the interpreter's final flush is quiet."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.__stdout__.fileno())
+        os.close(devnull)
+    except (OSError, AttributeError, ValueError):
+        pass
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -1,16 +1,34 @@
 """Exception types shared by every layer.
 
-All input problems raise :class:`InputError` (a ``ValueError``) whose message names the
-argument and the rule it broke, e.g. ``"rho must be in (0, 1), got 1.2"``. The CLI turns
-these into a one-line message on stderr and exit status 2.
+Every problem the command line reports as one line on stderr with exit status 2 is a
+:class:`ResgameError`:
+
+* :class:`InputError` (also a ``ValueError``): bad input; the message names the argument and the
+  rule it broke, e.g. ``"rho_A must be in (0, 1), got 1.2"``;
+* :class:`GraphError`: a graph the paper's model does not admit;
+* :class:`OutputError`: a result cannot be written where it was asked to go (checked before the
+  work where possible; a failure while writing leaves the target as it was);
+* :class:`SchedulerError`: the Dask scheduler cannot be reached.
 """
 
 from __future__ import annotations
 
 
-class InputError(ValueError):
+class ResgameError(Exception):
+    """A problem reported as one line and exit status 2 by the CLI."""
+
+
+class InputError(ResgameError, ValueError):
     """Bad user input: the message names the argument and the rule."""
 
 
 class GraphError(InputError):
     """A graph that the paper's model does not admit (Section II: simple, connected, n >= 2)."""
+
+
+class OutputError(ResgameError):
+    """An output path that cannot be written (or a write that failed and was undone)."""
+
+
+class SchedulerError(ResgameError):
+    """The Dask scheduler given with --scheduler is malformed or cannot be reached."""

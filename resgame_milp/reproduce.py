@@ -32,7 +32,14 @@ PAPER_REPORTS = {
 #: Strategy maps of Sections III and V: (file stem, graph, scenario whose players and game 1 are
 #: used, x axis, y axis, what it shows). The paper prints no axis ranges; these are ours.
 MAPS = (
-    ("fig2-map", "path:2", "paper-fig1-set2", "beta_a:0.4:1.3:91", "beta_d:0.11:3:61", "Fig. 2 (n = 2, Proposition 3.7)"),
+    (
+        "fig2-map",
+        "path:2",
+        "paper-fig1-set2",
+        "beta_a:0.4:1.3:91",
+        "beta_d:0.11:3:61",
+        "Fig. 2 (n = 2, Proposition 3.7)",
+    ),
     ("fig9-map", "paper-fig1", "paper-fig1-set1", "delta_a:5.2:120:81", "delta_d:0.02:6:61", "Fig. 9 (Δ^A(1), Δ^D(1))"),
     ("fig10-map", "paper-fig1", "paper-fig1-set2", "beta_a:0.395:1.2:81", "beta_d:0.11:2.5:61", "Fig. 10 (β^A, β^D)"),
 )

@@ -75,5 +75,5 @@ def test_cache_round_trip_and_damage(tmp_path, capsys):
     assert len(files) == 1
     files[0].write_text(files[0].read_text().replace('"lower": [[3', '"lower": [[4', 1))
     c = lambda_hat_matrix("petersen", method="enumerate", cache_dir=tmp_path)
-    assert "damaged cache" in capsys.readouterr().err
+    assert "damaged or unusable cache entry" in capsys.readouterr().err
     assert not c.stats.get("cached") and (c.values == a.values).all()

@@ -121,13 +121,15 @@ def test_interrupt_keeps_finished_work(tmp_path, monkeypatch):
 
 def test_damaged_level_cache_is_recomputed(tmp_path, capsys):
     net = load_graph("grid:3x3")
-    milp_matrix(net, time_limit=0.2, cache_dir=tmp_path)
-    for p in tmp_path.glob("*level*.json"):
+    milp_matrix(net, time_limit=0.001, cache_dir=tmp_path)  # stops with level states saved
+    levels = list(tmp_path.glob("*level*.json"))
+    assert levels
+    for p in levels:
         p.write_text(p.read_text()[:-20])
+    capsys.readouterr()
     res = milp_matrix(net, cache_dir=tmp_path)
     assert (res.values == enumerate_matrix(net).values).all()
-    err = capsys.readouterr().err
-    assert "damaged cache" in err or not list(tmp_path.glob("*level*.json"))
+    assert "damaged or unusable cache entry" in capsys.readouterr().err
 
 
 def test_matrix_cache_reused_by_every_command(tmp_path):

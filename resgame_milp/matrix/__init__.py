@@ -21,7 +21,7 @@ from ..errors import InputError
 from ..graphs import Network, load_graph
 from . import cache as _cache
 from .enumeration import enumerate_matrix
-from .result import LambdaHatMatrix, from_json, validate_matrix
+from .result import LambdaHatMatrix, MatrixInvalid, from_json, validate_matrix
 
 #: ``method="auto"`` enumerates up to this many edges (enumeration takes < 1 s there).
 AUTO_ENUMERATE_MAX_EDGES = 16
@@ -63,7 +63,7 @@ def lambda_hat_matrix(
         method = "enumerate" if net.m <= AUTO_ENUMERATE_MAX_EDGES else "milp"
     cdir = Path(cache_dir) if cache_dir is not None else _cache.default_cache_dir()
     if use_cache:
-        payload = _cache.load(cdir, net)
+        payload = _cache.load(cdir, net, check=lambda p: _check_cached_matrix(p, net))
         if payload is not None:
             res = from_json(payload["matrix"])
             return LambdaHatMatrix(**{**res.__dict__, "network": net, "stats": {**res.stats, "cached": True}})
@@ -87,12 +87,32 @@ def lambda_hat_matrix(
 
 
 def load_matrix_file(path: str | Path) -> LambdaHatMatrix:
-    """Read a matrix saved with ``resgame matrix --format json``."""
+    """Read a matrix saved with ``resgame matrix --format json``: parsed strictly
+    (:func:`~.result.from_json`) and checked with :func:`~.result.validate_matrix`, the validator
+    the engines' tests use (consistency, witnesses recomputed; the matrix is not recomputed)."""
     try:
-        data: Any = json.loads(Path(path).read_text())
-        return from_json(data)
-    except (OSError, KeyError, ValueError, TypeError) as exc:
+        text = Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
         raise InputError(f"matrix file {str(path)!r} could not be read: {exc}") from None
+    try:
+        data: Any = json.loads(text)
+    except (ValueError, RecursionError) as exc:
+        raise InputError(f"matrix file {str(path)!r} is not valid JSON: {type(exc).__name__}") from None
+    try:
+        res = from_json(data)
+        validate_matrix(res)
+    except MatrixInvalid as exc:
+        raise InputError(f"matrix file {str(path)!r} is not a valid λ̂_G: {exc}") from None
+    except RecursionError:
+        raise InputError(f"matrix file {str(path)!r} is nested too deeply") from None
+    return res
+
+
+def _check_cached_matrix(payload: dict[str, Any], net: Network) -> None:
+    """Structure of a cached matrix (the checksum already passed): parses, right graph and shape."""
+    res = from_json(payload["matrix"])
+    if res.network.edges != net.edges or res.lower.shape != (net.m + 1, net.m + 1) or not res.is_exact:
+        raise ValueError("cached matrix does not fit this graph or is not exact")
 
 
 __all__ = ["LambdaHatMatrix", "lambda_hat_matrix", "load_matrix_file", "validate_matrix", "enumerate_matrix"]

@@ -18,7 +18,7 @@ from __future__ import annotations
 import sys
 import time
 from collections.abc import Callable
-from concurrent.futures import Executor, ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -28,7 +28,16 @@ from ...graphs import Network
 from .. import cache as _cache
 from ..result import OPTIMAL, LambdaHatMatrix
 from .graphops import EdgeGraph, UnionFind
-from .levels import certificate_heuristic, column0_dp_into, exact_restore, new_level_state, seed_level, solve_level
+from .levels import (
+    certificate_heuristic,
+    check_level_state,
+    column0_dp_into,
+    exact_restore,
+    new_level_state,
+    seed_level,
+    solve_level,
+)
+from .parallel import executor
 
 __all__ = ["milp_matrix", "best_recovery"]
 
@@ -179,17 +188,6 @@ def _witnesses(net: Network, states: list[dict], stair: np.ndarray, exact: np.nd
     return attack, recovery
 
 
-def _executor(jobs: int, scheduler: str | None) -> tuple[Executor | None, Any]:
-    if scheduler:
-        from distributed import Client
-
-        client = Client(scheduler)
-        return client.get_executor(pure=False), client
-    if jobs > 1:
-        return ProcessPoolExecutor(max_workers=jobs), None
-    return None, None
-
-
 def milp_matrix(
     net: Network,
     time_limit: float | None = None,
@@ -211,7 +209,9 @@ def milp_matrix(
     for t in range(lam):
         st = None
         if cache_dir is not None:
-            payload = _cache.load(cache_dir, net, kind=f"level{t}")
+            payload = _cache.load(
+                cache_dir, net, kind=f"level{t}", check=lambda p, t=t: check_level_state(p["level"], t, net.n, net.m)
+            )
             st = payload["level"] if payload else None
         states.append(st or new_level_state(t))
     resumed = sum(len(s["alpha"]) for s in states)
@@ -244,7 +244,7 @@ def milp_matrix(
         # cheap levels are never left waiting behind the hard ones
         todo = [t for t in [0, *range(lam - 1, 0, -1)] if not states[t]["done"]]
         bar.update(lam - len(todo))
-        pool, client = _executor(jobs, scheduler) if len(todo) > 1 else (None, None)
+        pool, client = executor(jobs, scheduler) if len(todo) > 1 else (None, None)
         if pool is None:
             for t in todo:
                 run_inline(t)

@@ -9,7 +9,7 @@
   Σ_{e ∈ δ(U) ∩ A} x_e ≥ (t+1) − |δ(U) \\ A| (passed once, then grown by ``addRows``).
 
 HiGHS prints a banner from C code the first time a ``Highs`` object is created in a process;
-:func:`new_highs` sends that to stderr so that stdout stays machine-readable.
+:func:`new_highs` sends it to /dev/null: the library is silent and stdout stays machine-readable.
 """
 
 from __future__ import annotations
@@ -40,23 +40,30 @@ TIME_LIMIT = "time_limit"
 
 
 def new_highs(time_limit: float | None = None) -> highspy.Highs:
-    """A silent, single-threaded HiGHS instance (threads=1 halves the time of small MILPs)."""
+    """A silent, single-threaded HiGHS instance (threads=1 halves the time of small MILPs).
+
+    HiGHS's C code prints a two-line banner to file descriptor 1 when the first ``Highs`` of a
+    process is created, before ``output_flag`` can act; descriptor 1 points at /dev/null for that
+    moment, so the library stays silent and stdout machine-readable.
+    """
     global _banner_done
     if not _banner_done:
         sys.stdout.flush()
+        saved = devnull = -1
         try:
             saved = os.dup(1)
-        except OSError:  # no real stdout
-            saved = -1
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, 1)
+        except OSError:  # no real stdout: nothing to protect
+            pass
         try:
-            if saved >= 0:
-                os.dup2(2, 1)
             h = highspy.Highs()
         finally:
             if saved >= 0:
-                sys.stdout.flush()
                 os.dup2(saved, 1)
                 os.close(saved)
+            if devnull >= 0:
+                os.close(devnull)
         _banner_done = True
     else:
         h = highspy.Highs()

@@ -98,6 +98,43 @@ def new_level_state(t: int) -> dict[str, Any]:
     }
 
 
+def _int_lists(x: Any, limit: int, what: str) -> None:
+    if not isinstance(x, list) or not all(
+        isinstance(r, list) and all(isinstance(v, int) and not isinstance(v, bool) and 0 <= v < limit for v in r)
+        for r in x
+    ):
+        raise ValueError(f"level state: {what} must be lists of indices below {limit}")
+
+
+def check_level_state(state: Any, t: int, n: int, m: int) -> None:
+    """Structure of a cached level state (ValueError when it does not fit level t of this graph)."""
+    if not isinstance(state, dict) or state.get("t") != t:
+        raise ValueError(f"level state is not one of level {t}")
+    alpha = state.get("alpha")
+    if not isinstance(alpha, list) or not all(
+        isinstance(a, int) and not isinstance(a, bool) and 1 <= a <= m for a in alpha
+    ):
+        raise ValueError("level state: alpha must be attack sizes in 1..|E|")
+    if any(x >= y for x, y in zip(alpha, alpha[1:], strict=False)):
+        raise ValueError("level state: alpha must be strictly increasing")
+    for key in ("attack", "restore", "pool"):
+        _int_lists(state.get(key), m, key)
+    _int_lists(state.get("cuts"), n, "cuts")
+    if len(state["attack"]) != len(alpha) or len(state["restore"]) != len(alpha):
+        raise ValueError("level state: one attack and one restoration per alpha")
+    if any(len(a) != k for a, k in zip(state["attack"], alpha, strict=True)):
+        raise ValueError("level state: attack sizes differ from alpha")
+    if not isinstance(state.get("done"), bool) or not isinstance(state.get("stats"), dict):
+        raise ValueError("level state: 'done' and 'stats' are missing")
+    pending = state.get("pending")
+    if pending is not None and not (
+        isinstance(pending, dict)
+        and isinstance(pending.get("tau"), int)
+        and isinstance(pending.get("lower"), int | float)
+    ):
+        raise ValueError("level state: bad 'pending'")
+
+
 def seed_level(eg: EdgeGraph, lam: int, state: dict[str, Any]) -> None:
     """α_t(1) = λ − t without solving (F1): λ − t edges of a minimum cut force one restoration,
     and fewer leave every cut with at least t + 1 edges."""
