@@ -74,7 +74,7 @@ def _print_json(doc: Any) -> None:
     print(json.dumps(doc, allow_nan=False))
 
 
-def _positive(name: str):  # argparse type factory naming the option in its message
+def _positive(name: str, hi: float = 1e9):  # argparse type factory naming the option in its message
     def conv(text: str) -> float:
         try:
             v = float(text)
@@ -82,6 +82,8 @@ def _positive(name: str):  # argparse type factory naming the option in its mess
             raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
         if not math.isfinite(v) or v <= 0:
             raise argparse.ArgumentTypeError(f"{name} must be > 0, got {text}")
+        if v > hi:
+            raise argparse.ArgumentTypeError(f"{name} must be at most {hi:g}, got {text}")
         return v
 
     return conv
@@ -214,6 +216,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("reproduce", help="the main job: reproduce Section V into a directory")
     p.add_argument("--out", default="results", help="output directory (default: results)")
+    p.add_argument(
+        "--force", action="store_true", help="replace the earlier results in --out (a directory resgame wrote)"
+    )
     _matrix_options(p)
     return parser
 
@@ -287,11 +292,13 @@ def cmd_game(args: argparse.Namespace) -> int:
 
 def _simulate_scenario(args: argparse.Namespace, scen: Any):
     from .graphs import load_graph
-    from .simulation import simulate
+    from .simulation import check_simulation_inputs, simulate
 
     net = load_graph(scen.graph)
-    res = _get_matrix(args, net)
     horizon = args.horizon if getattr(args, "horizon", None) is not None else scen.horizon
+    # the whole input is checked before the matrix is computed (and cached)
+    check_simulation_inputs(net.n, scen.attacker, scen.defender, scen.x0, scen.epsilon, horizon)
+    res = _get_matrix(args, net)
     return simulate(
         res,
         scen.attacker,
@@ -342,10 +349,11 @@ def _consensus_lines(sim: Any) -> list[str]:
 def cmd_simulate(args: argparse.Namespace) -> int:
     from .scenarios import load_scenario
 
+    _check_plot_path(args.plot)
     scen = load_scenario(args.scenario)
-    if args.plot is not None and not Path(args.plot).parent.exists():
-        raise InputError(f"--plot: directory {str(Path(args.plot).parent)!r} does not exist")
     sim = _simulate_scenario(args, scen)
+    if sim.stopped_at_game_limit:
+        print(f"resgame: warning: stopped after {len(sim.games)} games without consensus (the limit)", file=sys.stderr)
     if args.plot is not None:
         from .plotting import plot_simulation
 
@@ -360,16 +368,18 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     return 0
 
 
-def _check_plot_path(path: str | None) -> None:
-    """Reject a plot path before any work (format by suffix, an existing directory)."""
+def _check_plot_path(path: str | None, option: str = "--plot") -> None:
+    """Reject a plot path before any work: its suffix names a format, and output.check_output_file
+    (a regular file or a new path in a writable directory)."""
     if path is None:
         return
+    from .output import check_output_file
     from .plotting import figure_format
 
-    figure_format(path)
-    parent = Path(path).parent
-    if not parent.is_dir():
-        raise InputError(f"--plot: directory {str(parent)!r} does not exist")
+    if not path:
+        raise InputError(f"{option} must name a file, got ''")
+    figure_format(path, option)
+    check_output_file(path, option)
 
 
 def _scenario_matrix(args: argparse.Namespace):
@@ -644,10 +654,16 @@ def _player_summary(scen: Any) -> dict[str, float]:
 
 
 def cmd_reproduce(args: argparse.Namespace) -> int:
+    from .output import check_results_dir
     from .reproduce import reproduce
 
-    out = Path(args.out)
-    report = reproduce(out, lambda net: _get_matrix(args, net), lambda scen: _simulate_scenario(args, scen))
+    check_results_dir(args.out, args.force)  # before any work
+    report = reproduce(
+        Path(args.out),
+        lambda net: _get_matrix(args, net),
+        lambda scen: _simulate_scenario(args, scen),
+        force=args.force,
+    )
     print(report)
     return 0
 

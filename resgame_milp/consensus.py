@@ -31,16 +31,35 @@ Edge = tuple[int, int]
 SPARSE_FROM = 200
 
 
+#: |x0_i| at most this; ε at least EPS_RELATIVE × max|x0_i| (a smaller spread is below what
+#: double precision can decide after the matrix exponentials).
+MAX_STATE = 1e12
+EPS_RELATIVE = 1e-10
+
+
 def validate_consensus_inputs(n: int, x0: Sequence[float], epsilon: float) -> np.ndarray:
-    """The one validator for x0 and ε."""
-    eps = float(epsilon)
+    """The one validator for x0 and ε (types, shape, ranges)."""
+    from .energy import real_number
+
+    eps = real_number("epsilon", epsilon)
     if not math.isfinite(eps) or eps <= 0:
         raise InputError(f"epsilon must be > 0, got {epsilon}")
-    x = np.asarray(x0, dtype=float)
-    if x.shape != (n,):
-        raise InputError(f"x0 must have one value per agent (n = {n}), got {x.size} values")
+    if isinstance(x0, str | bytes) or not hasattr(x0, "__len__"):
+        raise TypeError(f"x0 must be a sequence of numbers, got {type(x0).__name__}")
+    vals = [real_number(f"x0[{i}]", v) for i, v in enumerate(np.asarray(x0, dtype=object).ravel().tolist())]
+    if len(vals) != n or np.ndim(x0) != 1:
+        raise InputError(f"x0 must have one value per agent (n = {n}), got {len(vals)} values")
+    x = np.asarray(vals, dtype=float)
     if not np.all(np.isfinite(x)):
         raise InputError("x0 must be finite")
+    big = np.flatnonzero(np.abs(x) > MAX_STATE)
+    if big.size:
+        raise InputError(f"x0[{int(big[0])}] must be within ±{MAX_STATE:g}, got {x[big[0]]:g}")
+    floor = EPS_RELATIVE * float(np.max(np.abs(x)))
+    if spread(x) > eps and eps < floor:
+        raise InputError(
+            f"epsilon must be at least {EPS_RELATIVE:g} × max|x0_i| = {floor:g} (double precision cannot decide a smaller spread), got {eps:g}"
+        )
     return x
 
 

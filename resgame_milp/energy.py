@@ -17,18 +17,39 @@ Acting on m edges from τ^p_k until the energy runs out gives the maximum durati
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from .errors import InputError
 
+#: Valid ranges of the players' parameters (README, "Valid ranges"). They keep every derived
+#: quantity finite: durations Δ^p(m) = E/(β m − ρ) stay below κ^p/1e-9, and times stay far from
+#: the limits of double precision.
+RANGES = {
+    "beta": (1e-9, 1e6),
+    "kappa": (1e-12, 1e9),
+    "gamma": (1e-6, 1e6),
+}
+#: β^p − ρ^p must be at least this (an edge-hour then costs net at least 1e-9 per time unit).
+MIN_NET_COST = 1e-9
 
-def _check_positive(name: str, value: float) -> float:
-    value = float(value)
-    if not math.isfinite(value) or value <= 0:
-        raise InputError(f"{name} must be > 0, got {value:g}")
-    return value
+
+def real_number(name: str, value: Any) -> float:
+    """``value`` as a float if it is a real number (not a bool, not a string); the one type check
+    for numeric parameters. TypeError names the parameter."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} must be a number, got {type(value).__name__} {value!r}")
+    return float(value)
+
+
+def _check_range(name: str, value: Any, lo: float, hi: float) -> float:
+    x = real_number(name, value)
+    if not math.isfinite(x) or not lo <= x <= hi:
+        raise InputError(f"{name} must be in [{lo:g}, {hi:g}], got {x:g}")
+    return x
 
 
 @dataclass(frozen=True)
@@ -38,7 +59,7 @@ class PlayerParams:
     Attributes
     ----------
     beta : float
-        β^p, the cost of acting on one edge per unit time; must exceed ρ^p.
+        β^p, the cost of acting on one edge per unit time; must exceed ρ^p (by at least 1e-9).
     kappa : float
         κ^p > 0, the initial energy.
     rho : float
@@ -48,6 +69,8 @@ class PlayerParams:
         γ^D from the attack to the recovery.
     role : str
         "A" or "D"; used in error messages only.
+
+    Values are numbers (TypeError otherwise) within :data:`RANGES` (InputError otherwise).
     """
 
     beta: float
@@ -57,16 +80,24 @@ class PlayerParams:
     role: str = ""
 
     def __post_init__(self) -> None:
-        p = self.role
-        sym = {"A": "_A", "D": "_D"}.get(p, "")
-        _check_positive(f"kappa{sym}", self.kappa)
-        _check_positive(f"gamma{sym}", self.gamma)
-        rho = float(self.rho)
+        sym = {"A": "_A", "D": "_D"}.get(self.role, "")
+        values = {k: real_number(f"{k}{sym}", getattr(self, k)) for k in ("beta", "kappa", "rho", "gamma")}
+        for k in ("kappa", "gamma"):
+            lo, hi = RANGES[k]
+            if not math.isfinite(values[k]) or values[k] <= 0:
+                raise InputError(f"{k}{sym} must be > 0, got {values[k]:g}")
+            _check_range(f"{k}{sym}", values[k], lo, hi)
+        rho = values["rho"]
         if not (0 < rho < 1):
             raise InputError(f"rho{sym} must be in (0, 1), got {rho:g}")
-        beta = float(self.beta)
+        beta = values["beta"]
         if not math.isfinite(beta) or beta <= rho:
             raise InputError(f"beta{sym} must be > rho{sym} = {rho:g}, got {beta:g}")
+        _check_range(f"beta{sym}", beta, *RANGES["beta"])
+        if beta - rho < MIN_NET_COST:
+            raise InputError(f"beta{sym} − rho{sym} must be at least {MIN_NET_COST:g}, got {beta - rho:g}")
+        for k, v in values.items():  # store plain floats (an int or numpy scalar was given)
+            object.__setattr__(self, k, v)
 
 
 def available_energy(player: PlayerParams, t: float, spent: float) -> float:

@@ -3,9 +3,7 @@ players' energies, strategies and λ̂ against time. Needs the ``plot`` extra (m
 
 from __future__ import annotations
 
-import os
 import sys
-import tempfile
 from pathlib import Path
 from typing import Any
 
@@ -134,20 +132,14 @@ def figure_format(path: str | Path, option: str = "--plot") -> str:
 
 def save_figure(fig, path: str | Path) -> Path:  # noqa: ANN001 - a matplotlib Figure
     """Write ``fig`` in the format its suffix names; the file appears only once complete."""
-    plt = _pyplot()
+    from .output import write_atomic
 
-    path = Path(path)
+    plt = _pyplot()
     fmt = figure_format(path)
-    fd, tmp = tempfile.mkstemp(suffix=f".{fmt}", dir=path.parent if str(path.parent) else ".")
-    os.close(fd)
     try:
-        fig.savefig(tmp, dpi=110, format=fmt)
-        os.replace(tmp, path)
+        return write_atomic(Path(path), lambda tmp: fig.savefig(tmp, dpi=110, format=fmt), "--plot")
     finally:
         plt.close(fig)
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-    return path
 
 
 #: Colours of the four combined strategies (shaded by m^A, m^D within one strategy).

@@ -10,8 +10,6 @@ are explained in ``docs/paper-notes.md``.
 from __future__ import annotations
 
 import json
-import shutil
-import tempfile
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -62,12 +60,17 @@ def _strategy_counts(sim: Any) -> str:
     return ", ".join(f"{k}: {v}" for k, v in sorted(counts.items()))
 
 
-def reproduce(out: Path, get_matrix: Callable[[Any], Any], run: Callable[[Any], Any]) -> str:
-    """Write the Section V reproduction into ``out``; return the terminal report."""
+def reproduce(out: Path, get_matrix: Callable[[Any], Any], run: Callable[[Any], Any], force: bool = False) -> str:
+    """Write the Section V reproduction into ``out``; return the terminal report.
+
+    Everything is built in a staging directory beside ``out`` and moved into place at the end
+    (:func:`~resgame_milp.output.staged_results_dir`): a failed or interrupted run leaves ``out``
+    as it was, and ``force`` replaces an earlier set of results as a whole.
+    """
+    from .output import staged_results_dir
     from .plotting import plot_simulation
 
-    tmp = Path(tempfile.mkdtemp(prefix="resgame-reproduce-"))
-    try:
+    with staged_results_dir(out, force, {"command": "resgame reproduce"}) as tmp:
         fig1 = get_matrix(load_graph("paper-fig1"))
         (tmp / "paper-fig1-matrix.json").write_text(fig1.dumps())
         ours = fig1.values.tolist()
@@ -123,11 +126,6 @@ def reproduce(out: Path, get_matrix: Callable[[Any], Any], run: Callable[[Any], 
             report.append(summary)
         md += ["", "Plots: one PNG per scenario and per map. Differences are explained in docs/paper-notes.md.", ""]
         (tmp / "summary.md").write_text("\n".join(md))
-        out.mkdir(parents=True, exist_ok=True)
-        for f in sorted(tmp.iterdir()):
-            shutil.move(str(f), out / f.name)
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
     report.append(
         f"wrote {out}/summary.md, {len(SCENARIOS) + len(MAPS) + 1} JSON results and {len(SCENARIOS) + len(MAPS)} plots"
     )

@@ -26,6 +26,7 @@ Unknown keys are errors (a typo must not silently fall back to a default).
 
 from __future__ import annotations
 
+import math
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
@@ -53,22 +54,53 @@ class Scenario:
     description: str = ""
 
 
+#: Largest |x0_i| accepted (V(x0) and the states stay far from double-precision overflow).
+MAX_STATE = 1e12
+
+
+def _number(where: str, key: str, value: Any) -> float:
+    """A TOML number (integer or float, not a boolean, string, array, table or date)."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise InputError(f"{where}: {key} must be a number, got {_toml_type(value)} {value!r}")
+    x = float(value)
+    if not math.isfinite(x):
+        raise InputError(f"{where}: {key} must be finite, got {value!r}")
+    return x
+
+
+def _toml_type(value: Any) -> str:
+    if isinstance(value, bool):
+        return "a boolean"
+    if isinstance(value, str):
+        return "a string"
+    if isinstance(value, list):
+        return "an array"
+    if isinstance(value, dict):
+        return "a table"
+    return f"a {type(value).__name__}"
+
+
+def _text(where: str, key: str, value: Any) -> str:
+    if not isinstance(value, str):
+        raise InputError(f"{where}: {key} must be a string, got {_toml_type(value)}")
+    return value
+
+
 def _player(data: Any, role: str, where: str) -> PlayerParams:
+    table = "attacker" if role == "A" else "defender"
     if not isinstance(data, dict):
-        raise InputError(f"{where}: [{'attacker' if role == 'A' else 'defender'}] table is missing")
+        raise InputError(f"{where}: [{table}] table is missing")
     unknown = set(data) - _PLAYER_KEYS
     if unknown:
-        raise InputError(f"{where}: unknown key(s) {sorted(unknown)}; allowed: {sorted(_PLAYER_KEYS)}")
+        raise InputError(f"{where}: unknown key(s) {sorted(unknown)} in [{table}]; allowed: {sorted(_PLAYER_KEYS)}")
     missing = _PLAYER_KEYS - set(data)
     if missing:
-        raise InputError(
-            f"{where}: missing key(s) {sorted(missing)} for the {'attacker' if role == 'A' else 'defender'}"
-        )
+        raise InputError(f"{where}: missing key(s) {sorted(missing)} for the {table}")
+    vals = {k: _number(where, f"{table}.{k}", data[k]) for k in sorted(_PLAYER_KEYS)}
     try:
-        vals = {k: float(data[k]) for k in _PLAYER_KEYS}
-    except (TypeError, ValueError):
-        raise InputError(f"{where}: player parameters must be numbers") from None
-    return PlayerParams(role=role, **vals)
+        return PlayerParams(role=role, **vals)
+    except InputError as exc:
+        raise InputError(f"{where}: {exc}") from None
 
 
 def scenario_path(spec: str | Path) -> Path:
@@ -87,7 +119,13 @@ def load_scenario(spec: str | Path) -> Scenario:
     path = scenario_path(spec)
     where = f"scenario {path.name}"
     try:
-        data = tomllib.loads(path.read_text())
+        text = path.read_bytes().decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise InputError(f"{where}: not UTF-8 text (byte {exc.start})") from None
+    except OSError as exc:
+        raise InputError(f"{where}: cannot be read: {exc.strerror or exc}") from None
+    try:
+        data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InputError(f"{where}: not valid TOML: {exc}") from None
     unknown = set(data) - _TOP_KEYS
@@ -96,28 +134,32 @@ def load_scenario(spec: str | Path) -> Scenario:
     for key in ("graph", "epsilon", "x0"):
         if key not in data:
             raise InputError(f"{where}: missing key {key!r}")
-    graph = str(data["graph"])
+    graph = _text(where, "graph", data["graph"])
     rel = path.parent / graph
     if rel.is_file():
         graph = str(rel)
     x0 = data["x0"]
-    if not isinstance(x0, list) or not all(isinstance(v, int | float) for v in x0):
-        raise InputError(f"{where}: x0 must be a list of numbers")
+    if not isinstance(x0, list) or not x0:
+        raise InputError(f"{where}: x0 must be a non-empty array of numbers, got {_toml_type(x0)}")
+    x0v = [_number(where, f"x0[{i}]", v) for i, v in enumerate(x0)]
+    big = next((i for i, v in enumerate(x0v) if abs(v) > MAX_STATE), None)
+    if big is not None:
+        raise InputError(f"{where}: x0[{big}] must be within ±{MAX_STATE:g}, got {x0v[big]:g}")
     horizon = data.get("horizon")
     if horizon is not None:
-        horizon = float(horizon)
+        horizon = _number(where, "horizon", horizon)
         if horizon <= 0:
-            raise InputError(f"{where}: horizon must be > 0, got {horizon}")
-    eps = float(data["epsilon"])
+            raise InputError(f"{where}: horizon must be > 0, got {horizon:g}")
+    eps = _number(where, "epsilon", data["epsilon"])
     if eps <= 0:
-        raise InputError(f"{where}: epsilon must be > 0, got {eps}")
+        raise InputError(f"{where}: epsilon must be > 0, got {eps:g}")
     return Scenario(
-        name=str(data.get("name", path.stem)),
+        name=_text(where, "name", data.get("name", path.stem)),
         graph=graph,
         attacker=_player(data.get("attacker"), "A", where),
         defender=_player(data.get("defender"), "D", where),
         epsilon=eps,
-        x0=tuple(float(v) for v in x0),
+        x0=tuple(x0v),
         horizon=horizon,
-        description=str(data.get("description", "")),
+        description=_text(where, "description", data.get("description", "")),
     )

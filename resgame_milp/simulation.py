@@ -26,8 +26,35 @@ from .errors import InputError
 from .matrix.result import LambdaHatMatrix
 from .repeated import GameRecord, iter_games
 
-#: Safety cap on the number of games in one simulation.
-MAX_GAMES = 2_000_000
+#: Most games one simulation plays (a horizon that would allow more is refused up front; a run
+#: without a horizon stops here, with consensus reported as not reached).
+MAX_GAMES = 100_000
+#: Games whose states are sampled within each interval for plots; later ones keep their ends only.
+SAMPLED_GAMES = 2_000
+
+
+def check_simulation_inputs(
+    n: int, attacker: PlayerParams, defender: PlayerParams, x0: Sequence[float], epsilon: float, horizon: float | None
+) -> np.ndarray:
+    """The one validator for a simulation's inputs, run before any work (x0 and ε by
+    consensus.validate_consensus_inputs; the horizon against :data:`MAX_GAMES`: every game lasts
+    at least γ^A, so a horizon allows at most horizon/γ^A + 1 games)."""
+    if not isinstance(attacker, PlayerParams) or not isinstance(defender, PlayerParams):
+        raise TypeError("attacker and defender must be PlayerParams")
+    x = validate_consensus_inputs(n, x0, epsilon)
+    if horizon is not None:
+        from .energy import real_number
+
+        h = real_number("horizon", horizon)
+        if not np.isfinite(h) or h <= 0:
+            raise InputError(f"horizon must be > 0, got {horizon}")
+        most = h / attacker.gamma + 1
+        if most > MAX_GAMES:
+            raise InputError(
+                f"horizon = {h:g} allows up to {most:.3g} games (horizon / γ^A); at most {MAX_GAMES} are simulated: "
+                f"choose horizon <= {MAX_GAMES * attacker.gamma:g}"
+            )
+    return x
 
 
 @dataclass(frozen=True)
@@ -50,6 +77,8 @@ class SimulationResult:
     attacker: PlayerParams
     defender: PlayerParams
     params: dict[str, Any] = field(default_factory=dict)
+    #: True when the run stopped at MAX_GAMES without reaching consensus
+    stopped_at_game_limit: bool = False
 
     @property
     def reached(self) -> bool:
@@ -65,6 +94,7 @@ class SimulationResult:
             "consensus_time_attack_free": self.consensus_time_attack_free,
             "consensus_time_bound": self.consensus_time_bound,
             "simulated_until": self.simulated_until,
+            "stopped_at_game_limit": self.stopped_at_game_limit,
             "games": [g.to_json(self.matrix) for g in self.games],
         }
 
@@ -98,10 +128,10 @@ def simulate(
     Without a horizon the run stops at the Proposition 4.1 bound at the latest, where
     consensus is guaranteed; ``consensus_time`` stays None if it still was not reached.
     """
+    if not isinstance(matrix, LambdaHatMatrix):
+        raise TypeError(f"matrix must be a LambdaHatMatrix (from lambda_hat_matrix), got {type(matrix).__name__}")
     net = matrix.network
-    x = validate_consensus_inputs(net.n, x0, epsilon).copy()
-    if horizon is not None and (not np.isfinite(horizon) or horizon <= 0):
-        raise InputError(f"horizon must be > 0, got {horizon}")
+    x = check_simulation_inputs(net.n, attacker, defender, x0, epsilon, horizon).copy()
     bound = proposition_41_bound(net.n, net.edges, x, epsilon, attacker, defender.gamma)
     free = attack_free_consensus_time(net.n, net.edges, x, epsilon)
     stop_at = horizon if horizon is not None else max(bound, 1e-9)
@@ -117,6 +147,7 @@ def simulate(
     times = [0.0]
     states = [x.copy()]
     games: list[GameRecord] = []
+    capped = False
     for rec in iter_games(matrix, attacker, defender, solver=solver, cross_check=cross_check):
         games.append(rec)
         gone_a = set(rec.attacked_edges)
@@ -132,7 +163,8 @@ def simulate(
                 s = crossing_time(prop, x, t1 - t0, epsilon)
                 if s is not None:
                     t_star = t0 + s
-            for s in np.linspace(0.0, t1 - t0, samples_per_segment)[1:]:
+            grid = np.linspace(0.0, t1 - t0, samples_per_segment)[1:] if len(games) <= SAMPLED_GAMES else [t1 - t0]
+            for s in grid:
                 times.append(t0 + s)
                 states.append(prop(x, s))
             x = states[-1]
@@ -142,6 +174,7 @@ def simulate(
         elif t_star is not None or rec.end >= stop_at:
             break
         if len(games) >= MAX_GAMES:
+            capped = True
             break
     if t_star is not None and horizon is not None and t_star > horizon:
         t_star = None
@@ -163,4 +196,5 @@ def simulate(
             "solver": solver,
             "horizon": horizon,
         },
+        stopped_at_game_limit=capped and t_star is None,
     )

@@ -112,7 +112,8 @@ def test_reproduce_writes_everything(tmp_path, capsys):
     out_dir = tmp_path / "out"
     code, out, _ = run(["reproduce", "--out", str(out_dir), "--no-cache"], capsys)
     assert code == 0
-    names = sorted(p.name for p in out_dir.iterdir())
+    names = sorted(p.name for p in out_dir.iterdir() if not p.name.startswith("."))
+    assert (out_dir / ".resgame-results.json").is_file()  # marks it as ours (output.MARKER)
     assert "summary.md" in names and "paper-fig1-matrix.json" in names
     # 4 scenarios + the Fig. 2, 9 and 10 maps; JSON also for the Fig. 1 matrix
     assert sum(n.endswith(".png") for n in names) == 7 and sum(n.endswith(".json") for n in names) == 8

@@ -211,7 +211,9 @@ def test_invalid_cells_are_null_and_all_invalid_is_an_error():
     doc = res.to_json()
     # β^A = 0.4: ρ^A ∈ {0.4, 0.5, 0.6} breaks β^A > ρ^A
     assert None not in doc["strategy"][0][:3] and doc["strategy"][0][3:] == [None] * 3
-    assert doc["invalid_reasons"] == {"beta_A must be > rho_A": 3}
+    assert list(doc["invalid_reasons"].values()) == [3] and "beta_A must exceed rho_A" in next(
+        iter(doc["invalid_reasons"])
+    )
     with pytest.raises(InputError, match="every cell of the sweep breaks the model"):
         sweep(mat, scen.attacker, scen.defender, Axis.parse("kappa_a:-2:-1:3"))
 

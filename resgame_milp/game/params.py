@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from ..energy import PlayerParams
+from ..energy import MIN_NET_COST, RANGES, PlayerParams
 
 #: The players' parameters (Section II), by the names the CLI uses.
 PLAYER_PARAMETERS = ("beta_a", "kappa_a", "rho_a", "gamma_a", "beta_d", "kappa_d", "rho_d", "gamma_d")
@@ -92,23 +92,37 @@ def available_energies(p: Mapping[str, Any], state: EnergyState) -> tuple[Any, A
     return e_a, e_d
 
 
-def validity(p: Mapping[str, np.ndarray], e_a: np.ndarray, e_d: np.ndarray) -> list[tuple[str, np.ndarray]]:
-    """(rule, cells breaking it) for every rule of the model (Section II, eq. (a)); arrays."""
-    with np.errstate(invalid="ignore"):
-        rules = []
-        for side in ("a", "d"):
-            rho, beta = p[f"rho_{side}"], p[f"beta_{side}"]
-            rules.append((f"rho_{side.upper()} must be in (0, 1)", ~((rho > 0) & (rho < 1))))
-            rules.append((f"beta_{side.upper()} must be > rho_{side.upper()}", ~(np.isfinite(beta) & (beta > rho))))
-            for name in ("kappa", "gamma"):
-                x = p[f"{name}_{side}"]
-                rules.append((f"{name}_{side.upper()} must be > 0", ~(np.isfinite(x) & (x > 0))))
-            if f"delta_{side}" in p:
-                x = p[f"delta_{side}"]
-                rules.append((f"delta_{side} must be > 0", ~(np.isfinite(x) & (x > 0))))
-        rules.append(("the attacker's energy must be > 0", ~(np.isfinite(e_a) & (e_a > 0))))
-        rules.append(("the defender's energy must be >= 0", ~(np.isfinite(e_d) & (e_d >= 0))))
+def model_rules(p: Mapping[str, Any], e_a: Any, e_d: Any) -> list[tuple[str, Any]]:
+    """(rule, holds) for every rule of the model (Section II, eq. (a)) and the valid ranges of
+    energy.RANGES, written with ``&`` and comparisons only, so that it works on floats, numpy
+    arrays (one value per cell; NaN and inf break a rule) and traced numbers alike."""
+    rules = []
+    for side in ("a", "d"):
+        up = side.upper()
+        rho, beta, kappa, gamma = (p[f"{k}_{side}"] for k in ("rho", "beta", "kappa", "gamma"))
+        rules.append((f"rho_{up} must be in (0, 1)", (rho > 0) & (rho < 1)))
+        rules.append(
+            (
+                f"beta_{up} must exceed rho_{up} by at least {MIN_NET_COST:g} and be at most {RANGES['beta'][1]:g}",
+                (beta > rho) & (beta - rho >= MIN_NET_COST) & (beta <= RANGES["beta"][1]),
+            )
+        )
+        rules.append(
+            (f"kappa_{up} must be in (0, {RANGES['kappa'][1]:g}]", (kappa > 0) & (kappa <= RANGES["kappa"][1]))
+        )
+        lo, hi = RANGES["gamma"]
+        rules.append((f"gamma_{up} must be in [{lo:g}, {hi:g}]", (gamma >= lo) & (gamma <= hi)))
+        if f"delta_{side}" in p:
+            rules.append((f"delta_{side} must be > 0", (p[f"delta_{side}"] > 0) & (p[f"delta_{side}"] < np.inf)))
+    rules.append(("the attacker's energy must be > 0", (e_a > 0) & (e_a < np.inf)))
+    rules.append(("the defender's energy must be >= 0", (e_d >= 0) & (e_d < np.inf)))
     return rules
+
+
+def validity(p: Mapping[str, np.ndarray], e_a: np.ndarray, e_d: np.ndarray) -> list[tuple[str, np.ndarray]]:
+    """(rule, cells breaking it) for arrays of parameters (see :func:`model_rules`)."""
+    with np.errstate(invalid="ignore"):
+        return [(rule, ~np.asarray(ok, dtype=bool)) for rule, ok in model_rules(p, e_a, e_d)]
 
 
 def duration_arrays(beta: np.ndarray, rho: np.ndarray, energy: np.ndarray, size: int, defender: bool) -> np.ndarray:

@@ -34,7 +34,7 @@ import numpy as np
 
 from .closed_form import defender_recovery, solve_game_closed_form
 from .instance import argmax_more_edges, game_utilities, tied
-from .params import NO_ENERGY_DURATION, EnergyState, available_energies
+from .params import NO_ENERGY_DURATION, EnergyState, available_energies, model_rules
 
 _ONE = np.ones(1)
 
@@ -229,13 +229,7 @@ def _game_at(values: np.ndarray, p: Mapping[str, Any], state: EnergyState) -> _G
     model: the rules of params.validity and the durations of eq. (en.a), computed as
     GameInstance.from_energies computes them (on traced numbers every test is recorded)."""
     e_a, e_d = available_energies(p, state)
-    for side in ("a", "d"):
-        rho, beta = p[f"rho_{side}"], p[f"beta_{side}"]
-        if not (rho > 0 and rho < 1 and beta > rho and p[f"kappa_{side}"] > 0 and p[f"gamma_{side}"] > 0):
-            return None
-        if f"delta_{side}" in p and not p[f"delta_{side}"] > 0:
-            return None
-    if not (e_a > 0 and e_d >= 0):
+    if not all(bool(ok) for _, ok in model_rules(p, e_a, e_d)):
         return None
     size = values.shape[0] - 1
     ba, ra, bd, rd = p["beta_a"], p["rho_a"], p["beta_d"], p["rho_d"]
