@@ -711,7 +711,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         sys.stdout.flush()
         return code
     except ResgameError as exc:
-        print(f"resgame: error: {exc}", file=sys.stderr)
+        print(f"resgame: error: {_one_line(exc)}", file=sys.stderr)
         return EXIT_INPUT
     except KeyboardInterrupt:
         print("resgame: interrupted; finished work is kept in the cache", file=sys.stderr)
@@ -726,7 +726,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         if os.environ.get("RESGAME_DEBUG"):
             raise
         print(
-            f"resgame: internal error: {type(exc).__name__}: {exc} (set RESGAME_DEBUG=1 for the traceback)",
+            f"resgame: internal error: {type(exc).__name__}: {_one_line(exc)} (set RESGAME_DEBUG=1 for the traceback)",
             file=sys.stderr,
         )
         return EXIT_INTERNAL
@@ -734,6 +734,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         sys.stdout = stdout
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)
+
+
+def _one_line(exc: BaseException) -> str:
+    """A message on one line (a parser's error text may span several)."""
+    return " ".join(str(exc).split())
 
 
 def _main_thread() -> bool:

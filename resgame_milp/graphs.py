@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import shlex
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from functools import cached_property
@@ -60,12 +61,28 @@ NAMED_GRAPHS_HELP = (
 )
 
 
-def _node_sort_key(node: Any) -> tuple[int, Any]:
+def _node_sort_key(node: Any) -> tuple[int, Any, str]:
+    """Numbers in numeric order, then names; names of ASCII digits sort as their numbers
+    ("2" before "10") but stay distinct from each other ("01" is not "1")."""
+    if isinstance(node, int | float) and not isinstance(node, bool):
+        return (0, node, "")
+    text = str(node)
+    if text.isascii() and text.isdigit():
+        return (0, int(text), text)
+    return (1, 0, text)
+
+
+def _check_node_id(node: Any, where: str) -> None:
+    """Node ids that cannot be told apart safely are refused (booleans equal 0/1, NaN equals
+    nothing, unhashable ones cannot be keys)."""
     if isinstance(node, bool):
-        return (1, str(node))
-    if isinstance(node, int | float):
-        return (0, node)
-    return (1, str(node))
+        raise GraphError(f"{where}: node ids must not be booleans, got {node!r} (it would merge with {int(node)})")
+    if isinstance(node, float) and (node != node or node in (float("inf"), float("-inf"))):
+        raise GraphError(f"{where}: node ids must not be NaN or infinite, got {node!r}")
+    try:
+        hash(node)
+    except TypeError:
+        raise GraphError(f"{where}: node ids must be names or numbers, got {type(node).__name__} {node!r}") from None
 
 
 @dataclass(frozen=True)
@@ -141,6 +158,8 @@ def as_network(graph: nx.Graph | Network | Sequence[tuple[Any, Any]], name: str 
                     )
                 seen.add(key)
         nodes = list(graph.nodes())
+        for x in nodes:
+            _check_node_id(x, f"graph {name!r}")
         edge_list = list(graph.edges())
     else:
         edge_list = [tuple(e) for e in graph]
@@ -150,6 +169,7 @@ def as_network(graph: nx.Graph | Network | Sequence[tuple[Any, Any]], name: str 
             if len(e) != 2:
                 raise GraphError(f"graph {name!r}: every edge needs two end points, got {e!r}")
             for x in e:
+                _check_node_id(x, f"graph {name!r}")
                 if x not in seen_nodes:
                     seen_nodes.add(x)
                     nodes.append(x)
@@ -239,20 +259,75 @@ def named_graph(spec: str) -> nx.Graph:
     raise GraphError(f"unknown graph {spec!r}; named graphs are: {NAMED_GRAPHS_HELP}, or a file path")
 
 
+def _read_text(path: Path) -> str:
+    try:
+        return path.read_bytes().decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise GraphError(f"graph file {str(path)!r} is not UTF-8 text (byte {exc.start})") from None
+    except OSError as exc:
+        raise GraphError(f"graph file {str(path)!r} cannot be read: {exc.strerror or exc}") from None
+
+
 def _read_edge_list(path: Path) -> list[tuple[Any, Any]]:
+    """Edge list: one edge per line, two node names separated by spaces, tabs or a comma.
+
+    Node names are strings exactly as written ("01" and "1" are two nodes); a name with spaces,
+    commas or ``#`` is written in quotes (POSIX shell rules); ``#`` outside quotes starts a comment.
+    A line with any other number of fields is an error.
+    """
     edges: list[tuple[Any, Any]] = []
-    for lineno, raw in enumerate(path.read_text().splitlines(), start=1):
-        line = raw.split("#", 1)[0].replace(",", " ").strip()
-        if not line:
+    for lineno, raw in enumerate(_read_text(path).splitlines(), start=1):
+        lex = shlex.shlex(raw, posix=True)
+        lex.whitespace += ","
+        lex.whitespace_split = True
+        lex.commenters = "#"
+        try:
+            parts = list(lex)
+        except ValueError as exc:
+            raise GraphError(f"graph file {str(path)!r} line {lineno}: {exc} in {raw!r}") from None
+        if not parts:
             continue
-        parts = line.split()
-        if len(parts) < 2:
-            raise GraphError(f"graph file {str(path)!r} line {lineno}: need two node names, got {raw!r}")
-        u, v = (int(p) if p.lstrip("-").isdigit() else p for p in parts[:2])
-        edges.append((u, v))
+        if len(parts) != 2:
+            raise GraphError(
+                f"graph file {str(path)!r} line {lineno}: need exactly two node names, got {len(parts)} fields "
+                f"in {raw!r} (quote a name that contains spaces or commas)"
+            )
+        edges.append((parts[0], parts[1]))
     if not edges:
         raise GraphError(f"graph file {str(path)!r} has no edges")
     return edges
+
+
+def _node_link(path: Path) -> nx.Graph:
+    """Node-link JSON, with every node id checked before networkx could merge equal ones."""
+    try:
+        data = json.loads(_read_text(path))
+    except (ValueError, RecursionError) as exc:
+        raise GraphError(f"graph file {str(path)!r} is not valid JSON: {type(exc).__name__}") from None
+    where = f"graph file {str(path)!r}"
+    if not isinstance(data, dict) or not isinstance(data.get("nodes"), list):
+        raise GraphError(f"{where}: node-link JSON needs a 'nodes' list")
+    key = "links" if "links" in data else "edges"
+    if not isinstance(data.get(key), list):
+        raise GraphError(f"{where}: node-link JSON needs a 'links' (or 'edges') list")
+    ids: list[Any] = []
+    for node in data["nodes"]:
+        if not isinstance(node, dict) or "id" not in node:
+            raise GraphError(f"{where}: every node needs an 'id'")
+        x = node["id"]
+        if isinstance(x, bool) or not isinstance(x, str | int):
+            raise GraphError(f"{where}: node ids must be strings or integers, got {json.dumps(x)}")
+        ids.append(x)
+    if len(set(ids)) != len(ids):
+        raise GraphError(f"{where}: node ids must be distinct")
+    known = set(ids)
+    for link in data[key]:
+        if not isinstance(link, dict) or link.get("source") not in known or link.get("target") not in known:
+            raise GraphError(f"{where}: every link needs a 'source' and a 'target' among the node ids")
+        for end in ("source", "target"):
+            if isinstance(link[end], bool):
+                raise GraphError(f"{where}: link ends must not be booleans")
+    return nx.node_link_graph(data, edges=key)
 
 
 def load_graph(spec: str | Path | nx.Graph | Network) -> Network:
@@ -263,6 +338,8 @@ def load_graph(spec: str | Path | nx.Graph | Network) -> Network:
     """
     if isinstance(spec, Network | nx.Graph):
         return as_network(spec, name=getattr(spec, "name", "") or "graph")
+    if not isinstance(spec, str | Path):
+        raise TypeError(f"graph must be a name, a file path, a networkx graph or a Network, got {type(spec).__name__}")
     text = str(spec)
     path = Path(text)
     if path.is_file():
@@ -273,17 +350,13 @@ def load_graph(spec: str | Path | nx.Graph | Network) -> Network:
             elif suffix == ".gml":
                 g = nx.read_gml(path, label="label")
             elif suffix == ".json":
-                data = json.loads(path.read_text())
-                if "links" not in data and "edges" in data:
-                    g = nx.node_link_graph(data, edges="edges")
-                else:
-                    g = nx.node_link_graph(data, edges="links")
+                g = _node_link(path)
             else:
                 return as_network(_read_edge_list(path), name=path.name)
         except GraphError:
             raise
         except Exception as exc:  # parser errors of networkx/json/xml
-            raise GraphError(f"graph file {text!r} could not be read: {exc}") from None
+            raise GraphError(f"graph file {text!r} could not be read: {type(exc).__name__}: {exc}") from None
         return as_network(g, name=path.name)
     if any(ch in text for ch in "/\\") or path.suffix.lower() in {
         ".graphml",

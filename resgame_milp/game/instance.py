@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from ..energy import PlayerParams, max_durations
+from ..energy import PlayerParams, max_durations, real_number
 from ..errors import InputError
 
 #: Relative tolerance under which two utilities count as tied.
@@ -142,7 +142,8 @@ class GameInstance:
             ("beta_defend", self.beta_defend),
             ("gamma_defend", self.gamma_defend),
         ):
-            if not np.isfinite(x) or x <= 0:
+            v = real_number(name, x)
+            if not math.isfinite(v) or v <= 0:
                 raise InputError(f"{name} must be > 0, got {x}")
 
     @property
@@ -159,10 +160,13 @@ class GameInstance:
         energy_defend: float,
     ) -> GameInstance:
         """Build from the energy available at τ^A (attacker) and at τ^A + γ^D (defender)."""
-        if energy_attack <= 0:
-            raise InputError(f"energy_attack must be > 0, got {energy_attack:g}")
-        if energy_defend < 0:
-            raise InputError(f"energy_defend must be >= 0, got {energy_defend:g}")
+        if not isinstance(attacker, PlayerParams) or not isinstance(defender, PlayerParams):
+            raise TypeError("attacker and defender must be PlayerParams")
+        ea, ed = real_number("energy_attack", energy_attack), real_number("energy_defend", energy_defend)
+        if not (math.isfinite(ea) and 0 < ea <= 1e12):
+            raise InputError(f"energy_attack must be in (0, 1e12], got {energy_attack:g}")
+        if not (math.isfinite(ed) and 0 <= ed <= 1e12):
+            raise InputError(f"energy_defend must be in [0, 1e12], got {energy_defend:g}")
         m = np.asarray(values).shape[0] - 1
         dd = max_durations(defender, energy_defend, m)
         if energy_defend == 0:

@@ -12,6 +12,7 @@ graphs, HiGHS), ``"auto"`` (enumeration up to :data:`AUTO_ENUMERATE_MAX_EDGES` e
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 from typing import Any
 
@@ -54,8 +55,14 @@ def lambda_hat_matrix(
     """
     if method not in METHODS:
         raise InputError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
-    if time_limit is not None and not time_limit > 0:
-        raise InputError(f"time_limit must be > 0 seconds, got {time_limit}")
+    if time_limit is not None:
+        from ..energy import real_number
+
+        tl = real_number("time_limit", time_limit)
+        if not (math.isfinite(tl) and tl > 0):
+            raise InputError(f"time_limit must be > 0 seconds, got {time_limit}")
+    if isinstance(jobs, bool) or not isinstance(jobs, int):
+        raise TypeError(f"jobs must be an integer, got {type(jobs).__name__}")
     if jobs < 1:
         raise InputError(f"jobs must be >= 1, got {jobs}")
     net = load_graph(graph)

@@ -37,7 +37,7 @@ from .levels import (
     seed_level,
     solve_level,
 )
-from .parallel import executor
+from .parallel import executor, stop_workers
 
 __all__ = ["milp_matrix", "best_recovery"]
 
@@ -218,6 +218,8 @@ def milp_matrix(
     for st in states:
         seed_level(eg_full, lam, st)
     cdir = str(cache_dir) if cache_dir is not None else None
+    # a named scheduler is contacted first, so that an unreachable one is reported before any work
+    pool, client = executor(1, scheduler) if scheduler else (None, None)
     bar = tqdm(total=lam, desc=f"λ̂ levels ({net.name})", unit="level", disable=not progress, file=sys.stderr)
 
     def run_inline(t: int) -> None:
@@ -226,7 +228,6 @@ def milp_matrix(
 
         _run_level(net, t, states[t], deadline, cdir, solver, show)
 
-    pool = client = None
     try:
         # Column 0 first when it is cheap (frontier DP, or a serial run): its staircase bounds
         # every other level (α_t ≤ α_0). When the DP does not apply and workers are available,
@@ -244,7 +245,8 @@ def milp_matrix(
         # cheap levels are never left waiting behind the hard ones
         todo = [t for t in [0, *range(lam - 1, 0, -1)] if not states[t]["done"]]
         bar.update(lam - len(todo))
-        pool, client = executor(jobs, scheduler) if len(todo) > 1 else (None, None)
+        if pool is None and len(todo) > 1:
+            pool, client = executor(jobs, None)
         if pool is None:
             for t in todo:
                 run_inline(t)
@@ -258,10 +260,13 @@ def milp_matrix(
                     bar.update(1)
     finally:
         bar.close()
+        finished = sys.exc_info()[0] is None
         if isinstance(pool, ProcessPoolExecutor):
-            pool.shutdown(cancel_futures=True)
+            if not finished:  # interrupted: stop the workers now (each saved its finished targets)
+                stop_workers(pool)
+            pool.shutdown(wait=finished, cancel_futures=True)
         elif pool is not None:
-            pool.shutdown(wait=True)
+            pool.shutdown(wait=finished)
         if client is not None:
             client.close()
     d_lo, d_hi = _staircases(states, m, lam)

@@ -21,7 +21,7 @@ from typing import Any
 from ...errors import InputError, SchedulerError
 
 #: Seconds to wait for a Dask scheduler.
-CONNECT_TIMEOUT = 10.0
+CONNECT_TIMEOUT = 5.0
 
 
 def _die_with_parent(parent: int) -> None:
@@ -51,10 +51,20 @@ def _die_with_parent(parent: int) -> None:
     except OSError:
         pass
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)  # the parent's handler is inherited by fork
 
 
 def process_pool(jobs: int) -> ProcessPoolExecutor:
     return ProcessPoolExecutor(max_workers=jobs, initializer=_die_with_parent, initargs=(os.getpid(),))
+
+
+def stop_workers(pool: ProcessPoolExecutor) -> None:
+    """Terminate a pool's worker processes (an interrupted run must not wait for their levels)."""
+    for proc in list(getattr(pool, "_processes", {}).values()):  # no public API before 3.14
+        try:
+            proc.terminate()
+        except (OSError, AttributeError):
+            pass
 
 
 def check_scheduler_address(address: str) -> str:
