@@ -209,7 +209,7 @@ def test_from_energies_validation():
     att = PlayerParams(0.4, 0.5, 0.3, 0.1, "A")
     de = PlayerParams(0.6, 1.0, 0.1, 0.3, "D")
     v = np.array([[1.0, 0.0], [-1.0, 1.0]])
-    with pytest.raises(ValueError, match="energy_attack must be > 0"):
+    with pytest.raises(ValueError, match=r"energy_attack must be in \(0, 1e12\]"):
         GameInstance.from_energies(v, att, de, 0.0, 1.0)
     with pytest.raises(ValueError, match="values must be a square"):
         GameInstance(np.zeros((2, 3)), np.zeros(2), np.zeros(2), 1, 1, 1)

@@ -1,0 +1,137 @@
+"""The cache never costs the user their result: odd entries are misses, unwritable caches warn."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import resgame_milp.matrix.cache as cache
+from resgame_milp.graphs import load_graph
+from resgame_milp.matrix import lambda_hat_matrix
+from tests.hardening import assert_one_line_error, run, snapshot, strict_json
+
+
+def _reset_warnings():
+    cache._warned.clear()
+
+
+def test_cache_location_that_is_a_file_warns_and_goes_on(tmp_path, capsys):
+    _reset_warnings()
+    spot = tmp_path / "cache-is-a-file"
+    spot.write_text("not a directory")
+    code, out, err = run(["matrix", "grid:4x4", "--cache-dir", str(spot), "--format", "json"], capsys)
+    assert code == 0 and strict_json(out)["exact"] is True
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("resgame: warning: cannot write the cache")
+    assert spot.read_text() == "not a directory"
+
+
+def test_unwritable_cache_location_warns_and_goes_on(capsys):
+    _reset_warnings()
+    code, out, err = run(["matrix", "grid:3x5", "--method", "milp", "--cache-dir", "/proc/resgame-cache"], capsys)
+    assert code == 0 and "λ = 2" in out
+    assert err.count("resgame: warning: cannot write the cache") == 1  # once, though every level saves
+
+
+def test_cache_entry_that_is_a_directory_is_a_miss(tmp_path, capsys):
+    _reset_warnings()
+    net = load_graph("petersen")
+    (tmp_path / f"{net.key}-v{cache.ENGINE_VERSION}-matrix.json").mkdir()
+    code, out, err = run(["matrix", "petersen", "--cache-dir", str(tmp_path), "--format", "json"], capsys)
+    assert code == 0 and strict_json(out)["exact"] is True
+    assert "not a regular file" in err or "cannot write the cache" in err
+    assert not list(tmp_path.glob(".resgame-tmp-*"))
+
+
+def _forge(tmp_path, net, kind, payload):
+    """A cache file with a valid checksum around ``payload``."""
+    payload = dict(payload, graph_key_n=net.n, graph_key_edges=[list(e) for e in net.edges])
+    text = json.dumps(payload, sort_keys=True)
+    doc = {"sha256": hashlib.sha256(text.encode()).hexdigest(), "payload": json.loads(text)}
+    path = tmp_path / f"{net.key}-v{cache.ENGINE_VERSION}-{kind}.json"
+    path.write_text(json.dumps(doc))
+    return path
+
+
+def test_valid_checksum_but_wrong_kind_or_shape_is_not_trusted(tmp_path, capsys):
+    _reset_warnings()
+    net = load_graph("petersen")
+    other = lambda_hat_matrix("cycle:5", use_cache=False)
+    # the right kind and checksum, but another graph's matrix inside
+    _forge(tmp_path, net, "matrix", {"kind": "matrix", "matrix": other.to_json()})
+    res = lambda_hat_matrix(net, cache_dir=tmp_path)
+    assert not res.stats.get("cached") and res.size == 15
+    assert "unusable cache entry" in capsys.readouterr().err
+    # a level state filed as a matrix
+    _reset_warnings()
+    _forge(tmp_path, net, "matrix", {"kind": "level3", "level": {"t": 3}})
+    res = lambda_hat_matrix(net, cache_dir=tmp_path)
+    assert not res.stats.get("cached")
+    # a level state of the wrong shape
+    g = load_graph("grid:3x4")
+    _reset_warnings()
+    _forge(tmp_path, g, "level1", {"kind": "level1", "level": {"t": 1, "alpha": [3, 2], "attack": [], "restore": []}})
+    res = lambda_hat_matrix(g, method="milp", cache_dir=tmp_path)
+    assert res.is_exact and "unusable cache entry" in capsys.readouterr().err
+
+
+def test_temporaries_of_dead_processes_are_removed(tmp_path):
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()
+    stale = tmp_path / f".resgame-tmp-{dead.pid}-abc.json"
+    stale.write_text("")
+    lambda_hat_matrix("petersen", cache_dir=tmp_path)
+    assert not stale.exists()
+
+
+def test_bad_scenario_input_computes_and_caches_nothing(tmp_path, capsys):
+    bad = tmp_path / "bad.toml"
+    bad.write_text(
+        'graph = "grid:4x4"\nepsilon = 0.5\nx0 = [1, 2, 3]\n'
+        "[attacker]\nbeta = 0.4\nkappa = 0.5\nrho = 0.3\ngamma = 0.1\n"
+        "[defender]\nbeta = 0.6\nkappa = 1.0\nrho = 0.1\ngamma = 0.3\n"
+    )
+    cdir = tmp_path / "cache"
+    for argv, match in [
+        (["simulate", str(bad)], "x0 must have one value per agent (n = 16)"),
+        (["simulate", str(bad), "--horizon", "10"], "x0 must have one value per agent"),
+    ]:
+        code, out, err = run([*argv, "--cache-dir", str(cdir)], capsys)
+        assert_one_line_error(code, out, err, match)
+    assert snapshot(cdir) == {}
+
+
+def test_sigterm_leaves_no_temporary_in_the_cache(tmp_path):
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "resgame_milp.cli",
+            "matrix",
+            "hypercube:5",
+            "--method",
+            "milp",
+            "--cache-dir",
+            str(tmp_path),
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    t0 = time.time()
+    while not list(tmp_path.glob("*level*.json")) and time.time() - t0 < 60:
+        time.sleep(0.05)
+    time.sleep(1.0)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 143, err
+    assert not list(tmp_path.glob(".resgame-tmp-*"))
+    for p in tmp_path.glob("*.json"):  # what is there is whole and resumable
+        assert p.stat().st_size > 0
+        json.loads(p.read_text())
+    assert os.listdir(tmp_path)

@@ -1,0 +1,127 @@
+"""Matrix files and graph files: validated on load, nothing merged or split silently."""
+
+from __future__ import annotations
+
+import json
+
+import networkx as nx
+import pytest
+
+from resgame_milp.errors import GraphError
+from resgame_milp.graphs import as_network, load_graph
+from tests.hardening import assert_one_line_error, run
+
+
+@pytest.fixture()
+def saved(tmp_path, capsys):
+    code, out, _ = run(["matrix", "paper-fig1", "--no-cache", "--format", "json"], capsys)
+    assert code == 0
+    return json.loads(out)
+
+
+def _edit(doc, fn):
+    doc = json.loads(json.dumps(doc))
+    fn(doc)
+    return doc
+
+
+@pytest.mark.parametrize(
+    "edit,match",
+    [
+        (lambda d: d["lower"][3].__setitem__(1, 99) or d["upper"][3].__setitem__(1, 99), "outside [-(n-1), λ]"),
+        (lambda d: d["lower"][4].__setitem__(2, 0) or d["upper"][4].__setitem__(2, 0), "witness at (4,2) gives"),
+        (lambda d: d["lower"].pop(), "must be a 6 x 6 list"),
+        (lambda d: d["upper"][2].__setitem__(0, -3), "bounds crossed at (2,0)"),
+        (lambda d: d["lower"][2].__setitem__(0, 1.5), "entries must be integers"),
+        (lambda d: d["status"][1].__setitem__(0, 7), "status (1,0) must be one of"),
+        (lambda d: d["status"][1].__setitem__(0, "great"), "status (1,0) must be one of"),
+        (lambda d: d["graph"].__setitem__("edges", [[1, 2], [2, 3]]), "must be a 3 x 3 list"),
+        (lambda d: d["witnesses"][3].__setitem__("attacked_edges", [[7, 8]]), "not in the graph"),
+        (lambda d: d.__setitem__("graph", "paper-fig1"), "'graph' must be an object"),
+    ],
+)
+def test_game_matrix_file_is_validated(saved, edit, match, tmp_path, capsys):
+    f = tmp_path / "m.json"
+    f.write_text(json.dumps(_edit(saved, edit)))
+    code, out, err = run(["game", "--matrix", str(f)], capsys)
+    assert_one_line_error(code, out, err, match)
+
+
+def test_matrix_file_that_is_not_json_or_nested_too_deeply(tmp_path, capsys):
+    for name, text, match in [
+        ("nested.json", "[" * 100_000 + "]" * 100_000, "matrix file"),
+        ("text.json", "hello", "is not valid JSON"),
+        ("list.json", "[1, 2]", "must be a JSON object"),
+    ]:
+        f = tmp_path / name
+        f.write_text(text)
+        code, out, err = run(["game", "--matrix", str(f)], capsys)
+        assert_one_line_error(code, out, err, match)
+
+
+def test_edge_list_names_are_kept_as_written(tmp_path):
+    f = tmp_path / "g.txt"
+    f.write_text('"node a" b   # a comment\nb,c\nc "node a"\n01 1\n1 b\n١ 1\n')
+    net = load_graph(f)
+    assert set(net.labels) == {"node a", "b", "c", "01", "1", "١"}  # 01, 1 and the Arabic-Indic one differ
+    assert net.m == 6
+
+
+@pytest.mark.parametrize(
+    "text,match",
+    [
+        ("a b c\n", "need exactly two node names, got 3 fields"),
+        ("a\n", "need exactly two node names, got 1 fields"),
+        ('"a b\n', "No closing quotation"),
+        ("# only a comment\n", "has no edges"),
+    ],
+)
+def test_edge_list_errors(text, match, tmp_path):
+    f = tmp_path / "g.txt"
+    f.write_text(text)
+    with pytest.raises(GraphError, match=match):
+        load_graph(f)
+
+
+@pytest.mark.parametrize(
+    "nodes,links,match",
+    [
+        ([{"id": 1}, {"id": True}, {"id": 2}], [{"source": 1, "target": 2}, {"source": True, "target": 2}], "got true"),
+        ([{"id": [1]}, {"id": 2}], [], "got [1]"),
+        ([{"id": 1.5}, {"id": 2}], [], "got 1.5"),
+        ([{"id": 1}, {"id": 1}], [{"source": 1, "target": 1}], "distinct"),
+        ([{"id": 1}, {"id": 2}], [{"source": 1, "target": 3}], "among the node ids"),
+    ],
+)
+def test_node_link_ids(nodes, links, match, tmp_path):
+    f = tmp_path / "g.json"
+    f.write_text(json.dumps({"nodes": nodes, "links": links}))
+    with pytest.raises(GraphError, match=match.replace("[", "\\[").replace("]", "\\]")):
+        load_graph(f)
+
+
+def test_node_link_nan_id_is_refused(tmp_path):
+    f = tmp_path / "g.json"
+    f.write_text('{"nodes": [{"id": NaN}, {"id": 2}], "links": [{"source": 2, "target": 2}]}')
+    with pytest.raises(GraphError, match="node ids must be strings or integers"):
+        load_graph(f)
+
+
+def test_networkx_graphs_with_ambiguous_ids_are_refused():
+    g = nx.Graph()
+    g.add_edge(float("nan"), 1)
+    with pytest.raises(GraphError, match="NaN"):
+        as_network(g)
+    with pytest.raises(GraphError, match="booleans"):
+        as_network([(True, 2), (2, 3)])
+
+
+def test_argparse_errors_are_one_line(capsys):
+    for argv, match in [
+        (["matrix"], "the following arguments are required: graph"),
+        (["matrix", "petersen", "--format", "xml"], "invalid choice: 'xml'"),
+        (["nonsense"], "invalid choice: 'nonsense'"),
+        (["game", "paper-fig1", "--beta-a", "-1"], "--beta-a must be > 0"),
+    ]:
+        code, out, err = run(argv, capsys)
+        assert_one_line_error(code, out, err, match)

@@ -1,0 +1,95 @@
+"""Processes: workers die with their parent, --jobs is bounded, schedulers fail in one line."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import time
+
+from tests.hardening import assert_one_line_error, run, run_process
+
+
+def _children(pid: int) -> list[int]:
+    out = subprocess.run(["pgrep", "-P", str(pid)], capture_output=True, text=True).stdout
+    return [int(x) for x in out.split()]
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    stat = open(f"/proc/{pid}/stat").read().split()  # a zombie counts as dead
+    return stat[2] != "Z"
+
+
+def test_kill_9_of_the_parent_takes_the_workers_and_the_pipe_with_it(tmp_path):
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "resgame_milp.cli",
+            "matrix",
+            "hypercube:5",
+            "--method",
+            "milp",
+            "--jobs",
+            "2",
+            "--cache-dir",
+            str(tmp_path),
+            "--format",
+            "json",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.DEVNULL,
+    )
+    t0 = time.time()
+    workers: list[int] = []
+    while time.time() - t0 < 60 and len(workers) < 2:
+        workers = _children(proc.pid)
+        time.sleep(0.1)
+    assert len(workers) == 2, "the run never started its two workers"
+    proc.kill()
+    proc.wait(timeout=10)
+    t0 = time.time()
+    while any(_alive(w) for w in workers) and time.time() - t0 < 10:
+        time.sleep(0.1)
+    assert not any(_alive(w) for w in workers)
+    assert proc.stdout.read() == b""  # EOF: nobody holds the pipe any more (`| jq` would end)
+
+
+def test_jobs_must_be_positive_and_is_capped(capsys):
+    for bad in ("0", "-3"):
+        code, out, err = run(["matrix", "petersen", "--no-cache", "--jobs", bad], capsys)
+        assert_one_line_error(code, out, err, "--jobs must be >= 1")
+    code, out, err = run(["matrix", "petersen", "--no-cache", "--jobs", "500"], capsys)
+    cpus = os.cpu_count()
+    assert code == 0 and err.strip() == f"resgame: warning: --jobs 500 is more than the {cpus} CPUs here; using {cpus}"
+
+
+def test_malformed_scheduler_is_refused_before_any_work(capsys):
+    for bad, match in [
+        ("nonsense", "PROTOCOL://HOST:PORT"),
+        ("tcp://127.0.0.1:99999", "port in 1..65535"),
+        ("gopher://host:1", "unknown protocol"),
+        ("", "--scheduler must be an address"),
+    ]:
+        code, out, err = run(["matrix", "petersen", "--no-cache", "--scheduler", bad], capsys)
+        assert_one_line_error(code, out, err, match)
+
+
+def test_unreachable_scheduler_is_one_line_within_the_timeout():
+    t0 = time.time()
+    res = run_process(["matrix", "grid:4x4", "--method", "milp", "--no-cache", "--scheduler", "tcp://127.0.0.1:1"])
+    took = time.time() - t0
+    assert_one_line_error(res.returncode, res.stdout, res.stderr, "cannot reach the Dask scheduler")
+    assert took < 30  # the connect timeout is 5 s (parallel.CONNECT_TIMEOUT); not a timing test of speed
+
+
+def test_library_is_silent_and_stdout_stays_json():
+    code = "from resgame_milp.matrix import lambda_hat_matrix; lambda_hat_matrix('grid:4x4', method='milp', use_cache=False)"
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert proc.returncode == 0 and proc.stdout == "" and proc.stderr == ""  # no HiGHS banner anywhere
+    res = run_process(["matrix", "grid:4x4", "--method", "milp", "--no-cache", "--format", "json"])
+    assert res.returncode == 0 and res.stderr == "" and res.stdout.startswith("{")
