@@ -130,6 +130,15 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("matrix", help="compute λ̂_G(m^A, m^D) with witness edge sets (eq. (lam))")
     p.add_argument("graph", help="named graph (e.g. paper-fig1, grid:4x4) or a graph file")
     p.add_argument("--format", choices=["table", "json", "csv"], default="table")
+    p.add_argument(
+        "--witnesses",
+        choices=["compact", "full", "none"],
+        default="compact",
+        help="JSON witnesses: each distinct set once (default), one object per entry, or none",
+    )
+    p.add_argument("--full", action="store_true", help="print the whole table even for large graphs")
+    p.add_argument("--plot", default=None, help="write a heatmap (.png, .pdf or .svg), with the graph if n <= 60")
+    p.add_argument("--show-entry", default=None, metavar="A,D", help="the entry whose witness the drawing shows")
     _matrix_options(p)
 
     p = sub.add_parser("game", help="solve one game: Theorem 3.3 cross-checked by backward induction")
@@ -227,33 +236,52 @@ def _fmt(x: float) -> str:
     return f"{x:.4g}"
 
 
+def _show_entry(text: str | None) -> tuple[int, int] | None:
+    if text is None:
+        return None
+    parts = text.split(",")
+    try:
+        a, d = (int(x) for x in parts)
+    except ValueError:
+        raise InputError(f"--show-entry must be A,D (two integers), got {text!r}") from None
+    if not 0 <= d <= a:
+        raise InputError(f"--show-entry needs 0 <= D <= A, got {text!r}")
+    return a, d
+
+
 def cmd_matrix(args: argparse.Namespace) -> int:
-    res = _get_matrix(args, args.graph)
+    from .graphs import load_graph
+    from .matrix.summary import FULL_TABLE_MAX_EDGES, csv_text, summary
+    from .plotting import DRAW_MAX_NODES
+
+    entry = _show_entry(args.show_entry)
+    _check_plot_path(args.plot)
+    net = load_graph(args.graph)
+    if entry is not None:
+        if args.plot is None:
+            raise InputError("--show-entry draws the witness in the --plot figure; give --plot FILE")
+        if entry[0] > net.m:
+            raise InputError(f"--show-entry: A must be at most |E| = {net.m}, got {entry[0]}")
+        if net.n > DRAW_MAX_NODES:
+            raise InputError(f"--show-entry draws the graph, which needs at most {DRAW_MAX_NODES} nodes (n = {net.n})")
+    res = _get_matrix(args, net)
+    if args.plot is not None:
+        from .plotting import plot_matrix
+
+        plot_matrix(res, args.plot, entry)
     if args.format == "json":
-        _print_json(res.to_json())
+        _print_json(res.to_json(args.witnesses))
     elif args.format == "csv":
-        m = res.size
-        buf = io.StringIO()
-        buf.write("m_attack," + ",".join(f"m_recover={d}" for d in range(m + 1)) + "\n")
-        for a in range(m + 1):
-            cells = []
-            for d in range(m + 1):
-                if d > a:
-                    cells.append("0")
-                elif res.status[a, d] == "optimal":
-                    cells.append(str(int(res.lower[a, d])))
-                else:
-                    cells.append(f"{int(res.lower[a, d])}..{int(res.upper[a, d])}")
-            buf.write(f"{a}," + ",".join(cells) + "\n")
-        sys.stdout.write(buf.getvalue())
+        sys.stdout.write(csv_text(res))
     else:
-        net = res.network
-        print(f"graph {net.name}: n = {net.n}, |E| = {net.m}, λ = {int(res.lower[0, 0])}, method = {res.method}")
-        print("rows m^A = 0..|E|, columns m^D = 0..|E|" + ("" if res.is_exact else "; [lo,hi] = not proven exact"))
-        print(res.table())
         secs = res.stats.get("seconds")
-        if secs is not None:
-            print(f"({'cached' if res.stats.get('cached') else f'{secs:.3f} s'})")
+        timing = "" if secs is None else f"  ({'cached' if res.stats.get('cached') else f'{secs:.3f} s'})"
+        print(summary(res) + timing)
+        if args.full or res.rows <= FULL_TABLE_MAX_EDGES + 1:
+            print(
+                "rows m^A = 0..|E|, columns m^D = 0..|E|" + ("" if res.rows_exact else "; [lo,hi] = not proven exact")
+            )
+            print(res.table())
     return 0
 
 

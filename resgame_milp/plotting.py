@@ -320,3 +320,104 @@ def compare_figure(results: list[Any], title: str = ""):  # noqa: ANN201 - a mat
         fig.suptitle(title)
     fig.tight_layout()
     return fig
+
+
+#: The graph is drawn beside the heatmap up to this many nodes.
+DRAW_MAX_NODES = 60
+
+
+def plot_matrix(mat: Any, path: str | Path, entry: tuple[int, int] | None = None) -> Path:
+    """Write :func:`matrix_figure` (format by suffix)."""
+    return save_figure(matrix_figure(mat, entry), path)
+
+
+def matrix_figure(mat: Any, entry: tuple[int, int] | None = None):  # noqa: ANN201 - a matplotlib Figure
+    """λ̂_G as a heatmap and, for graphs of at most DRAW_MAX_NODES nodes, the graph with one
+    entry's witness attack (red, dashed) and recovery (green).
+
+    The colour map diverges at 0: red entries leave the graph disconnected (λ̂ = −(components −
+    1)), blue ones connected (λ̂ = edge connectivity). Entries that are only bounded are hatched
+    and coloured by the middle of their bounds; black steps are the level boundaries
+    d = D_t(a) + ½ between λ̂ ≤ t and λ̂ > t (docs/theory.md, F6).
+    """
+    plt = _pyplot()
+    from matplotlib.colors import TwoSlopeNorm
+
+    from .matrix.result import OPTIMAL
+    from .matrix.summary import staircase_bounds
+
+    net = mat.network
+    rows = mat.rows
+    draw = net.n <= DRAW_MAX_NODES
+    fig, axes = plt.subplots(1, 2 if draw else 1, figsize=(13 if draw else 7, 5.8), squeeze=False)
+    ax = axes[0][0]
+    tri = np.tril(np.ones((rows, rows), dtype=bool))
+    mid = np.where(tri, 0.5 * (mat.lower + mat.upper), np.nan).astype(float)
+    lam = int(mat.lower[0, 0])
+    norm = TwoSlopeNorm(vmin=min(-1.0, float(np.nanmin(mid))), vcenter=0.0, vmax=max(1.0, float(np.nanmax(mid))))
+    im = ax.imshow(mid, cmap="RdBu", norm=norm, origin="upper", interpolation="nearest", aspect="auto")
+    bounded = tri & (mat.status != OPTIMAL)
+    from matplotlib.patches import Rectangle
+    from matplotlib.ticker import MaxNLocator
+
+    for row in range(rows):  # one hatched rectangle per run of bounded cells in a row
+        cols = np.flatnonzero(bounded[row])
+        if not cols.size:
+            continue
+        breaks = np.flatnonzero(np.diff(cols) > 1)
+        for start, stop in zip(np.r_[0, breaks + 1], np.r_[breaks, cols.size - 1], strict=True):
+            x0, x1 = cols[start] - 0.5, cols[stop] + 0.5
+            ax.add_patch(Rectangle((x0, row - 0.5), x1 - x0, 1.0, fill=False, hatch="////", lw=0, edgecolor="k"))
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+    ax.yaxis.set_major_locator(MaxNLocator(integer=True))
+    a = np.arange(rows)
+    for t in range(lam):
+        lo_t, hi_t = staircase_bounds(mat, t)  # D_t(a) + 1, where known
+        xs: list[float] = []
+        ys: list[float] = []
+        for row in a:
+            if lo_t[row] != hi_t[row]:  # not known here: break the line
+                xs.append(np.nan)
+                ys.append(np.nan)
+                continue
+            x = lo_t[row] - 0.5  # between column D_t(a) and D_t(a) + 1
+            xs += [x, x]
+            ys += [row - 0.5, row + 0.5]
+        ax.plot(xs, ys, color="k", lw=0.9)
+    cb = fig.colorbar(im, ax=ax, shrink=0.85)
+    cb.set_label("λ̂_G(m^A, m^D)  (< 0: disconnected, > 0: connected)")
+    ax.set_xlabel("m^D (restored)")
+    ax.set_ylabel("m^A (attacked)")
+    trunc = "" if mat.is_complete else f", rows ≤ {mat.max_attack}"
+    hatch = "; hatched: bounds only" if bounded.any() else ""
+    ax.set_title(f"λ̂_G of {net.name} (n = {net.n}, |E| = {net.m}, λ = {lam}{trunc}){hatch}", fontsize=9)
+    if draw:
+        _draw_witness(axes[0][1], mat, entry if entry is not None else (min(lam, mat.max_attack), 0))
+    fig.tight_layout()
+    return fig
+
+
+def _draw_witness(ax: Any, mat: Any, entry: tuple[int, int]) -> None:
+    import networkx as nx
+
+    net = mat.network
+    a, d = entry
+    g = net.to_networkx()
+    pos = nx.kamada_kawai_layout(g) if net.n > 1 else {0: (0.0, 0.0)}
+    w = mat.witness(a, d)
+    attacked, restored = (set(w[0]), set(w[1])) if w is not None else (set(), set())
+    kept = [net.edges[e] for e in range(net.m) if e not in attacked]
+    gone = [net.edges[e] for e in sorted(attacked - restored)]
+    back = [net.edges[e] for e in sorted(restored)]
+    nx.draw_networkx_nodes(g, pos, ax=ax, node_size=120 if net.n > 20 else 300, node_color="#dddddd", edgecolors="k")
+    if net.n <= 30:
+        nx.draw_networkx_labels(g, pos, labels={i: str(net.labels[i]) for i in range(net.n)}, ax=ax, font_size=7)
+    nx.draw_networkx_edges(g, pos, edgelist=kept, ax=ax, edge_color="#555555", width=1.0)
+    nx.draw_networkx_edges(g, pos, edgelist=gone, ax=ax, edge_color="red", style="dashed", width=1.6)
+    nx.draw_networkx_edges(g, pos, edgelist=back, ax=ax, edge_color="green", width=2.6)
+    if w is None:
+        what = "not exact: no witness"
+    else:
+        what = f"λ̂ = {int(mat.lower[a, d])}: {len(attacked)} attacked (red dashed), {len(restored)} restored (green)"
+    ax.set_title(f"entry (m^A, m^D) = ({a}, {d}): {what}", fontsize=9)
+    ax.axis("off")

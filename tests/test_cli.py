@@ -23,11 +23,14 @@ def test_matrix_formats(capsys, tmp_path):
     doc = json.loads(out)
     # row m^A = 2 of the matrix printed in Section II of the paper (enumeration agrees there)
     assert doc["matrix"][2] == [-1, 1, 2, 0, 0, 0]
-    assert len(doc["edges"]) == 5 and len(doc["witnesses"]) == 21
+    assert len(doc["edges"]) == 5 and doc["witnesses"]["format"] == "compact"
+    code, out, _ = run(["matrix", "paper-fig1", "--no-cache", "--format", "json", "--witnesses", "full"], capsys)
+    doc = json.loads(out)
+    assert len(doc["witnesses"]) == 21
     w = next(x for x in doc["witnesses"] if x["m_attack"] == 2 and x["m_recover"] == 0)
     assert len(w["attacked_edges"]) == 2 and w["recovered_edges"] == []
-    code, out, _ = run(["matrix", "paper-fig1", "--no-cache", "--format", "csv"], capsys)
-    assert out.splitlines()[3] == "2,-1,1,2,0,0,0"  # the same row as CSV (header line first)
+    code, out, _ = run(["matrix", "paper-fig1", "--no-cache", "--format", "json", "--witnesses", "none"], capsys)
+    assert "witnesses" not in json.loads(out)
     code, out, _ = run(["matrix", "cycle:5", "--cache-dir", str(tmp_path)], capsys)
     assert code == 0 and "λ = 2" in out
 

@@ -35,8 +35,11 @@ def _edit(doc, fn):
         (lambda d: d["lower"][2].__setitem__(0, 1.5), "entries must be integers"),
         (lambda d: d["status"][1].__setitem__(0, 7), "status (1,0) must be one of"),
         (lambda d: d["status"][1].__setitem__(0, "great"), "status (1,0) must be one of"),
-        (lambda d: d["graph"].__setitem__("edges", [[1, 2], [2, 3]]), "must be a 3 x 3 list"),
-        (lambda d: d["witnesses"][3].__setitem__("attacked_edges", [[7, 8]]), "not in the graph"),
+        (lambda d: d["graph"].__setitem__("edges", [[1, 2], [2, 3]]), "'max_attack' must be an integer in 0..2"),
+        (lambda d: d["witnesses"]["attack_sets"][1].append(9), "edge indices in 0..4"),
+        (lambda d: d["witnesses"]["attack_index"][2].__setitem__(0, 999), "refers to a set that does not exist"),
+        # entry (2,0) pointed at the empty attack: padded, it removes e12 and e13, which leaves G connected
+        (lambda d: d["witnesses"]["attack_index"][2].__setitem__(0, 0), "witness at (2,0) gives λ̂ = 1"),
         (lambda d: d.__setitem__("graph", "paper-fig1"), "'graph' must be an object"),
     ],
 )

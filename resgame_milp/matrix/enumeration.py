@@ -25,6 +25,7 @@ import numpy as np
 from ..errors import InputError
 from ..graphs import Network
 from .result import OPTIMAL, LambdaHatMatrix
+from .witnesses import WitnessBuilder
 
 #: Largest |E| accepted by default (memory grows as n · 2^M).
 MAX_EDGES = 22
@@ -94,11 +95,9 @@ def enumerate_matrix(net: Network, max_edges: int = MAX_EDGES) -> LambdaHatMatri
     neg = np.int16(-(net.n + 5))
     lower = np.zeros((m + 1, m + 1), dtype=np.int64)
     status = np.full((m + 1, m + 1), "", dtype=object)
-    attack: dict[tuple[int, int], tuple[int, ...]] = {}
-    recovery: dict[tuple[int, int], tuple[int, ...]] = {}
-    j_attack: dict[tuple[int, int], tuple[int, ...]] = {}
-    j_recovery: dict[tuple[int, int], tuple[int, ...]] = {}
-    j_value: dict[tuple[int, int], int] = {}
+    found = WitnessBuilder(m, m + 1)
+    joint = WitnessBuilder(m, m + 1)
+    j_value = np.zeros((m + 1, m + 1), dtype=np.int64)
     col0 = np.array([int(w[idx].min()) for idx in by_size])
     joint_sets = [idx[w[idx] == col0[a]] for a, idx in enumerate(by_size)]
     for r in range(m + 1):
@@ -119,25 +118,21 @@ def enumerate_matrix(net: Network, max_edges: int = MAX_EDGES) -> LambdaHatMatri
             amask = int(idx[j])
             lower[a, d] = int(vals[j])
             status[a, d] = OPTIMAL
-            attack[a, d] = _bits(amask)
-            recovery[a, d] = _bits(amask & ~int(arg[amask]))
+            found.add(a, d, _bits(amask), _bits(amask & ~int(arg[amask])))
             js = joint_sets[a]
             jv = h[js]
             jj = int(np.argmin(jv))
             jmask = int(js[jj])
-            j_attack[a, d] = _bits(jmask)
-            j_recovery[a, d] = _bits(jmask & ~int(arg[jmask]))
+            joint.add(a, d, _bits(jmask), _bits(jmask & ~int(arg[jmask])))
             j_value[a, d] = int(jv[jj])
     return LambdaHatMatrix(
         network=net,
         lower=lower,
         upper=lower.copy(),
         status=status,
-        attack=attack,
-        recovery=recovery,
-        joint_attack=j_attack,
-        joint_recovery=j_recovery,
-        joint_value=j_value,
+        witnesses=found.table(),
+        joint=joint.table(),
+        joint_values=j_value,
         method="enumerate",
         stats={"seconds": time.perf_counter() - t0, "subsets": size},
     )

@@ -1,11 +1,14 @@
 """The result type shared by every λ̂_G engine, and its validator.
 
-λ̂_G(m^A, m^D) (eq. (lam)) is stored as the paper prints it: an (|E|+1) × (|E|+1)
-lower-triangular integer matrix, row m^A, column m^D, zeros above the diagonal.
+λ̂_G(m^A, m^D) (eq. (lam)) is stored as the paper prints it: a lower-triangular integer matrix,
+row m^A, column m^D, zeros above the diagonal. A matrix may be *truncated*: it then holds the
+rows m^A = 0..K only (``max_attack = K``, arrays of shape (K+1) × (K+1)); rows above K are not
+computed, never shown as exact and never used as if they were.
 
-Every entry carries a status. ``"optimal"`` entries are exact (``lower == upper``);
-anything else (``"time_limit"``, ``"interrupted"``) carries proven bounds
-``lower <= λ̂_G(a, d) <= upper`` and is never presented as exact.
+Every entry carries a status. ``"optimal"`` entries are exact (``lower == upper``) and have a
+witness; anything else (``"time_limit"``, ``"interrupted"``) carries proven bounds
+``lower <= λ̂_G(a, d) <= upper`` and is never presented as exact. Witnesses are stored compactly
+(:mod:`.witnesses`); ``attack``, ``recovery`` and the ``joint_*`` attributes read them per entry.
 """
 
 from __future__ import annotations
@@ -20,9 +23,12 @@ import numpy as np
 from ..connectivity import lambda_hat_after
 from ..errors import InputError
 from ..graphs import Network
+from .witnesses import WitnessBuilder, WitnessTable, WitnessView
 
 Witness = tuple[int, ...]
 OPTIMAL = "optimal"
+#: JSON witness forms of ``resgame matrix --witnesses``.
+WITNESS_FORMS = ("compact", "full", "none")
 
 
 @dataclass(frozen=True)
@@ -33,19 +39,18 @@ class LambdaHatMatrix:
     ----------
     network : Network
         The canonical graph; edge indices in witnesses refer to ``network.edges``.
-    lower, upper : ndarray of int, shape (M+1, M+1)
+    lower, upper : ndarray of int, shape (K+1, K+1), K = max_attack (|E| unless truncated)
         Proven bounds per entry; equal where the entry is exact.
-    status : ndarray of str, shape (M+1, M+1)
+    status : ndarray of str, same shape
         ``"optimal"`` or the reason the entry is not exact; ``""`` above the diagonal.
-    attack : dict (a, d) -> tuple of edge indices
-        An attack set E^A with |E^A| = a attaining λ̂_G(a, d) (the min in eq. (lam)).
-    recovery : dict (a, d) -> tuple of edge indices
-        The defender's best recovery set E^D ⊆ E^A, |E^D| = d, for that attack.
-    joint_attack, joint_recovery, joint_value : dict (a, d) -> ...
-        For the simulation: an attack set attaining the column-0 value λ̂_G(a, 0) that, among
-        those, leaves the defender the least; its best recovery; and the λ̂ it yields
-        (``joint_value[a, d] > λ̂_G(a, d)`` is where the count-based game of the paper and
-        the edge-level game differ).
+    witnesses : WitnessTable
+        An attack set E^A with |E^A| = a attaining λ̂_G(a, d) (the min in eq. (lam)) and the
+        defender's best recovery E^D ⊆ E^A, |E^D| = d, for it (``witness(a, d)``).
+    joint : WitnessTable or None; joint_values : ndarray or None
+        For the simulation: an attack attaining the column-0 value λ̂_G(a, 0) that, among those,
+        leaves the defender the least, its best recovery, and the λ̂ it yields (``joint_value[a,
+        d] > λ̂_G(a, d)`` is where the count-based game of the paper and the edge-level game
+        differ). Only the enumeration engine finds them.
     method : str
         The engine that produced it.
     stats : dict
@@ -56,48 +61,139 @@ class LambdaHatMatrix:
     lower: np.ndarray
     upper: np.ndarray
     status: np.ndarray
-    attack: Mapping[tuple[int, int], Witness]
-    recovery: Mapping[tuple[int, int], Witness]
-    joint_attack: Mapping[tuple[int, int], Witness] = field(default_factory=dict)
-    joint_recovery: Mapping[tuple[int, int], Witness] = field(default_factory=dict)
-    joint_value: Mapping[tuple[int, int], int] = field(default_factory=dict)
+    witnesses: WitnessTable
+    joint: WitnessTable | None = None
+    joint_values: np.ndarray | None = None
     method: str = "enumerate"
     stats: Mapping[str, Any] = field(default_factory=dict)
 
     @property
     def size(self) -> int:
-        """|E| (the matrix has |E| + 1 rows)."""
-        return self.lower.shape[0] - 1
+        """|E| of the graph (the full matrix has |E| + 1 rows)."""
+        return self.network.m
+
+    @property
+    def rows(self) -> int:
+        """Rows held: max_attack + 1."""
+        return int(self.lower.shape[0])
+
+    @property
+    def max_attack(self) -> int:
+        """K: the largest m^A whose row is computed (|E| unless truncated)."""
+        return self.rows - 1
+
+    @property
+    def is_complete(self) -> bool:
+        """Every row m^A = 0..|E| is held."""
+        return self.rows == self.network.m + 1
+
+    def _tri(self) -> np.ndarray:
+        return np.tril(np.ones((self.rows, self.rows), dtype=bool))
+
+    @property
+    def rows_exact(self) -> bool:
+        """Every held entry is proven optimal."""
+        return bool(np.all(self.status[self._tri()] == OPTIMAL))
 
     @property
     def is_exact(self) -> bool:
-        """True when every entry on or below the diagonal is proven optimal."""
-        tri = np.tril(np.ones_like(self.lower, dtype=bool))
-        return bool(np.all(self.status[tri] == OPTIMAL))
+        """The whole matrix is held and proven optimal."""
+        return self.is_complete and self.rows_exact
 
     @property
     def values(self) -> np.ndarray:
-        """The exact matrix (raises if any entry is only bounded)."""
-        if not self.is_exact:
-            bad = int(np.sum((self.status != OPTIMAL) & np.tril(np.ones_like(self.lower, dtype=bool))))
+        """The exact matrix (raises if it is truncated or any entry is only bounded)."""
+        if not self.is_complete:
+            raise InputError(
+                f"λ̂_G is truncated to rows m^A <= {self.max_attack} of {self.network.m}; this needs the whole matrix "
+                "(rerun without --max-attack)"
+            )
+        return self.values_up_to(self.max_attack)
+
+    def values_up_to(self, k: int) -> np.ndarray:
+        """Rows m^A = 0..k, exact (raises if any of those entries is only bounded)."""
+        if k > self.max_attack:
+            raise InputError(f"rows up to m^A = {k} are needed, but this matrix holds rows up to {self.max_attack}")
+        tri = np.tril(np.ones((k + 1, k + 1), dtype=bool))
+        st = self.status[: k + 1, : k + 1]
+        if not np.all(st[tri] == OPTIMAL):
+            bad = int(np.sum((st != OPTIMAL) & tri))
             raise InputError(
                 f"λ̂_G is not exact: {bad} entries carry only bounds (see .lower/.upper/.status); "
                 "rerun without --time-limit (finished work is resumed from the cache)"
             )
-        return self.lower.copy()
+        return self.lower[: k + 1, : k + 1].copy()
 
     def __getitem__(self, key: tuple[int, int]) -> int:
         a, d = key
+        if not 0 <= d <= a <= self.max_attack:
+            raise InputError(f"entry ({a}, {d}) is not held (rows m^A = 0..{self.max_attack}, 0 <= m^D <= m^A)")
         if self.status[a, d] != OPTIMAL:
             raise InputError(f"entry ({a}, {d}) is not exact: {self.lower[a, d]} <= λ̂ <= {self.upper[a, d]}")
         return int(self.lower[a, d])
 
-    def to_json(self) -> dict[str, Any]:
-        """JSON document: "matrix" as the paper prints it, "edges", "witnesses", bounds, status."""
-        m = self.size
-        exact = self.is_exact
-        witnesses = []
-        for a in range(m + 1):
+    def witness(self, a: int, d: int) -> tuple[Witness, Witness] | None:
+        """(E^A, E^D) for entry (a, d), or None (not exact, or not held)."""
+        return self.witnesses.get(a, d)
+
+    @property
+    def attack(self) -> WitnessView:
+        return WitnessView(self.witnesses, 0)
+
+    @property
+    def recovery(self) -> WitnessView:
+        return WitnessView(self.witnesses, 1)
+
+    @property
+    def joint_attack(self) -> Mapping[tuple[int, int], Witness]:
+        return WitnessView(self.joint, 0) if self.joint is not None else {}
+
+    @property
+    def joint_recovery(self) -> Mapping[tuple[int, int], Witness]:
+        return WitnessView(self.joint, 1) if self.joint is not None else {}
+
+    @property
+    def joint_value(self) -> Mapping[tuple[int, int], int]:
+        if self.joint is None or self.joint_values is None:
+            return {}
+        return {k: int(self.joint_values[k]) for k in WitnessView(self.joint, 0)}
+
+    def to_json(self, witnesses: str = "compact") -> dict[str, Any]:
+        """JSON document: "matrix" as the paper prints it, "edges", bounds, status and witnesses
+        (``witnesses``: "compact" — each distinct set once, :data:`.witnesses.RULE`; "full" —
+        one object per entry with its edge pairs; "none")."""
+        if witnesses not in WITNESS_FORMS:
+            raise InputError(f"witnesses must be one of {', '.join(WITNESS_FORMS)}, got {witnesses!r}")
+        rows = self.rows
+        exact = self.rows_exact
+        matrix = [[int(self.lower[a, d]) if d <= a else 0 for d in range(rows)] for a in range(rows)]
+        doc: dict[str, Any] = {
+            "format": "resgame-matrix",
+            "version": 2,
+            "graph": self.network.to_json(),
+            "method": self.method,
+            "exact": self.is_exact,
+            "complete": self.is_complete,
+            "max_attack": self.max_attack,
+            "matrix": matrix if exact else None,
+            "lower": self.lower.tolist(),
+            "upper": self.upper.tolist(),
+            "status": [[str(x) for x in row] for row in self.status],
+            "edges": [list(e) for e in self.network.edge_labels()],
+            "stats": dict(self.stats),
+        }
+        if witnesses == "compact":
+            doc["witnesses"] = self.witnesses.to_json()
+            if self.joint is not None and self.joint_values is not None:
+                doc["joint_witnesses"] = self.joint.to_json()
+                doc["joint_value"] = self.joint_values.tolist()
+        elif witnesses == "full":
+            doc["witnesses"] = self._full_witnesses()
+        return doc
+
+    def _full_witnesses(self) -> list[dict[str, Any]]:
+        out = []
+        for a in range(self.rows):
             for d in range(a + 1):
                 entry: dict[str, Any] = {
                     "m_attack": a,
@@ -106,40 +202,29 @@ class LambdaHatMatrix:
                     "lower": int(self.lower[a, d]),
                     "upper": int(self.upper[a, d]),
                 }
-                if (a, d) in self.attack:
-                    entry["attacked_edges"] = [list(e) for e in self.network.edge_labels(self.attack[a, d])]
-                    entry["recovered_edges"] = [list(e) for e in self.network.edge_labels(self.recovery[a, d])]
-                if (a, d) in self.joint_attack:
-                    entry["joint_attacked_edges"] = [list(e) for e in self.network.edge_labels(self.joint_attack[a, d])]
-                    entry["joint_recovered_edges"] = [
-                        list(e) for e in self.network.edge_labels(self.joint_recovery[a, d])
-                    ]
-                    entry["joint_value"] = int(self.joint_value[a, d])
-                witnesses.append(entry)
-        matrix = [[int(self.lower[a, d]) if d <= a else 0 for d in range(m + 1)] for a in range(m + 1)]
-        return {
-            "graph": self.network.to_json(),
-            "method": self.method,
-            "exact": exact,
-            "matrix": matrix if exact else None,
-            "lower": self.lower.tolist(),
-            "upper": self.upper.tolist(),
-            "status": [[str(s) for s in row] for row in self.status],
-            "edges": [list(e) for e in self.network.edge_labels()],
-            "witnesses": witnesses,
-            "stats": dict(self.stats),
-        }
+                w = self.witness(a, d)
+                if w is not None:
+                    entry["attacked_edges"] = [list(e) for e in self.network.edge_labels(w[0])]
+                    entry["recovered_edges"] = [list(e) for e in self.network.edge_labels(w[1])]
+                if self.joint is not None and self.joint_values is not None:
+                    j = self.joint.get(a, d)
+                    if j is not None:
+                        entry["joint_attacked_edges"] = [list(e) for e in self.network.edge_labels(j[0])]
+                        entry["joint_recovered_edges"] = [list(e) for e in self.network.edge_labels(j[1])]
+                        entry["joint_value"] = int(self.joint_values[a, d])
+                out.append(entry)
+        return out
 
-    def dumps(self) -> str:
-        return json.dumps(self.to_json(), default=_json_default, allow_nan=False)
+    def dumps(self, witnesses: str = "compact") -> str:
+        return json.dumps(self.to_json(witnesses), default=_json_default, allow_nan=False)
 
     def table(self) -> str:
         """The matrix as text; entries that are only bounded print as ``[lo,hi]``."""
-        m = self.size
+        rows = self.rows
         cells = []
-        for a in range(m + 1):
+        for a in range(rows):
             row = []
-            for d in range(m + 1):
+            for d in range(rows):
                 if d > a:
                     row.append("0")
                 elif self.status[a, d] == OPTIMAL:
@@ -150,6 +235,16 @@ class LambdaHatMatrix:
         width = max(len(c) for row in cells for c in row)
         lines = [" ".join(c.rjust(width) for c in row) for row in cells]
         return "\n".join(lines)
+
+
+def witnesses_from_entries(
+    m: int, rows: int, attack: Mapping[tuple[int, int], Witness], recovery: Mapping[tuple[int, int], Witness]
+) -> WitnessTable:
+    """A WitnessTable from per-entry sets (each stored as its own sorted sequence)."""
+    b = WitnessBuilder(m, rows)
+    for key, att in attack.items():
+        b.add(key[0], key[1], sorted(att), sorted(recovery[key]))
+    return b.table()
 
 
 def _json_default(obj: Any) -> Any:
@@ -191,8 +286,34 @@ def _edge_pairs(data: Any, name: str) -> list[tuple[Any, Any]]:
     return out
 
 
+def _compact_table(data: Any, m: int, rows: int, where: str) -> WitnessTable:
+    if not isinstance(data, dict) or data.get("format") != "compact":
+        raise InputError(f"matrix document: {where!r} must be a compact witness table")
+    sets: dict[str, list[np.ndarray]] = {}
+    for key in ("attack_sets", "recovery_sets"):
+        raw = data.get(key)
+        if not isinstance(raw, list):
+            raise InputError(f"matrix document: {where}.{key} must be a list of edge-index lists")
+        out = []
+        for seq in raw:
+            if not isinstance(seq, list) or not all(
+                isinstance(e, int) and not isinstance(e, bool) and 0 <= e < m for e in seq
+            ):
+                raise InputError(f"matrix document: {where}.{key} entries must be edge indices in 0..{m - 1}")
+            out.append(np.asarray(seq, dtype=np.int32))
+        sets[key] = out
+    refs = []
+    for key, limit in (("attack_index", len(sets["attack_sets"])), ("recovery_index", len(sets["recovery_sets"]))):
+        grid = _int_grid(data.get(key), f"{where}.{key}", rows)
+        if np.any((grid < -1) | (grid >= limit)):
+            raise InputError(f"matrix document: {where}.{key} refers to a set that does not exist")
+        refs.append(grid.astype(np.int32))
+    return WitnessTable(m, tuple(sets["attack_sets"]), tuple(sets["recovery_sets"]), refs[0], refs[1])
+
+
 def from_json(data: Any) -> LambdaHatMatrix:
-    """Rebuild a matrix saved by :meth:`LambdaHatMatrix.to_json` (``resgame matrix --format json``).
+    """Rebuild a matrix saved by :meth:`LambdaHatMatrix.to_json` (``resgame matrix --format json``),
+    with compact, full or no witnesses, complete or truncated.
 
     Everything is checked for type and shape (the one validator for matrix documents);
     problems raise :class:`~resgame_milp.errors.InputError`. The values themselves are checked by
@@ -207,7 +328,10 @@ def from_json(data: Any) -> LambdaHatMatrix:
         raise InputError("matrix document: 'graph' must be an object with 'edges'")
     name = g.get("name", "graph")
     net = as_network(_edge_pairs(g.get("edges"), "graph.edges"), name=name if isinstance(name, str) else "graph")
-    size = net.m + 1
+    k = data.get("max_attack", net.m)
+    if isinstance(k, bool) or not isinstance(k, int) or not 0 <= k <= net.m:
+        raise InputError(f"matrix document: 'max_attack' must be an integer in 0..{net.m}, got {k!r}")
+    size = k + 1
     lower = _int_grid(data.get("lower"), "lower", size)
     upper = _int_grid(data.get("upper"), "upper", size)
     status = data.get("status")
@@ -235,29 +359,41 @@ def from_json(data: Any) -> LambdaHatMatrix:
                 raise InputError(f"matrix document: {where} names an edge {u!r}-{v!r} that is not in the graph")
         return tuple(sorted(out))
 
-    attack, recovery, j_att, j_rec, j_val = {}, {}, {}, {}, {}
-    witnesses = data.get("witnesses", [])
-    if not isinstance(witnesses, list):
-        raise InputError("matrix document: 'witnesses' must be a list")
-    for w in witnesses:
-        if not isinstance(w, dict):
-            raise InputError("matrix document: every witness must be an object")
-        a, d = w.get("m_attack"), w.get("m_recover")
-        if not all(isinstance(x, int) and not isinstance(x, bool) for x in (a, d)) or not 0 <= d <= a < size:
-            raise InputError(
-                f"matrix document: witness counts must satisfy 0 <= m_recover <= m_attack <= |E|, got {a}, {d}"
-            )
-        key = (a, d)
-        if "attacked_edges" in w:
-            attack[key] = idx(w["attacked_edges"], f"witness ({a},{d}) attacked_edges")
-            recovery[key] = idx(w.get("recovered_edges", []), f"witness ({a},{d}) recovered_edges")
-        if "joint_attacked_edges" in w:
-            j_att[key] = idx(w["joint_attacked_edges"], f"witness ({a},{d}) joint_attacked_edges")
-            j_rec[key] = idx(w.get("joint_recovered_edges", []), f"witness ({a},{d}) joint_recovered_edges")
-            jv = w.get("joint_value")
-            if isinstance(jv, bool) or not isinstance(jv, int):
-                raise InputError(f"matrix document: witness ({a},{d}) joint_value must be an integer")
-            j_val[key] = jv
+    raw = data.get("witnesses")
+    joint = joint_values = None
+    if raw is None:
+        table = WitnessTable.empty(net.m, size)
+    elif isinstance(raw, dict):
+        table = _compact_table(raw, net.m, size, "witnesses")
+        if data.get("joint_witnesses") is not None:
+            joint = _compact_table(data["joint_witnesses"], net.m, size, "joint_witnesses")
+            joint_values = _int_grid(data.get("joint_value"), "joint_value", size)
+    elif isinstance(raw, list):  # the full form (one object per entry; also earlier versions)
+        attack, recovery, j_att, j_rec = {}, {}, {}, {}
+        jv = np.zeros((size, size), dtype=np.int64)
+        for w in raw:
+            if not isinstance(w, dict):
+                raise InputError("matrix document: every witness must be an object")
+            a, d = w.get("m_attack"), w.get("m_recover")
+            if not all(isinstance(x, int) and not isinstance(x, bool) for x in (a, d)) or not 0 <= d <= a < size:
+                raise InputError(
+                    f"matrix document: witness counts must satisfy 0 <= m_recover <= m_attack <= {k}, got {a}, {d}"
+                )
+            if "attacked_edges" in w:
+                attack[a, d] = idx(w["attacked_edges"], f"witness ({a},{d}) attacked_edges")
+                recovery[a, d] = idx(w.get("recovered_edges", []), f"witness ({a},{d}) recovered_edges")
+            if "joint_attacked_edges" in w:
+                j_att[a, d] = idx(w["joint_attacked_edges"], f"witness ({a},{d}) joint_attacked_edges")
+                j_rec[a, d] = idx(w.get("joint_recovered_edges", []), f"witness ({a},{d}) joint_recovered_edges")
+                value = w.get("joint_value")
+                if isinstance(value, bool) or not isinstance(value, int):
+                    raise InputError(f"matrix document: witness ({a},{d}) joint_value must be an integer")
+                jv[a, d] = value
+        table = witnesses_from_entries(net.m, size, attack, recovery)
+        if j_att:
+            joint, joint_values = witnesses_from_entries(net.m, size, j_att, j_rec), jv
+    else:
+        raise InputError("matrix document: 'witnesses' must be a compact table, a list or absent")
     method = data.get("method", "json")
     stats = data.get("stats", {})
     return LambdaHatMatrix(
@@ -265,11 +401,9 @@ def from_json(data: Any) -> LambdaHatMatrix:
         lower=lower,
         upper=upper,
         status=np.asarray(status, dtype=object),
-        attack=attack,
-        recovery=recovery,
-        joint_attack=j_att,
-        joint_recovery=j_rec,
-        joint_value=j_val,
+        witnesses=table,
+        joint=joint,
+        joint_values=joint_values,
         method=method if isinstance(method, str) else "json",
         stats=stats if isinstance(stats, dict) else {},
     )
@@ -284,14 +418,14 @@ def _require(cond: bool, message: str) -> None:
         raise MatrixInvalid(message)
 
 
-def validate_matrix(result: LambdaHatMatrix) -> None:
+def validate_matrix(result: LambdaHatMatrix, require_witnesses: bool = False) -> None:
     """Check the invariants every engine must satisfy; raise :class:`MatrixInvalid` on the first
     breach (explicit checks, not ``assert``, so that ``python -O`` keeps them).
 
     * shapes, bounds ordered, exact entries have ``lower == upper``, every entry within
       [−(n − 1), λ] and λ̂_G(0, 0) = λ (recomputed from the graph);
     * every witnessed exact entry equals λ̂ recomputed from its witness edge sets
-      (|E^A| = a, E^D ⊆ E^A, |E^D| = d);
+      (|E^A| = a, E^D ⊆ E^A, |E^D| = d); with ``require_witnesses`` every exact entry has one;
     * monotonicity (docs/theory.md, F4) on exact entries: v(a,d) ≤ v(a,d+1), v(a+1,d) ≤ v(a,d),
       v(a,d) ≤ v(a+1,d+1), v(a,a) = λ, v(a,d) ≥ v(a−d,0).
     """
@@ -314,8 +448,11 @@ def validate_matrix(result: LambdaHatMatrix) -> None:
             )
             if st[a, d] == OPTIMAL:
                 _require(lo[a, d] == hi[a, d], f"optimal entry ({a},{d}) has lower != upper")
-            if (a, d) in result.attack:
-                att, rec = result.attack[a, d], result.recovery[a, d]
+            w = result.witness(a, d)
+            if require_witnesses and st[a, d] == OPTIMAL:
+                _require(w is not None, f"optimal entry ({a},{d}) has no witness")
+            if w is not None:
+                att, rec = w
                 _require(len(set(att)) == a, f"witness at ({a},{d}) attacks {len(set(att))} edges, not {a}")
                 _require(len(set(rec)) == d and set(rec) <= set(att), f"bad recovery witness at ({a},{d})")
                 got = lambda_hat_after(net.n, net.edges, att, rec)

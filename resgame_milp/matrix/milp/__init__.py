@@ -27,6 +27,7 @@ import numpy as np
 from ...graphs import Network
 from .. import cache as _cache
 from ..result import OPTIMAL, LambdaHatMatrix
+from ..witnesses import WitnessBuilder, WitnessTable
 from .graphops import EdgeGraph, UnionFind
 from .levels import (
     certificate_heuristic,
@@ -81,8 +82,9 @@ def _run_level(
     return state
 
 
-def _staircases(states: list[dict], m: int, lam: int) -> tuple[np.ndarray, np.ndarray]:
-    """D_lo, D_hi of shape (λ, M+1) from the (possibly partial) level states."""
+def _staircases(states: list[dict], m: int, lam: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """D_lo, D_hi of shape (λ, M+1) from the (possibly partial) level states, and for each
+    (t, a) the level whose own staircase gives D_lo[t, a] (its attack witnesses that bound)."""
     d_lo = np.full((lam, m + 1), -1, dtype=np.int64)
     d_hi = np.full((lam, m + 1), -1, dtype=np.int64)
     a = np.arange(m + 1)
@@ -100,12 +102,15 @@ def _staircases(states: list[dict], m: int, lam: int) -> tuple[np.ndarray, np.nd
         hi = np.where(a >= lb0, tau0 + (a - lb0), d_lo[t] + 1) - 1
         hi = np.minimum(hi, np.minimum(a - 1, a - lam + t))
         d_hi[t] = np.maximum(hi, d_lo[t])
-    # D_0 ≤ D_1 ≤ ... ≤ D_{λ-1} (a higher target is easier to deny)
+    # D_0 ≤ D_1 ≤ ... ≤ D_{λ-1} (docs/theory.md, F6: ρ_t ≤ ρ_{t+1})
+    src = np.tile(np.arange(lam)[:, None], (1, m + 1))
     for t in range(1, lam):
-        d_lo[t] = np.maximum(d_lo[t], d_lo[t - 1])
+        below = d_lo[t - 1] > d_lo[t]
+        d_lo[t] = np.where(below, d_lo[t - 1], d_lo[t])
+        src[t] = np.where(below, src[t - 1], src[t])
     for t in range(lam - 2, -1, -1):
         d_hi[t] = np.minimum(d_hi[t], d_hi[t + 1])
-    return d_lo, d_hi
+    return d_lo, d_hi, src
 
 
 def _value(stair: np.ndarray, a: int, d: int, lam: int) -> int:
@@ -137,55 +142,64 @@ def _merging_edges(eg: EdgeGraph, amask: np.ndarray, attacked: list[int]) -> lis
     return [e for e in attacked if uf.union(int(eg.u[e]), int(eg.v[e]))]
 
 
-def _witnesses(net: Network, states: list[dict], stair: np.ndarray, exact: np.ndarray, lam: int, stats: dict):
-    """Attack and recovery sets for every exact entry (see module docstring for the rule)."""
+def _witnesses(
+    net: Network,
+    states: list[dict],
+    d_lo: np.ndarray,
+    src: np.ndarray,
+    lower: np.ndarray,
+    exact: np.ndarray,
+    lam: int,
+    stats: dict,
+) -> WitnessTable:
+    """A witness for every exact entry, stored compactly (matrix/witnesses.py).
+
+    Entry (a, d) with exact value v (docs/theory.md, F6):
+
+    * v < 0 (column-0 band): the attack of level 0 forcing D_0(a) + 1 restorations (c*(a)
+      components), padded to a edges; recovery: d of its merging edges (each joins two parts);
+    * 1 ≤ v < λ: an attack forcing D_t(a) + 1 restorations for (t + 1)-connectivity, t = v, from
+      the level whose staircase proves that bound; the defender reaches λ̂ = t against it
+      (v(a, d) = t is the minimum over attacks), by its fewest restorations for t-connectivity;
+    * v = λ: any a edges (the lowest-index ones); the fewest restorations for λ-connectivity.
+
+    The attack sequences are the levels' stored attacks, shared by every a they serve; the
+    recovery sequences depend on the padded attack, one per (a, band).
+    """
     eg = EdgeGraph(net)
     m = net.m
-    attack: dict[tuple[int, int], tuple[int, ...]] = {}
-    recovery: dict[tuple[int, int], tuple[int, ...]] = {}
+    rows = lower.shape[0]
+    build = WitnessBuilder(m, rows)
     cuts: dict[int, list[list[int]]] = {t: list(states[t - 1]["cuts"]) for t in range(1, lam + 1)}
-    for a in range(m + 1):
-        if a == 0:
-            attack[0, 0], recovery[0, 0] = (), ()
-            continue
-        d0 = int(stair[0, a])
-        bounds = [(0, d0, 0)] if d0 >= 0 else []
-        prev = d0
-        for t in range(1, lam + 1):
-            hi = int(stair[t, a]) if t < lam else a
-            if hi >= prev + 1:
-                bounds.append((prev + 1, hi, t))
-            prev = max(prev, hi)
-        for lo, hi, t in bounds:
-            if not all(exact[a, d] for d in range(lo, hi + 1)):
+    for a in range(rows):
+        by_value: dict[int, list[int]] = {}
+        for d in range(a + 1):
+            if exact[a, d]:
+                by_value.setdefault(int(lower[a, d]), []).append(d)
+        for v, ds in by_value.items():
+            if a == 0:
+                build.add(0, 0, [], [])
                 continue
-            if t == 0:
-                base = states[0]["attack"][d0]  # τ = D_0(a) + 1
-            elif t < lam:
-                base = states[t]["attack"][int(stair[t, a])]
+            if v < 0:
+                base = states[0]["attack"][int(d_lo[0, a])]  # τ = D_0(a) + 1
+            elif v < lam:
+                base = states[int(src[v, a])]["attack"][int(d_lo[v, a])]  # τ = D_v(a) + 1
             else:
                 base = []
             att = _pad(base, a, m)
             amask = np.zeros(m, dtype=bool)
             amask[att] = True
-            if t == 0:
-                # restore d edges that merge components (each merges two)
-                merging = _merging_edges(eg, amask, att)
-                rest_base: list[int] = merging
+            if v < 0:
+                rest = _merging_edges(eg, amask, att)
             else:
-                s = certificate_heuristic(eg, amask, t)
-                rest = np.flatnonzero(s & amask).tolist()
-                if len(rest) > lo:
-                    _, _, rmask, _ = exact_restore(eg, amask, t, cuts[t], None, stats)
+                k = min(v, lam)
+                rest = np.flatnonzero(certificate_heuristic(eg, amask, k) & amask).tolist()
+                if len(rest) > min(ds):
+                    _, _, rmask, _ = exact_restore(eg, amask, k, cuts[k], None, stats)
                     rest = np.flatnonzero(rmask).tolist()
-                rest_base = rest
-            for d in range(lo, hi + 1):
-                attack[a, d] = tuple(att)
-                if t == 0:
-                    recovery[a, d] = tuple(sorted(rest_base[:d]))
-                else:
-                    recovery[a, d] = tuple(_pad(rest_base, d, m, avoid=set(range(m)) - set(att)))
-    return attack, recovery
+            for d in ds:
+                build.add(a, d, base, rest)
+    return build.table()
 
 
 def milp_matrix(
@@ -269,7 +283,7 @@ def milp_matrix(
             pool.shutdown(wait=finished)
         if client is not None:
             client.close()
-    d_lo, d_hi = _staircases(states, m, lam)
+    d_lo, d_hi, src = _staircases(states, m, lam)
     lower = np.zeros((m + 1, m + 1), dtype=np.int64)
     upper = np.zeros((m + 1, m + 1), dtype=np.int64)
     status = np.full((m + 1, m + 1), "", dtype=object)
@@ -280,7 +294,7 @@ def milp_matrix(
             status[a, d] = OPTIMAL if lo == hi else "time_limit"
     exact = status == OPTIMAL
     wstats: dict[str, Any] = {"augment": 0}
-    attack, recovery = _witnesses(net, states, d_lo, exact, lam, wstats)
+    table = _witnesses(net, states, d_lo, src, lower, exact, lam, wstats)
     stats = {
         "seconds": time.perf_counter() - t0,
         "lambda": lam,
@@ -303,8 +317,7 @@ def milp_matrix(
         lower=lower,
         upper=upper,
         status=status,
-        attack=attack,
-        recovery=recovery,
+        witnesses=table,
         method="milp",
         stats=stats,
     )
