@@ -93,6 +93,7 @@ def write_atomic(path: Path, write: Callable[[Path], None], option: str = "outpu
         write(Path(tmp))
         with open(tmp, "rb+") as fh:
             os.fsync(fh.fileno())
+        os.chmod(tmp, _mode_for(target))
         os.replace(tmp, target)
     except OSError as exc:
         raise OutputError(f"{option}: could not write {str(path)!r}: {_os_reason(exc)}") from None
@@ -100,6 +101,17 @@ def write_atomic(path: Path, write: Callable[[Path], None], option: str = "outpu
         with contextlib.suppress(OSError):
             os.unlink(tmp)
     return target
+
+
+def _mode_for(target: Path) -> int:
+    """The mode a written file gets: the replaced file's, else 0o666 less the umask (what
+    ``open()`` would give; ``mkstemp``'s 0o600 is for the temporary only)."""
+    try:
+        return stat.S_IMODE(os.stat(target).st_mode)
+    except OSError:
+        mask = os.umask(0)
+        os.umask(mask)
+        return 0o666 & ~mask
 
 
 def write_text_atomic(path: Path, text: str, option: str = "output") -> Path:
