@@ -6,13 +6,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-import resgame_milp.matrix.milp.levels as levels
 from resgame_milp.graphs import load_graph
 from resgame_milp.matrix.enumeration import enumerate_matrix
 from resgame_milp.matrix.milp.column0_dp import column0_by_dp
 from resgame_milp.matrix.milp.graphops import EdgeGraph
 from resgame_milp.matrix.milp.kcut_bounds import boundary_profile, kcut_lower_bounds
 from resgame_milp.matrix.milp.levels import new_level_state, solve_level
+from resgame_milp.matrix.milp.options import EngineOptions
 from tests.conftest import small_networks
 
 NETS = small_networks(77, 40, max_nodes=8, max_edges=14)
@@ -41,11 +41,10 @@ def test_frontier_dp_equals_enumeration(net):
 
 
 @pytest.mark.parametrize("mode", ["partition", "trees"])
-def test_milp_column0_paths_equal_enumeration(mode, monkeypatch):
-    monkeypatch.setattr(levels, "USE_DP", False)
-    monkeypatch.setattr(levels, "COLUMN0", mode)
+def test_milp_column0_paths_equal_enumeration(mode):
+    opts = EngineOptions(use_dp=False, column0=mode)
     for net in NETS[:15]:
-        st = solve_level(net, 0, new_level_state(0))
+        st = solve_level(net, 0, new_level_state(0), options=opts)
         assert st["alpha"] == min_kcuts_from_enumeration(net), net.edges
 
 

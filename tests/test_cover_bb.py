@@ -7,7 +7,7 @@ import pytest
 
 from resgame_milp.graphs import load_graph
 from resgame_milp.matrix.enumeration import enumerate_matrix
-from resgame_milp.matrix.milp import highs, milp_matrix
+from resgame_milp.matrix.milp import EngineOptions, highs, milp_matrix
 from resgame_milp.matrix.milp.cover_bb import min_cover
 from tests.conftest import small_networks
 
@@ -22,15 +22,14 @@ def _random_instance(rng: np.random.Generator) -> tuple[int, list[np.ndarray], n
     return n, rows, rhs
 
 
-def test_min_cover_equals_highs_on_random_instances(monkeypatch):
-    monkeypatch.setattr(highs, "SMALL_COVER_COLUMNS", 0)  # the HiGHS path as the oracle
+def test_min_cover_equals_highs_on_random_instances():
     rng = np.random.default_rng(11)
     for _ in range(400):
         n, rows, rhs = _random_instance(rng)
         x = min_cover(n, rows, rhs, node_limit=10**6)
         assert x is not None
         assert all(x[r].sum() >= h for r, h in zip(rows, rhs, strict=True))
-        want = highs.solve_augmentation(n, rows, rhs)
+        want = highs.solve_augmentation(n, rows, rhs, small_columns=0)  # the HiGHS path as the oracle
         assert want.status == "optimal"
         assert int(x.sum()) == round(want.objective), (n, rows, rhs)
 
@@ -52,8 +51,8 @@ def test_min_cover_gives_up_and_detects_infeasible_rows():
     assert out.status == "infeasible"
 
 
-def test_engine_without_the_small_cover_path(monkeypatch):
-    monkeypatch.setattr(highs, "SMALL_COVER_COLUMNS", 0)
+def test_engine_without_the_small_cover_path():
+    opts = EngineOptions(small_cover_columns=0)
     nets = small_networks(5, 15, max_nodes=7, max_edges=12) + [load_graph("petersen")]
     for net in nets:
-        assert (milp_matrix(net).values == enumerate_matrix(net).values).all(), net.edges
+        assert (milp_matrix(net, options=opts).values == enumerate_matrix(net).values).all(), net.edges

@@ -15,7 +15,7 @@ from resgame_milp.connectivity import lambda_hat_after
 from resgame_milp.graphs import load_graph
 from resgame_milp.matrix import lambda_hat_matrix
 from resgame_milp.matrix.enumeration import enumerate_matrix
-from resgame_milp.matrix.milp import best_recovery, milp_matrix
+from resgame_milp.matrix.milp import EngineOptions, best_recovery, milp_matrix
 from resgame_milp.matrix.result import OPTIMAL, validate_matrix
 from tests.conftest import small_networks
 
@@ -248,12 +248,11 @@ def test_cli_milp_json_stdout_is_clean(tmp_path):
     assert "[" in proc.stdout and "not proven exact" in proc.stdout
 
 
-def test_parallel_levels_with_milp_column0(monkeypatch):
-    """Column 0 by the k-cut MILP, running beside the other levels in worker processes."""
-    import resgame_milp.matrix.milp.levels as levels
-
-    monkeypatch.setattr(levels, "USE_DP", False)
+def test_parallel_levels_with_milp_column0():
+    """Column 0 by the k-cut MILP, running beside the other levels in worker processes (the
+    options travel to the workers with each level)."""
     net = load_graph("petersen")
-    res = milp_matrix(net, jobs=2)
+    res = milp_matrix(net, jobs=2, options=EngineOptions(use_dp=False))
+    assert res.stats["levels"][0]["column0"] == "partition"  # not the frontier DP
     assert (res.values == enumerate_matrix(net).values).all()
     validate_matrix(res)

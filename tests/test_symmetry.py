@@ -17,7 +17,7 @@ import pytest
 
 from resgame_milp.graphs import load_graph
 from resgame_milp.matrix.enumeration import enumerate_matrix
-from resgame_milp.matrix.milp import levels, milp_matrix
+from resgame_milp.matrix.milp import EngineOptions, levels, milp_matrix
 from resgame_milp.matrix.milp.graphops import EdgeGraph
 from resgame_milp.matrix.milp.symmetry import OrbitPool, edge_automorphisms
 from resgame_milp.matrix.result import validate_matrix
@@ -48,9 +48,10 @@ def _edge_adjacency(net) -> np.ndarray:
     ],
     ids=str,
 )
-def test_edge_automorphisms_form_the_automorphism_group(spec, order):
+@pytest.mark.parametrize("method", ["nauty", "search"])
+def test_edge_automorphisms_form_the_automorphism_group(spec, order, method):
     net = load_graph(spec)
-    perms = edge_automorphisms(net)
+    perms = edge_automorphisms(net, method=method)
     assert perms.shape == (order, net.m)
     assert (perms[0] == np.arange(net.m)).all()
     assert len({p.tobytes() for p in perms}) == order
@@ -153,37 +154,46 @@ def test_extension_pairs_match_brute_force():
 
 VARIANTS = [
     # orbital branch-and-bound on every target with a symmetry group (HiGHS gets no time first)
-    {"ORBITAL_MIN_GROUP": 2, "MIP_FIRST_SECONDS": 0.0},
-    {"ORBITAL_MIN_GROUP": 2, "MIP_FIRST_SECONDS": 0.0, "ORBITAL_NODES": 1},  # gives up at once
-    {"SYMMETRY": False},
-    {"EXACT_LP": False},
-    {"EXACT_BEFORE_MIP": False},
-    {"SYMMETRY": False, "EXACT_LP": False},
+    {"orbital_min_group": 2, "mip_first_seconds": 0.0},
+    {"orbital_min_group": 2, "mip_first_seconds": 0.0, "orbital_nodes": 1},  # gives up at once
+    {"symmetry": False},
+    {"automorphisms": "search"},  # our own generator search instead of nauty
+    {"exact_lp": False},
+    {"exact_before_mip": False},
+    {"symmetry": False, "exact_lp": False},
     # lex-leader rows on every symmetric graph, and never
-    {"LEX_MIN_GROUP": 2},
-    {"LEX_MIN_GROUP": 0},
+    {"lex_min_group": 2},
+    {"lex_min_group": 0},
     # lex-leader rows with orbital branching (which switches them off and back on)
-    {"LEX_MIN_GROUP": 2, "ORBITAL_MIN_GROUP": 2, "MIP_FIRST_SECONDS": 0.0},
-    {"NODE_EXACT": True, "ORBITAL_MIN_GROUP": 2, "MIP_FIRST_SECONDS": 0.0},
-    {"MORE_MINIMAL": False},
-    {"SMALL_MASTER_EDGES": 64},  # the bitmask master (the default on these graphs)
-    {"SMALL_MASTER_EDGES": 64, "SMALL_MASTER_NODES": 3},  # gives up almost at once
+    {"lex_min_group": 2, "orbital_min_group": 2, "mip_first_seconds": 0.0},
+    {"node_exact": True, "orbital_min_group": 2, "mip_first_seconds": 0.0},
+    {"more_minimal": False},
+    {"small_master_edges": 64},  # the bitmask master (the default on these graphs)
+    {"small_master_edges": 64, "small_master_nodes": 3},  # gives up almost at once
 ]
 
 
 @pytest.mark.parametrize("variant", VARIANTS, ids=lambda v: ",".join(f"{k}={x}" for k, x in v.items()))
-def test_engine_variants_equal_enumeration(monkeypatch, variant):
+def test_engine_variants_equal_enumeration(variant):
     # these graphs are small enough for the bitmask master, which would bypass every switch
     # below: the HiGHS path is what they change
-    monkeypatch.setattr(levels, "SMALL_MASTER_EDGES", 0)
-    for name, value in variant.items():
-        monkeypatch.setattr(levels, name, value)
+    opts = EngineOptions(**{"small_master_edges": 0, **variant})
     nets = small_networks(77, 40, max_nodes=7, max_edges=12)
     nets += [load_graph(s) for s in ["hypercube:3", "complete:5", "petersen", "grid:3x3", "cycle:8"]]
     for net in nets:
-        res = milp_matrix(net)
+        res = milp_matrix(net, options=opts)
         assert (res.values == enumerate_matrix(net).values).all(), (variant, net.edges)
         validate_matrix(res)
+
+
+@pytest.mark.parametrize("variant", VARIANTS[:4], ids=lambda v: ",".join(f"{k}={x}" for k, x in v.items()))
+def test_engine_variants_reach_worker_processes(variant):
+    """The same variants with --jobs 2: options travel to the workers with every level."""
+    opts = EngineOptions(**{"small_master_edges": 0, **variant})
+    for spec in ("hypercube:3", "complete:5", "petersen"):
+        net = load_graph(spec)
+        res = milp_matrix(net, jobs=2, options=opts)
+        assert (res.values == enumerate_matrix(net).values).all(), (variant, spec)
 
 
 SYMMETRIC = {
@@ -219,25 +229,24 @@ def test_whole_group_found_on_random_graphs():
             tuple(index[(min(p[a], p[b]), max(p[a], p[b]))] for a, b in net.edges)
             for p in GraphMatcher(g, g).isomorphisms_iter()
         }
-        got = {tuple(p.tolist()) for p in edge_automorphisms(net, seconds=10.0)}
-        assert got == want, net.edges
+        for method in ("nauty", "search"):  # both equal networkx's VF2 list
+            got = {tuple(p.tolist()) for p in edge_automorphisms(net, seconds=10.0, method=method)}
+            assert got == want, (method, net.edges)
         nontrivial += len(want) > 1
     assert nontrivial >= 20
 
 
 def test_no_time_gives_the_identity_only():
-    perms = edge_automorphisms(load_graph("petersen"), seconds=0.0)
+    perms = edge_automorphisms(load_graph("petersen"), seconds=0.0, method="search")
     assert perms.shape == (1, 15) and (perms[0] == np.arange(15)).all()
 
 
-def test_orbital_search_is_exercised(monkeypatch):
-    monkeypatch.setattr(levels, "SMALL_MASTER_EDGES", 0)
-    monkeypatch.setattr(levels, "ORBITAL_MIN_GROUP", 2)
-    monkeypatch.setattr(levels, "MIP_FIRST_SECONDS", 0.0)
+def test_orbital_search_is_exercised():
+    opts = EngineOptions(small_master_edges=0, orbital_min_group=2, mip_first_seconds=0.0)
     total = 0
     for spec in ["petersen", "hypercube:3", "complete:5", "cycle:8", "grid:3x3"]:
         net = load_graph(spec)
-        res = milp_matrix(net)
+        res = milp_matrix(net, options=opts)
         assert (res.values == enumerate_matrix(net).values).all(), spec
         total += sum(level["orbital_nodes"] for level in res.stats["levels"])
     assert total > 0

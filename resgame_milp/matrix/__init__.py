@@ -40,6 +40,7 @@ def lambda_hat_matrix(
     scheduler: str | None = None,
     solver: str = "highspy",
     progress: bool = False,
+    options: Any = None,
 ) -> LambdaHatMatrix:
     """Compute (or load from the cache) λ̂_G with witnesses.
 
@@ -52,6 +53,7 @@ def lambda_hat_matrix(
     jobs, scheduler : parallel subproblems (process pool / Dask scheduler address)
     solver : "highspy" (default, fastest) or a Pyomo solver name ("highs", "gurobi", "cbc", ...)
     progress : show a progress bar on a terminal
+    options : the MILP engine's variant (:class:`~.milp.options.EngineOptions`; default: the measured best)
     """
     if method not in METHODS:
         raise InputError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
@@ -87,6 +89,7 @@ def lambda_hat_matrix(
             solver=solver,
             progress=progress,
             cache_dir=cdir if use_cache else None,
+            options=options,
         )
     if use_cache and res.is_exact:
         _cache.save(cdir, net, {"matrix": json.loads(res.dumps())})

@@ -15,6 +15,7 @@ bounds) and the status ``"time_limit"``.
 
 from __future__ import annotations
 
+import functools
 import sys
 import time
 from collections.abc import Callable
@@ -38,17 +39,21 @@ from .levels import (
     seed_level,
     solve_level,
 )
+from .options import DEFAULT, EngineOptions
 from .parallel import executor, stop_workers
 
-__all__ = ["milp_matrix", "best_recovery"]
+__all__ = ["EngineOptions", "milp_matrix", "best_recovery"]
 
 
-def backend(solver: str) -> dict[str, Any]:
+def backend(solver: str, options: EngineOptions = DEFAULT) -> dict[str, Any]:
     """The three MILPs for ``solver``: highspy directly (default) or through Pyomo."""
     if solver in ("highspy", "", None):
         from .highs import CoverMaster, solve_augmentation, solve_kcut
 
-        return {"master_factory": CoverMaster, "kcut_factory": solve_kcut, "augment": solve_augmentation}
+        augment = functools.partial(
+            solve_augmentation, small_columns=options.small_cover_columns, small_nodes=options.small_cover_nodes
+        )
+        return {"master_factory": CoverMaster, "kcut_factory": solve_kcut, "augment": augment}
     from .pyomo_backend import make_pyomo_augmentation, make_pyomo_kcut, make_pyomo_master
 
     return {
@@ -65,9 +70,11 @@ def _run_level(
     deadline: float | None,
     cache_dir: str | None,
     solver: str,
+    options: EngineOptions = DEFAULT,
     show: Callable[[dict[str, Any]], None] | None = None,
 ) -> dict[str, Any]:
-    """One level, in this or a worker process; saves its state after every solved τ."""
+    """One level, in this or a worker process; saves its state after every solved τ. The
+    options travel with the call (a frozen dataclass pickles), so workers run the same variant."""
 
     def save(st: dict[str, Any]) -> None:
         if show is not None:
@@ -76,7 +83,7 @@ def _run_level(
             _cache.save(Path(cache_dir), net, {"level": st}, kind=f"level{t}")
 
     try:
-        solve_level(net, t, state, deadline, on_progress=save, **backend(solver))
+        solve_level(net, t, state, deadline, on_progress=save, options=options, **backend(solver, options))
     finally:
         save(state)
     return state
@@ -210,10 +217,16 @@ def milp_matrix(
     solver: str = "highspy",
     progress: bool = False,
     cache_dir: Path | None = None,
+    options: EngineOptions | None = None,
 ) -> LambdaHatMatrix:
-    """Exact λ̂_G by the level scheme on HiGHS (or a Pyomo solver), with witnesses."""
+    """Exact λ̂_G by the level scheme on HiGHS (or a Pyomo solver), with witnesses.
+
+    ``options`` (:class:`~.options.EngineOptions`) selects the engine's variant; it is passed
+    to every level, inline or in worker processes.
+    """
     from tqdm import tqdm
 
+    opts = options if options is not None else DEFAULT
     t0 = time.perf_counter()
     deadline = None if time_limit is None else time.time() + time_limit
     eg_full = EdgeGraph(net)
@@ -240,14 +253,14 @@ def milp_matrix(
         def show(st: dict, t: int = t) -> None:
             bar.set_postfix(level=t, tau=len(st["alpha"]), masters=st["stats"]["master"])
 
-        _run_level(net, t, states[t], deadline, cdir, solver, show)
+        _run_level(net, t, states[t], deadline, cdir, solver, opts, show)
 
     try:
         # Column 0 first when it is cheap (frontier DP, or a serial run): its staircase bounds
         # every other level (α_t ≤ α_0). When the DP does not apply and workers are available,
         # column 0 runs beside the other levels instead of holding them up.
         parallel = jobs > 1 or scheduler is not None
-        column0_dp_into(eg_full, states[0])
+        column0_dp_into(eg_full, states[0], opts)
         if not states[0]["done"] and not parallel:
             run_inline(0)
         if states[0]["done"]:
@@ -267,7 +280,7 @@ def milp_matrix(
                 if states[t]["done"]:
                     bar.update(1)
         else:
-            futs = {t: pool.submit(_run_level, net, t, states[t], deadline, cdir, solver) for t in todo}
+            futs = {t: pool.submit(_run_level, net, t, states[t], deadline, cdir, solver, opts) for t in todo}
             for t, fut in futs.items():
                 states[t] = fut.result()
                 if states[t]["done"]:
@@ -305,6 +318,7 @@ def milp_matrix(
                 for k in ("exact_lp", "extensions", "automorphisms", "orbital_nodes", "small_master")
             }
             | {"alpha": list(st["alpha"]), "done": st["done"], "certificates": len(st["pool"])}
+            | {"column0": st["stats"].get("column0", "partition" if st["t"] == 0 else "")}
             for st in states
         ],
         "witness_augmentations": wstats["augment"],

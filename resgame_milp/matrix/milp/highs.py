@@ -22,16 +22,9 @@ import highspy
 import numpy as np
 
 from .cover_bb import min_cover
+from .options import DEFAULT
 
 INF = highspy.kHighsInf
-#: Unit-cost augmentation problems with at most this many columns go to the bitmask
-#: branch-and-bound of :mod:`.cover_bb` first (HiGHS when it gives up; 0 = always HiGHS).
-#: Measured on grid:6x6: with up to 64 columns it gave up on 21 problems of 30–60 columns
-#: and lost 1.2 s; below 30 columns it never gave up.
-SMALL_COVER_COLUMNS = 30
-#: Nodes it may use first. Measured on hypercube:4 (137 problems): with 4,000 nodes it gave
-#: up on 18 and those cost 0.42 s; with 300 it gave up on 40, at 0.06 s in all.
-SMALL_COVER_NODES = 500
 _banner_done = False
 
 OPTIMAL = "optimal"
@@ -219,6 +212,8 @@ def solve_augmentation(
     start=None,
     cost: np.ndarray | None = None,
     cutoff: float | None = None,
+    small_columns: int = DEFAULT.small_cover_columns,
+    small_nodes: int = DEFAULT.small_cover_nodes,
 ) -> Solve:
     """min Σ c_i x_i  s.t.  Σ_{i ∈ row} x_i ≥ rhs_row,  x ∈ {0,1}^{m_attacked} (columns = attacked
     edges; c = 1 unless ``cost`` is given, as in the LP phase's weighted separation).
@@ -230,9 +225,9 @@ def solve_augmentation(
         return Solve(OPTIMAL if cutoff is None or cutoff > 0 else INFEASIBLE, 0.0, 0.0, np.zeros(m_attacked))
     if m_attacked == 0:  # rows to satisfy and no column to do it
         return Solve(INFEASIBLE, np.inf, np.inf, np.zeros(0))
-    if cost is None and cutoff is None and m_attacked <= SMALL_COVER_COLUMNS:
+    if cost is None and cutoff is None and m_attacked <= small_columns:
         try:
-            got = min_cover(m_attacked, cut_rows, rhs, node_limit=SMALL_COVER_NODES)
+            got = min_cover(m_attacked, cut_rows, rhs, node_limit=small_nodes)
         except ValueError:
             return Solve(INFEASIBLE, np.inf, np.inf, np.zeros(m_attacked))
         if got is not None:

@@ -36,52 +36,10 @@ from ...graphs import Network
 from .cover_bb import min_cover
 from .graphops import EdgeGraph
 from .highs import INFEASIBLE, OPTIMAL, TIME_LIMIT, CoverMaster, solve_augmentation, solve_kcut
+from .options import DEFAULT, EngineOptions
 from .symmetry import OrbitPool, edge_automorphisms, edge_orbits, lex_leader_pairs, stabiliser
 
 EPS = 1e-6
-#: How column 0 (level 0) is solved when the frontier DP does not apply: "partition" MILP
-#: per k (default), or "trees" (spanning-tree row generation, kept for comparison).
-COLUMN0 = "partition"
-#: Extra randomised certificates added per integer master round (levels t >= 1).
-EXTRA_CERTS = 8
-#: Graphs with at most this many edges solve each target's integer master by the bitmask
-#: branch-and-bound of cover_bb (no HiGHS call), for at most this many nodes per solve.
-SMALL_MASTER_EDGES = 24
-SMALL_MASTER_NODES = 500
-#: Also pool other minimal certificates inside the one an exactly checked attack misses.
-MORE_MINIMAL = True
-#: Try the frontier DP (column0_dp.py) for column 0 first.
-USE_DP = True
-#: Use graph automorphisms to add the images of pooled certificates (symmetry.py).
-SYMMETRY = True
-#: Most certificate images added per master solve.
-ORBIT_ROWS = 40
-#: Exact separation of the LP relaxation (min-weight certificate MILP) once a target's first
-#: integer candidate fails, and the most LP rounds it may take.
-EXACT_LP = True
-EXACT_LP_ROUNDS = 1000
-#: Orbital branch-and-bound (our own, on the master LP; see NODE_EXACT for its separation)
-#: when HiGHS's branch-and-bound does not finish a target quickly and the automorphism group
-#: has at least this many elements; the most nodes it may use per size before handing back.
-ORBITAL_MIN_GROUP = 48
-ORBITAL_NODES = 5000
-#: Separate the LP of every orbital node exactly (else images and reverse-delete only: any
-#: subset of rows still gives a valid bound, and an integer node is checked exactly anyway).
-#: Measured on the icosahedron, level 1: 13.8 s exact, 4.5 s heuristic (more nodes, but
-#: each one far cheaper).
-NODE_EXACT = False
-#: Seconds HiGHS's own branch-and-bound gets on one lower bound of a target, summed over its
-#: re-solves, before the orbital one takes over (K7 level 2: 45 re-solves of 0.02–0.7 s each
-#: at one lower bound, each cutting off one failed candidate; 11 s before, 2.2 s now).
-MIP_FIRST_SECONDS = 0.3
-#: Run that exact LP phase before the first integer master when the primal heuristic fails.
-EXACT_BEFORE_MIP = True
-#: Lex-leader symmetry-breaking rows in the master when the group has at least this many
-#: elements (0 = never). Orbital branching switches them off (it assumes a symmetric node
-#: problem). Measured (process time, same run): K7 14.0 → 12.0 s, icosahedron 36 → 26 s,
-#: K5,5 6.4 → 4.9 s, dodecahedron 1.44 → 1.01 s; but hypercube:4 1.45 → 3.4 s. On grids
-#: (8 automorphisms) they made grid:6x6 1.7× slower, hence the threshold.
-LEX_MIN_GROUP = 48
 
 
 def new_level_state(t: int) -> dict[str, Any]:
@@ -274,6 +232,7 @@ def solve_level(
     master_factory: Callable[[int], Any] = CoverMaster,
     kcut_factory: Callable[..., Any] = solve_kcut,
     augment: Callable[..., Any] = solve_augmentation,
+    options: EngineOptions = DEFAULT,
 ) -> dict[str, Any]:
     """Advance level t until every α_t(τ) ≤ M is known or the deadline passes (mutates ``state``)."""
     eg = EdgeGraph(net)
@@ -284,18 +243,22 @@ def solve_level(
     lam = None
     if not state["cuts"] and k > 1:
         state["cuts"] = [[v] for v in range(net.n)]
-    if t == 0 and COLUMN0 == "partition":
+    if t == 0 and options.column0 == "partition":
         try:
-            _solve_column0(net, eg, state, deadline, on_progress, kcut_factory)
+            _solve_column0(net, eg, state, deadline, on_progress, kcut_factory, options)
         finally:
             stats["seconds"] = stats.get("seconds", 0.0) + time.perf_counter() - t0
         return state
     master = master_factory(m)
     master.add([np.asarray(s, dtype=np.int32) for s in state["pool"]])
-    perms = edge_automorphisms(net) if SYMMETRY else np.arange(m, dtype=np.int32)[None, :]
+    perms = (
+        edge_automorphisms(net, method=options.automorphisms)
+        if options.symmetry
+        else np.arange(m, dtype=np.int32)[None, :]
+    )
     stats["automorphisms"] = len(perms)
     orbit = OrbitPool(perms, m)
-    if LEX_MIN_GROUP and len(perms) >= LEX_MIN_GROUP and hasattr(master, "add_order"):
+    if options.lex_min_group and len(perms) >= options.lex_min_group and hasattr(master, "add_order"):
         master.add_order(lex_leader_pairs(perms))
         master.use_order(True)
     for s in state["pool"]:
@@ -312,7 +275,7 @@ def solve_level(
                 state["done"] = True
                 break
             master.set_targets(tau, lb)
-            status = _solve_tau(eg, k, tau, lb, state, master, orbit, deadline, stats, augment)
+            status = _solve_tau(eg, k, tau, lb, state, master, orbit, deadline, stats, augment, options)
             if status == TIME_LIMIT:
                 break
             if on_progress is not None:
@@ -322,11 +285,11 @@ def solve_level(
     return state
 
 
-def column0_dp_into(eg: EdgeGraph, state: dict[str, Any]) -> bool:
+def column0_dp_into(eg: EdgeGraph, state: dict[str, Any], options: EngineOptions = DEFAULT) -> bool:
     """Fill level 0 from the frontier DP when it applies (and was not tried before)."""
     from .column0_dp import column0_by_dp
 
-    if state["alpha"] or not USE_DP or state["stats"].get("column0") == "dp-too-wide":
+    if state["alpha"] or not options.use_dp or state["stats"].get("column0") == "dp-too-wide":
         return state["done"]
     found = column0_by_dp(eg)
     if found is None:
@@ -349,6 +312,7 @@ def _solve_column0(
     deadline: float | None,
     on_progress: Callable[[dict[str, Any]], None] | None,
     kcut_factory: Callable[..., Any],
+    options: EngineOptions = DEFAULT,
 ) -> None:
     """Level 0: α_0(τ) = λ_{τ+1}, the minimum (τ+1)-way cut, for τ = 1..n−1 (F2).
 
@@ -360,7 +324,7 @@ def _solve_column0(
     from .kcut_bounds import BoundaryDP, best_split, boundary_profile, kcut_lower_bounds
 
     stats = state["stats"]
-    if column0_dp_into(eg, state):
+    if column0_dp_into(eg, state, options):
         if on_progress is not None:
             on_progress(state)
         return
@@ -486,6 +450,7 @@ class _Target:
     augment: Any
     hint_ub: int
     hint_attack: list[list[int]]  # column 0's witnesses: α_t(τ) ≤ α_0(τ) with the same attack
+    options: EngineOptions = DEFAULT
 
     def accept_hint(self) -> str:
         """Settle τ with column 0's witness (once the lower bound has reached α_0(τ))."""
@@ -500,7 +465,7 @@ class _Target:
 
     def add_images(self, y: np.ndarray) -> bool:
         """Pool the images of pooled certificates that ``y`` violates; True if there were any."""
-        rows = self.orbit.violated(y, self.tau, ORBIT_ROWS)
+        rows = self.orbit.violated(y, self.tau, self.options.orbit_rows)
         if rows:
             self.state["pool"].extend(r.tolist() for r in rows)
             self.master.add(rows)
@@ -545,7 +510,7 @@ def _lp_phase(ctx: _Target, lb: int, exact: bool) -> tuple[str | None, int]:
     """
     if not exact and not ctx.orbit.rows:  # no rows: the LP optimum is lb itself
         return None, lb
-    for _ in range(EXACT_LP_ROUNDS if exact else 40):
+    for _ in range(ctx.options.exact_lp_rounds if exact else 40):
         stop, sol = _master_step(ctx.master, False, ctx.deadline, ctx.state, ctx.tau, lb, ctx.stats)
         if stop is not None:
             return stop, lb
@@ -567,7 +532,7 @@ class _OutOfTime(Exception):
 def _check_attack(ctx: _Target, attacked: np.ndarray, extra: bool = False) -> np.ndarray | None:
     """The restoration if ρ_t(attacked) ≥ τ (exact), else None after pooling violated rows:
     images of pooled rows, the reverse-delete certificate (with ``extra``, also up to
-    EXTRA_CERTS randomised orders of it: more rows per expensive master solve), or the
+    options.extra_certs randomised orders of it: more rows per expensive master solve), or the
     certificate left by the exact restoration. Raises _OutOfTime at the deadline."""
     if ctx.add_images(attacked.astype(float)):
         return None
@@ -577,7 +542,7 @@ def _check_attack(ctx: _Target, attacked: np.ndarray, extra: bool = False) -> np
         ctx.add_cert(minimalise(ctx.eg, s, ctx.k, attacked))
         if extra:  # (add_cert skips certificates already pooled)
             rng = np.random.default_rng(len(ctx.state["pool"]))
-            for _ in range(EXTRA_CERTS):
+            for _ in range(ctx.options.extra_certs):
                 weight = attacked + 0.5 * rng.random(ctx.eg.m)
                 more = minimalise(
                     ctx.eg, certificate_heuristic(ctx.eg, attacked, ctx.k, weight=weight), ctx.k, attacked
@@ -594,20 +559,20 @@ def _check_attack(ctx: _Target, attacked: np.ndarray, extra: bool = False) -> np
         return restore
     missed = ~attacked | restore  # a certificate the attack meets fewer than τ times
     ctx.add_cert(minimalise(ctx.eg, missed, ctx.k, attacked))
-    if extra and MORE_MINIMAL:
+    if extra and ctx.options.more_minimal:
         _more_minimal(ctx, missed, attacked)
     return None
 
 
 def _more_minimal(ctx: _Target, superset: np.ndarray, attacked: np.ndarray) -> None:
-    """Pool up to EXTRA_CERTS more minimal certificates inside ``superset``, a certificate that
+    """Pool up to options.extra_certs more minimal certificates inside ``superset``, a certificate that
     the attack meets fewer than τ times: every subset of it is violated by the attack too,
     and different deletion orders of its unattacked edges give different rows (measured in
     one run on grid:6x6: 6.1 s without them, 2.2 s with them)."""
     rng = np.random.default_rng(len(ctx.state["pool"]))
     kept = np.flatnonzero(superset & ~attacked)
     hit = np.flatnonzero(superset & attacked)
-    for _ in range(EXTRA_CERTS):
+    for _ in range(ctx.options.extra_certs):
         order = np.concatenate([hit, rng.permutation(kept)])
         ctx.add_cert(ctx.eg.reverse_delete(superset, ctx.k, order))
 
@@ -625,7 +590,7 @@ def _small_master(ctx: _Target, lb: int) -> tuple[str | None, int]:
         rows = [*ctx.orbit.rows, np.arange(m)]
         need = np.array([float(ctx.tau)] * len(ctx.orbit.rows) + [float(lb)])
         try:
-            got = min_cover(m, rows, need, node_limit=SMALL_MASTER_NODES)
+            got = min_cover(m, rows, need, node_limit=ctx.options.small_master_nodes)
         except ValueError:  # no attack at all meets the rows: τ restorations cannot be forced
             ctx.state["done"] = True
             return OPTIMAL, lb
@@ -696,9 +661,9 @@ def _extend_previous(ctx: _Target, lb: int, tries: int = 6) -> str | None:
 
 
 def _node_lp(ctx: _Target, size: int) -> np.ndarray | None:
-    """The master LP at the current bounds, separated (exactly with NODE_EXACT); None when no attack of ``size``
+    """The master LP at the current bounds, separated (exactly with options.node_exact); None when no attack of ``size``
     edges can satisfy it (LP infeasible or above ``size``), else the fractional point."""
-    for _ in range(EXACT_LP_ROUNDS):
+    for _ in range(ctx.options.exact_lp_rounds):
         rem = _remaining(ctx.deadline)
         if rem is not None and rem <= 0:
             raise _OutOfTime
@@ -711,26 +676,26 @@ def _node_lp(ctx: _Target, size: int) -> np.ndarray | None:
         if sol.objective > size + EPS:
             return None
         y = np.clip(sol.x, 0.0, 1.0)
-        added = _separate_point(ctx, y, NODE_EXACT)
+        added = _separate_point(ctx, y, ctx.options.node_exact)
         if added is None:
             raise _OutOfTime
         if added:
             continue
         return y
-    raise _OutOfTime  # pragma: no cover - EXACT_LP_ROUNDS is far above what any graph needed
+    raise _OutOfTime  # pragma: no cover - exact_lp_rounds is far above what any graph needed
 
 
 def _orbital_search(ctx: _Target, size: int) -> tuple[str, np.ndarray | None, np.ndarray | None]:
     """Is there an attack of exactly ``size`` edges with ρ_t ≥ τ? Orbital branching.
 
     Depth-first branch-and-bound on the master LP (rows from pooled images and reverse-delete
-    at every node, exact separation with NODE_EXACT; integer nodes are checked exactly), branching on
+    at every node, exact separation with options.node_exact; integer nodes are checked exactly), branching on
     an orbit O of the edges under the automorphisms that keep the node's fixings: one child
     fixes a representative e ∈ O to 1 (by symmetry it stands for every attack using some edge
     of O), the other fixes all of O to 0 (Ostrowski, Linderoth, Rossi and Smriglio, "Orbital
     branching", Math. Program. 2011). Every row found is global, so the pool only grows.
     Returns ("found", attack, restore), ("infeasible", None, None) or ("gave_up", None, None)
-    after ORBITAL_NODES nodes; raises _OutOfTime at the deadline.
+    after options.orbital_nodes nodes; raises _OutOfTime at the deadline.
     """
     perms = ctx.orbit.perms
     empty = np.zeros(0, dtype=np.int64)
@@ -744,7 +709,7 @@ def _orbital_search(ctx: _Target, size: int) -> tuple[str, np.ndarray | None, np
             ones, zeros = stack.pop()
             nodes += 1
             ctx.stats["orbital_nodes"] = ctx.stats.get("orbital_nodes", 0) + 1
-            if nodes > ORBITAL_NODES:
+            if nodes > ctx.options.orbital_nodes:
                 return "gave_up", None, None
             ctx.master.set_fixings(ones, zeros)
             y = _node_lp(ctx, size)
@@ -781,26 +746,27 @@ def _solve_tau(
     deadline: float | None,
     stats: dict,
     augment: Any,
+    options: EngineOptions = DEFAULT,
 ) -> str:
     m = eg.m
     # Column 0 bounds every level: ρ_t ≥ ρ_0, so α_t(τ) ≤ α_0(τ) with the same witness.
     hint = state.get("hint") or {"alpha": [], "attack": []}
     hint_ub = hint["alpha"][tau - 1] if tau <= len(hint["alpha"]) else m + 1
     # (it is not passed as a MIP start: measured, that slows HiGHS down several times)
-    ctx = _Target(eg, k, tau, state, master, orbit, deadline, stats, augment, hint_ub, hint["attack"])
+    ctx = _Target(eg, k, tau, state, master, orbit, deadline, stats, augment, hint_ub, hint["attack"], options)
     if lb >= hint_ub:
         return ctx.accept_hint()
     # (highspy only: with --solver NAME every master goes to that solver, as asked)
-    if m <= SMALL_MASTER_EDGES and isinstance(master, CoverMaster) and not stats.get("small_master_gave_up"):
+    if m <= options.small_master_edges and isinstance(master, CoverMaster) and not stats.get("small_master_gave_up"):
         stop, lb = _small_master(ctx, lb)
         if stop is not None:
             return stop
     stop, lb = _lp_phase(ctx, lb, exact=False)
     if stop is not None:
         return stop
-    exact_done = not EXACT_LP
+    exact_done = not options.exact_lp
     tried_extend = False
-    orbital_ok = hasattr(master, "set_fixings") and len(orbit.perms) >= ORBITAL_MIN_GROUP
+    orbital_ok = hasattr(master, "set_fixings") and len(orbit.perms) >= options.orbital_min_group
     use_orbital = False
     # HiGHS's seconds on the current lb, and the lb at which orbital B&B gave up (if any)
     mip_spent, mip_lb, gave_up_lb = 0.0, lb, -1
@@ -816,7 +782,7 @@ def _solve_tau(
             stop = _extend_previous(ctx, lb)
             if stop is not None:
                 return stop
-            if EXACT_BEFORE_MIP and not exact_done:
+            if options.exact_before_mip and not exact_done:
                 exact_done = True
                 stop, lb2 = _lp_phase(ctx, lb, exact=True)
                 if stop is not None:
@@ -838,11 +804,11 @@ def _solve_tau(
                     return ctx.accept_hint()
                 continue
             gave_up_lb = lb
-        # HiGHS first, for MIP_FIRST_SECONDS in all on this lb (one long solve or many short
+        # HiGHS first, for options.mip_first_seconds in all on this lb (one long solve or many short
         # re-solves that each find a candidate that fails); then a symmetric proof goes to
         # orbital B&B
         short = orbital_ok and exact_done and gave_up_lb != lb
-        budget = max(MIP_FIRST_SECONDS - mip_spent, 0.05) if short else None
+        budget = max(options.mip_first_seconds - mip_spent, 0.05) if short else None
         started = time.perf_counter()
         stop, sol = _master_step(master, True, deadline, state, tau, lb, stats, budget)
         mip_spent += time.perf_counter() - started
@@ -850,7 +816,7 @@ def _solve_tau(
             return stop
         out_of_budget = (
             short
-            and (mip_spent >= MIP_FIRST_SECONDS or sol.status == TIME_LIMIT)
+            and (mip_spent >= options.mip_first_seconds or sol.status == TIME_LIMIT)
             and (deadline is None or time.time() < deadline)
         )
         if out_of_budget and sol.status == TIME_LIMIT:

@@ -148,19 +148,42 @@ def _in_orbit(gens: list[np.ndarray], v: int, w: int, n: int) -> bool:
     return False
 
 
+def nauty_generators(net: Network) -> list[np.ndarray] | None:
+    """Generators of Aut(G) from nauty (B. D. McKay and A. Piperno, "Practical graph isomorphism,
+    II", J. Symbolic Comput. 60 (2014)) through pynauty, or None when pynauty is not installed."""
+    try:
+        import pynauty
+    except ImportError:
+        return None
+    adj: dict[int, list[int]] = {i: [] for i in range(net.n)}
+    for a, b in net.edges:
+        adj[a].append(b)
+        adj[b].append(a)
+    gens, *_ = pynauty.autgrp(pynauty.Graph(net.n, directed=False, adjacency_dict=adj))
+    return [np.asarray(g, dtype=np.int64) for g in gens]
+
+
 @functools.lru_cache(maxsize=8)
-def edge_automorphisms(net: Network, max_group: int = MAX_GROUP, seconds: float = SEARCH_SECONDS) -> np.ndarray:
+def edge_automorphisms(
+    net: Network, max_group: int = MAX_GROUP, seconds: float = SEARCH_SECONDS, method: str = "auto"
+) -> np.ndarray:
     """Automorphisms of ``net`` as edge permutations, shape (g, M), identity first (read-only).
 
-    Generators come from :func:`vertex_automorphism_generators` (time-bounded); the group they
-    generate is closed under composition up to ``max_group`` elements (a subgroup at worst,
-    which is enough: every element gives valid rows). Cached per process, so the levels of
-    one matrix search once, not once each.
+    Generators come from nauty (``method`` "auto" or "nauty"; pynauty is a dependency) or from
+    :func:`vertex_automorphism_generators` (time-bounded; "search", and "auto" without pynauty);
+    the group they generate is closed under composition up to ``max_group`` elements (a subgroup
+    at worst, which is enough: every element gives valid rows). Cached per process, so the
+    levels of one matrix search once, not once each.
     """
     index = {e: i for i, e in enumerate(net.edges)}
     ident = tuple(range(net.m))
+    found = nauty_generators(net) if method in ("auto", "nauty") else None
+    if found is None and method == "nauty":
+        from ...errors import InputError
+
+        raise InputError("automorphisms 'nauty' needs pynauty (pip install pynauty)")
     gens = []
-    for p in vertex_automorphism_generators(net, seconds):
+    for p in found if found is not None else vertex_automorphism_generators(net, seconds):
         gens.append(np.asarray([index[(min(p[a], p[b]), max(p[a], p[b]))] for a, b in net.edges]))
     group = _closure(gens, max_group) if gens else {ident}
     rest = sorted(group - {ident})

@@ -1,0 +1,86 @@
+"""The MILP engine's knobs as one value.
+
+:class:`EngineOptions` is a frozen dataclass passed explicitly from :func:`~.milp_matrix` down to
+every level, so variants can run side by side and reach worker processes and Dask workers (a
+patched module constant would not travel to a worker). The defaults are the measured best; the
+measurements behind them are in the field comments and in docs/design.md.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+from typing import Any
+
+from ...errors import InputError
+
+
+@dataclass(frozen=True)
+class EngineOptions:
+    #: How column 0 (level 0) is solved when the frontier DP does not apply: "partition" MILP
+    #: per k (default), or "trees" (spanning-tree row generation, kept for comparison).
+    column0: str = "partition"
+    #: Try the frontier DP (column0_dp.py) for column 0 first.
+    use_dp: bool = True
+    #: Extra randomised certificates added per integer master round (levels t >= 1).
+    extra_certs: int = 8
+    #: Graphs with at most this many edges solve each target's integer master by the bitmask
+    #: branch-and-bound of cover_bb (no HiGHS call), for at most this many nodes per solve.
+    small_master_edges: int = 24
+    small_master_nodes: int = 500
+    #: Also pool other minimal certificates inside the one an exactly checked attack misses.
+    more_minimal: bool = True
+    #: Use graph automorphisms to add the images of pooled certificates (symmetry.py).
+    symmetry: bool = True
+    #: How automorphisms are found: "auto" (nauty through pynauty when it is installed, else our
+    #: search), "nauty" or "search" (symmetry.py; a 0.3 s budget).
+    automorphisms: str = "auto"
+    #: Most certificate images added per master solve.
+    orbit_rows: int = 40
+    #: Exact separation of the LP relaxation (min-weight certificate MILP) once a target's first
+    #: integer candidate fails, and the most LP rounds it may take.
+    exact_lp: bool = True
+    exact_lp_rounds: int = 1000
+    #: Orbital branch-and-bound (our own, on the master LP; see node_exact for its separation)
+    #: when HiGHS's branch-and-bound does not finish a target quickly and the automorphism group
+    #: has at least this many elements; the most nodes it may use per size before handing back.
+    orbital_min_group: int = 48
+    orbital_nodes: int = 5000
+    #: Separate the LP of every orbital node exactly (else images and reverse-delete only: any
+    #: subset of rows still gives a valid bound, and an integer node is checked exactly anyway).
+    #: Measured on the icosahedron, level 1: 13.8 s exact, 4.5 s heuristic.
+    node_exact: bool = False
+    #: Seconds HiGHS's own branch-and-bound gets on one lower bound of a target, summed over its
+    #: re-solves, before the orbital one takes over (K7 level 2: 11 s before, 2.2 s with it).
+    mip_first_seconds: float = 0.3
+    #: Run that exact LP phase before the first integer master when the primal heuristic fails.
+    exact_before_mip: bool = True
+    #: Lex-leader symmetry-breaking rows in the master when the group has at least this many
+    #: elements (0 = never). Measured: K7 14.0 → 12.0 s, icosahedron 36 → 26 s, K5,5 6.4 → 4.9 s,
+    #: dodecahedron 1.44 → 1.01 s; hypercube:4 1.45 → 3.4 s; grid:6x6 1.7× slower, hence 48.
+    lex_min_group: int = 48
+    #: Unit-cost augmentation problems with at most this many columns go to the bitmask
+    #: branch-and-bound first (HiGHS when it gives up; 0 = always HiGHS), for at most this many
+    #: nodes. grid:6x6: with up to 64 columns it gave up on 21 problems and lost 1.2 s; below 30
+    #: it never gave up. hypercube:4: 4,000 nodes cost 0.42 s in give-ups, 300 nodes 0.06 s.
+    small_cover_columns: int = 30
+    small_cover_nodes: int = 500
+    #: Reduce pendant edges and chains of degree-2 vertices exactly before the MILP
+    #: (reductions.py, docs/theory.md "Reductions").
+    reduce: bool = True
+
+    def __post_init__(self) -> None:
+        if self.column0 not in ("partition", "trees"):
+            raise InputError(f"column0 must be 'partition' or 'trees', got {self.column0!r}")
+        if self.automorphisms not in ("auto", "nauty", "search"):
+            raise InputError(f"automorphisms must be 'auto', 'nauty' or 'search', got {self.automorphisms!r}")
+
+    @classmethod
+    def with_changes(cls, **changes: Any) -> EngineOptions:
+        names = {f.name for f in fields(cls)}
+        unknown = set(changes) - names
+        if unknown:
+            raise InputError(f"unknown engine options {sorted(unknown)}; known: {sorted(names)}")
+        return cls(**changes)
+
+
+DEFAULT = EngineOptions()
