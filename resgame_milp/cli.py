@@ -102,6 +102,26 @@ def _matrix_options(p: argparse.ArgumentParser) -> None:
         "--solver", default="highspy", help="highspy (default) or a Pyomo solver name: highs, gurobi, cplex, scip, cbc"
     )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument(
+        "--max-attack",
+        type=_nonnegative_int("--max-attack"),
+        default=None,
+        metavar="K",
+        help="compute the rows m^A = 0..K only (a truncated matrix)",
+    )
+
+
+def _nonnegative_int(name: str):
+    def conv(text: str) -> int:
+        try:
+            v = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be an integer, got {text!r}") from None
+        if v < 0:
+            raise argparse.ArgumentTypeError(f"{name} must be >= 0, got {v}")
+        return v
+
+    return conv
 
 
 def _get_matrix(args: argparse.Namespace, graph: Any):
@@ -117,6 +137,7 @@ def _get_matrix(args: argparse.Namespace, graph: Any):
         scheduler=args.scheduler,
         solver=args.solver,
         progress=not args.quiet and sys.stderr.isatty(),
+        max_attack=getattr(args, "max_attack", None),
     )
 
 
@@ -278,8 +299,10 @@ def cmd_matrix(args: argparse.Namespace) -> int:
         timing = "" if secs is None else f"  ({'cached' if res.stats.get('cached') else f'{secs:.3f} s'})"
         print(summary(res) + timing)
         if args.full or res.rows <= FULL_TABLE_MAX_EDGES + 1:
+            top = "|E|" if res.is_complete else str(res.max_attack)
             print(
-                "rows m^A = 0..|E|, columns m^D = 0..|E|" + ("" if res.rows_exact else "; [lo,hi] = not proven exact")
+                f"rows m^A = 0..{top}, columns m^D = 0..{top}"
+                + ("" if res.rows_exact else "; [lo,hi] = not proven exact")
             )
             print(res.table())
     return 0
@@ -295,7 +318,7 @@ def cmd_game(args: argparse.Namespace) -> int:
     res = load_matrix_file(args.matrix_file) if args.matrix_file else _get_matrix(args, args.graph)
     attacker = PlayerParams(beta=args.beta_a, kappa=1.0, rho=args.rho_a, gamma=1.0, role="A")
     defender = PlayerParams(beta=args.beta_d, kappa=1.0, rho=args.rho_d, gamma=args.gamma_d, role="D")
-    inst = GameInstance.from_energies(res.values, attacker, defender, args.energy_a, args.energy_d)
+    inst = GameInstance.from_energies(res.game_values(attacker.beta), attacker, defender, args.energy_a, args.energy_d)
     cf = solve_game_closed_form(inst)
     bi = solve_game_backward_induction(inst, durations=args.durations)
     agree = cf.same_outcome(bi)

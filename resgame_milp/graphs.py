@@ -55,6 +55,12 @@ IEEE30_EDGES: tuple[tuple[int, int], ...] = (
     (29, 30), (8, 28), (6, 28),
 )  # fmt: skip
 
+#: Largest graph accepted at all (refused before it is built or read; README, "Size limits").
+MAX_NODES = 50_000
+MAX_EDGES = 100_000
+#: Largest graph file read (bytes).
+MAX_FILE_BYTES = 100_000_000
+
 NAMED_GRAPHS_HELP = (
     "paper-fig1, path:N, cycle:N, complete:N, star:N, petersen, dodecahedron, icosahedron, "
     "hypercube:D, grid:RxC, random-regular:D:N:SEED, karate, ieee14, ieee30"
@@ -157,6 +163,7 @@ def as_network(graph: nx.Graph | Network | Sequence[tuple[Any, Any]], name: str 
                         "(parallel edges are rejected, not merged)"
                     )
                 seen.add(key)
+        _check_size(name, graph.number_of_nodes(), graph.number_of_edges())
         nodes = list(graph.nodes())
         for x in nodes:
             _check_node_id(x, f"graph {name!r}")
@@ -173,6 +180,7 @@ def as_network(graph: nx.Graph | Network | Sequence[tuple[Any, Any]], name: str 
                 if x not in seen_nodes:
                     seen_nodes.add(x)
                     nodes.append(x)
+        _check_size(name, len(nodes), len(edge_list))
     labels = tuple(sorted(nodes, key=_node_sort_key))
     if len(labels) < 2:
         raise GraphError(f"graph {name!r} must have at least 2 nodes, got {len(labels)}")
@@ -207,8 +215,16 @@ def _int_arg(spec: str, text: str, what: str, minimum: int) -> int:
     return value
 
 
+def _check_size(spec: str, n: int, m: int) -> None:
+    if n > MAX_NODES or m > MAX_EDGES:
+        raise GraphError(
+            f"graph {spec!r} has {n:,} nodes and {m:,} edges; at most {MAX_NODES:,} nodes and {MAX_EDGES:,} edges are accepted"
+        )
+
+
 def named_graph(spec: str) -> nx.Graph:
-    """Build a named graph (see :data:`NAMED_GRAPHS_HELP`)."""
+    """Build a named graph (see :data:`NAMED_GRAPHS_HELP`); its size is checked against
+    :data:`MAX_NODES` and :data:`MAX_EDGES` from the spec, before anything is built."""
     head, _, rest = spec.partition(":")
     head = head.lower()
     if head == "paper-fig1" and not rest:
@@ -217,6 +233,8 @@ def named_graph(spec: str) -> nx.Graph:
         return g
     if head in {"path", "cycle", "complete", "star"} and rest:
         k = _int_arg(spec, rest, "N", 3 if head == "cycle" else 2)
+        edges = {"path": k - 1, "cycle": k, "complete": k * (k - 1) // 2, "star": k - 1}[head]
+        _check_size(spec, k, edges)
         if head == "path":
             return nx.path_graph(k)
         if head == "cycle":
@@ -238,6 +256,9 @@ def named_graph(spec: str) -> nx.Graph:
         return g
     if head == "hypercube" and rest:
         d = _int_arg(spec, rest, "D", 1)
+        if d > 30:
+            raise GraphError(f"graph {spec!r}: D must be at most 30 (2^D nodes), got {d}")
+        _check_size(spec, 2**d, d * 2 ** (d - 1))
         return nx.convert_node_labels_to_integers(nx.hypercube_graph(d), ordering="sorted")
     if head == "grid" and rest:
         r, sep, c = rest.lower().partition("x")
@@ -245,6 +266,7 @@ def named_graph(spec: str) -> nx.Graph:
             raise GraphError(f"graph {spec!r}: grid needs the form grid:RxC, e.g. grid:4x4")
         rows = _int_arg(spec, r, "R", 1)
         cols = _int_arg(spec, c, "C", 1)
+        _check_size(spec, rows * cols, rows * (cols - 1) + cols * (rows - 1))
         return nx.convert_node_labels_to_integers(nx.grid_2d_graph(rows, cols), ordering="sorted")
     if head == "random-regular" and rest:
         parts = rest.split(":")
@@ -255,6 +277,7 @@ def named_graph(spec: str) -> nx.Graph:
         seed = _int_arg(spec, parts[2], "SEED", 0)
         if d >= k or (d * k) % 2:
             raise GraphError(f"graph {spec!r}: need D < N and D*N even, got D={d}, N={k}")
+        _check_size(spec, k, d * k // 2)
         return nx.random_regular_graph(d, k, seed=seed)
     raise GraphError(f"unknown graph {spec!r}; named graphs are: {NAMED_GRAPHS_HELP}, or a file path")
 
@@ -293,6 +316,8 @@ def _read_edge_list(path: Path) -> list[tuple[Any, Any]]:
                 f"in {raw!r} (quote a name that contains spaces or commas)"
             )
         edges.append((parts[0], parts[1]))
+        if len(edges) > MAX_EDGES:
+            raise GraphError(f"graph file {str(path)!r} has more than {MAX_EDGES:,} edges (the limit)")
     if not edges:
         raise GraphError(f"graph file {str(path)!r} has no edges")
     return edges
@@ -343,6 +368,8 @@ def load_graph(spec: str | Path | nx.Graph | Network) -> Network:
     text = str(spec)
     path = Path(text)
     if path.is_file():
+        if path.stat().st_size > MAX_FILE_BYTES:
+            raise GraphError(f"graph file {text!r} is larger than {MAX_FILE_BYTES:,} bytes (the limit)")
         suffix = path.suffix.lower()
         try:
             if suffix == ".graphml":
@@ -357,6 +384,7 @@ def load_graph(spec: str | Path | nx.Graph | Network) -> Network:
             raise
         except Exception as exc:  # parser errors of networkx/json/xml
             raise GraphError(f"graph file {text!r} could not be read: {type(exc).__name__}: {exc}") from None
+        _check_size(text, g.number_of_nodes(), g.number_of_edges())
         return as_network(g, name=path.name)
     if any(ch in text for ch in "/\\") or path.suffix.lower() in {
         ".graphml",

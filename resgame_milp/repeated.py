@@ -134,7 +134,7 @@ def iter_games(
     """
     if solver not in SOLVERS:
         raise ValueError(f"solver must be one of {sorted(SOLVERS)}, got {solver!r}")
-    values = matrix.values
+    values = matrix.game_values(attacker.beta)  # all rows, or enough rows of a truncated matrix
     net = matrix.network
     solve = SOLVERS[solver]
     t = 0.0

@@ -24,6 +24,10 @@ from . import cache as _cache
 from .enumeration import enumerate_matrix
 from .result import LambdaHatMatrix, MatrixInvalid, from_json, validate_matrix
 
+#: Most entries of a matrix that is computed ((K + 1)² for rows 0..K); about ENTRY_BYTES each in
+#: memory (bounds, status, witness references), so about 200 MB at the limit (|E| = 2,048).
+MAX_FULL_ENTRIES = 2049 * 2049
+ENTRY_BYTES = 48
 #: ``method="auto"`` enumerates up to this many edges (enumeration takes < 1 s there).
 AUTO_ENUMERATE_MAX_EDGES = 16
 METHODS = ("auto", "enumerate", "milp")
@@ -41,6 +45,7 @@ def lambda_hat_matrix(
     solver: str = "highspy",
     progress: bool = False,
     options: Any = None,
+    max_attack: int | None = None,
 ) -> LambdaHatMatrix:
     """Compute (or load from the cache) λ̂_G with witnesses.
 
@@ -54,6 +59,10 @@ def lambda_hat_matrix(
     solver : "highspy" (default, fastest) or a Pyomo solver name ("highs", "gurobi", "cbc", ...)
     progress : show a progress bar on a terminal
     options : the MILP engine's variant (:class:`~.milp.options.EngineOptions`; default: the measured best)
+    max_attack : compute the rows m^A = 0..K only (a truncated matrix; the N−k question)
+
+    Size guards (README, "Size limits"): graphs above graphs.MAX_NODES / MAX_EDGES are refused when
+    loaded, and a full matrix of more than :data:`MAX_FULL_ENTRIES` entries needs ``max_attack``.
     """
     if method not in METHODS:
         raise InputError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
@@ -67,7 +76,16 @@ def lambda_hat_matrix(
         raise TypeError(f"jobs must be an integer, got {type(jobs).__name__}")
     if jobs < 1:
         raise InputError(f"jobs must be >= 1, got {jobs}")
+    if max_attack is not None and (isinstance(max_attack, bool) or not isinstance(max_attack, int) or max_attack < 0):
+        raise InputError(f"max_attack must be an integer >= 0, got {max_attack!r}")
     net = load_graph(graph)
+    rows = net.m + 1 if max_attack is None else min(max_attack, net.m) + 1
+    if rows * rows > MAX_FULL_ENTRIES:
+        what = "the full matrix" if max_attack is None else f"rows 0..{max_attack}"
+        raise InputError(
+            f"{what} of {net.name} (|E| = {net.m}) has {rows * rows:,} entries (about {ENTRY_BYTES * rows * rows / 1e9:.1f} GB); "
+            f"at most {MAX_FULL_ENTRIES:,} are computed: use --max-attack K with K < {int(MAX_FULL_ENTRIES**0.5) - 1}"
+        )
     if method == "auto":
         method = "enumerate" if net.m <= AUTO_ENUMERATE_MAX_EDGES else "milp"
     cdir = Path(cache_dir) if cache_dir is not None else _cache.default_cache_dir()
@@ -75,9 +93,13 @@ def lambda_hat_matrix(
         payload = _cache.load(cdir, net, check=lambda p: _check_cached_matrix(p, net))
         if payload is not None:
             res = from_json(payload["matrix"])
-            return LambdaHatMatrix(**{**res.__dict__, "network": net, "stats": {**res.stats, "cached": True}})
+            res = LambdaHatMatrix(**{**res.__dict__, "network": net, "stats": {**res.stats, "cached": True}})
+            return res if max_attack is None else res.truncated(max_attack)
     if method == "enumerate":
         res = enumerate_matrix(net)
+        if use_cache:
+            _cache.save(cdir, net, {"matrix": json.loads(res.dumps())})
+        return res if max_attack is None else res.truncated(max_attack)
     else:
         from .milp import milp_matrix
 
@@ -90,7 +112,10 @@ def lambda_hat_matrix(
             progress=progress,
             cache_dir=cdir if use_cache else None,
             options=options,
+            max_attack=max_attack,
         )
+    # is_exact implies complete: a truncated matrix is never stored under the graph's key (it
+    # would be read back as the whole one); the level states of a truncated run stay cached
     if use_cache and res.is_exact:
         _cache.save(cdir, net, {"matrix": json.loads(res.dumps())})
     return res

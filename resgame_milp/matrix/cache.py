@@ -32,7 +32,7 @@ from typing import Any
 from ..graphs import Network
 
 #: Bump when an engine change could alter cached results (older entries become misses).
-ENGINE_VERSION = "2"
+ENGINE_VERSION = "3"  # 3: compact witness tables (issue 12), level states with a peeled core (issue 9)
 _TMP = ".resgame-tmp-"
 _warned: set[str] = set()
 

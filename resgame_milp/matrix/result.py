@@ -124,6 +124,46 @@ class LambdaHatMatrix:
             )
         return self.lower[: k + 1, : k + 1].copy()
 
+    def truncated(self, k: int) -> LambdaHatMatrix:
+        """The rows m^A = 0..k of this matrix (k ≤ max_attack)."""
+        if k >= self.max_attack:
+            return self
+        r = k + 1
+
+        def cut(t: WitnessTable | None) -> WitnessTable | None:
+            if t is None:
+                return None
+            return WitnessTable(t.m, t.attack_sets, t.recovery_sets, t.attack_ref[:r, :r], t.recovery_ref[:r, :r])
+
+        return LambdaHatMatrix(
+            network=self.network,
+            lower=self.lower[:r, :r],
+            upper=self.upper[:r, :r],
+            status=self.status[:r, :r],
+            witnesses=cut(self.witnesses),  # type: ignore[arg-type]
+            joint=cut(self.joint),
+            joint_values=None if self.joint_values is None else self.joint_values[:r, :r],
+            method=self.method,
+            stats={**self.stats, "max_attack": k},
+        )
+
+    def game_values(self, beta_attack: float) -> np.ndarray:
+        """The exact rows a game with attacker cost β^A needs (docs/theory.md, "Truncated
+        matrices"): all of them, or for a truncated matrix rows 0..K when every attack of more
+        than K edges has a negative rate −λ̂_G(m,0) − β^A m (guaranteed for m > (n − 1)/β^A);
+        otherwise an InputError naming the K that is needed."""
+        if self.is_complete:
+            return self.values
+        # at least one row of attacks: a game needs M >= 1 even when no attack can pay
+        need = min(self.network.m, max(1, int(np.floor((self.network.n - 1) / float(beta_attack)))))
+        if self.max_attack < need:
+            raise InputError(
+                f"this λ̂_G holds rows m^A <= {self.max_attack}, but with β^A = {beta_attack:g} an attack of up to "
+                f"{need} edges can pay (n − 1 = {self.network.n - 1} components at most, each attacked edge costs β^A): "
+                f"the game needs --max-attack {need}" + (" (the whole matrix)" if need == self.network.m else "")
+            )
+        return self.values_up_to(self.max_attack)
+
     def __getitem__(self, key: tuple[int, int]) -> int:
         a, d = key
         if not 0 <= d <= a <= self.max_attack:
@@ -432,11 +472,12 @@ def validate_matrix(result: LambdaHatMatrix, require_witnesses: bool = False) ->
     from ..connectivity import edge_connectivity
 
     net = result.network
-    m = result.size
+    rows = result.rows
+    m = rows - 1  # the last row held (|E| unless truncated)
     lo, hi, st = result.lower, result.upper, result.status
     _require(
-        lo.shape == hi.shape == st.shape == (net.m + 1, net.m + 1),
-        f"matrix shape must be (|E|+1)^2 = {(net.m + 1, net.m + 1)}",
+        lo.shape == hi.shape == st.shape == (rows, rows) and rows <= net.m + 1,
+        f"matrix shape must be square with at most |E|+1 = {net.m + 1} rows",
     )
     lam_g = edge_connectivity(net.n, net.edges)
     for a in range(m + 1):

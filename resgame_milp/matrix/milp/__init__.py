@@ -72,6 +72,7 @@ def _run_level(
     solver: str,
     options: EngineOptions = DEFAULT,
     show: Callable[[dict[str, Any]], None] | None = None,
+    limit: int | None = None,
 ) -> dict[str, Any]:
     """One level, in this or a worker process; saves its state after every solved τ. The
     options travel with the call (a frozen dataclass pickles), so workers run the same variant."""
@@ -83,7 +84,7 @@ def _run_level(
             _cache.save(Path(cache_dir), net, {"level": st}, kind=f"level{t}")
 
     try:
-        solve_level(net, t, state, deadline, on_progress=save, options=options, **backend(solver, options))
+        solve_level(net, t, state, deadline, on_progress=save, options=options, limit=limit, **backend(solver, options))
     finally:
         save(state)
     return state
@@ -218,11 +219,14 @@ def milp_matrix(
     progress: bool = False,
     cache_dir: Path | None = None,
     options: EngineOptions | None = None,
+    max_attack: int | None = None,
 ) -> LambdaHatMatrix:
     """Exact λ̂_G by the level scheme on HiGHS (or a Pyomo solver), with witnesses.
 
     ``options`` (:class:`~.options.EngineOptions`) selects the engine's variant; it is passed
-    to every level, inline or in worker processes.
+    to every level, inline or in worker processes. ``max_attack = K`` computes the rows
+    m^A = 0..K only: every level stops once the proven lower bound of its next target exceeds K,
+    so only the targets and k-cuts those rows need are solved.
     """
     from tqdm import tqdm
 
@@ -232,6 +236,7 @@ def milp_matrix(
     eg_full = EdgeGraph(net)
     lam = eg_full.edge_connectivity()
     m = net.m
+    limit = m if max_attack is None else max(0, min(int(max_attack), m))
     states: list[dict] = []
     for t in range(lam):
         st = None
@@ -253,7 +258,7 @@ def milp_matrix(
         def show(st: dict, t: int = t) -> None:
             bar.set_postfix(level=t, tau=len(st["alpha"]), masters=st["stats"]["master"])
 
-        _run_level(net, t, states[t], deadline, cdir, solver, opts, show)
+        _run_level(net, t, states[t], deadline, cdir, solver, opts, show, limit)
 
     try:
         # Column 0 first when it is cheap (frontier DP, or a serial run): its staircase bounds
@@ -280,7 +285,9 @@ def milp_matrix(
                 if states[t]["done"]:
                     bar.update(1)
         else:
-            futs = {t: pool.submit(_run_level, net, t, states[t], deadline, cdir, solver, opts) for t in todo}
+            futs = {
+                t: pool.submit(_run_level, net, t, states[t], deadline, cdir, solver, opts, None, limit) for t in todo
+            }
             for t, fut in futs.items():
                 states[t] = fut.result()
                 if states[t]["done"]:
@@ -297,12 +304,15 @@ def milp_matrix(
         if client is not None:
             client.close()
     d_lo, d_hi, src = _staircases(states, m, lam)
-    lower = np.zeros((m + 1, m + 1), dtype=np.int64)
-    upper = np.zeros((m + 1, m + 1), dtype=np.int64)
-    status = np.full((m + 1, m + 1), "", dtype=object)
-    for a in range(m + 1):
+    rows = limit + 1
+    lower = np.zeros((rows, rows), dtype=np.int64)
+    upper = np.zeros((rows, rows), dtype=np.int64)
+    status = np.full((rows, rows), "", dtype=object)
+    for a in range(rows):
         for d in range(a + 1):
-            lo, hi = _value(d_hi, a, d, lam), _value(d_lo, a, d, lam)
+            # every λ̂ lies in [−(n−1), λ]: an unfinished staircase can give looser bounds
+            lo = max(_value(d_hi, a, d, lam), 1 - net.n)
+            hi = min(_value(d_lo, a, d, lam), lam)
             lower[a, d], upper[a, d] = lo, hi
             status[a, d] = OPTIMAL if lo == hi else "time_limit"
     exact = status == OPTIMAL
@@ -325,6 +335,7 @@ def milp_matrix(
         "resumed_targets": resumed,
         "jobs": jobs,
         "solver": solver,
+        "max_attack": limit,
     }
     res = LambdaHatMatrix(
         network=net,
@@ -335,7 +346,7 @@ def milp_matrix(
         method="milp",
         stats=stats,
     )
-    if cache_dir is not None and res.is_exact:
+    if cache_dir is not None and res.is_exact:  # complete: the level states are no longer needed
         for t in range(lam):
             _cache.remove(cache_dir, net, kind=f"level{t}")
     return res

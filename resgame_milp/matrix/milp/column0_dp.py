@@ -33,8 +33,34 @@ def _growth(nb: set[int], done: list[bool], left: list[int], w: int) -> tuple[in
     return (int(left[w] > 0) - closes, -sum(1 for x in nb if done[x]))
 
 
-def node_order(n: int, edges: Iterable[tuple[int, int]], tries: int = 12) -> tuple[list[int], int]:
-    """A node order with a small maximum frontier (greedy, several starts), and that width."""
+#: Greedy starts tried by :func:`node_order`: 12 on graphs up to this many nodes, 2 above
+#: (each start costs O(n·width·degree); grid:40x40 took 20 s with 12 starts).
+NODE_ORDER_MANY_TRIES = 400
+
+_ORDER_CACHE: dict[tuple[int, tuple[tuple[int, int], ...]], tuple[list[int], int]] = {}
+
+
+def node_order(n: int, edges: Iterable[tuple[int, int]], tries: int | None = None) -> tuple[list[int], int]:
+    """A node order with a small maximum frontier (greedy, several starts), and that width.
+
+    The last few results are kept: the frontier DP and the boundary DP ask for the same graph.
+    """
+    edge_key = tuple((int(a), int(b)) for a, b in edges)
+    default = 12 if n <= NODE_ORDER_MANY_TRIES else 2
+    tries = default if tries is None else tries
+    key = (n, edge_key) if tries == default else None
+    if key is not None and key in _ORDER_CACHE:
+        order, width = _ORDER_CACHE[key]
+        return list(order), width
+    result = _node_order(n, edge_key, tries)
+    if key is not None:
+        if len(_ORDER_CACHE) >= 4:
+            _ORDER_CACHE.pop(next(iter(_ORDER_CACHE)))
+        _ORDER_CACHE[key] = (list(result[0]), result[1])
+    return result
+
+
+def _node_order(n: int, edges: tuple[tuple[int, int], ...], tries: int) -> tuple[list[int], int]:
     nbrs: list[set[int]] = [set() for _ in range(n)]
     for a, b in edges:
         nbrs[a].add(b)

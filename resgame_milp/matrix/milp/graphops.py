@@ -125,11 +125,15 @@ class EdgeGraph:
         return cuts
 
     def edge_connectivity(self) -> int:
-        """λ(G) of the whole graph (G is connected, so λ ≥ 1)."""
+        """λ(G) of the whole graph (G is connected, so λ ≥ 1); computed once per graph."""
+        cached = getattr(self, "_lambda", None)
+        if cached is not None:
+            return int(cached)
         full = np.ones(self.m, dtype=bool)
         k = 1
         while self.is_k_connected(full, k + 1):
             k += 1
+        self._lambda = k
         return k
 
     def is_k_connected(self, mask: np.ndarray, k: int) -> bool:

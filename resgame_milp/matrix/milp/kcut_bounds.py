@@ -55,9 +55,21 @@ def connected_sets(eg: EdgeGraph, max_size: int, cap: int = MAX_SETS) -> dict[in
     return layers
 
 
-def _boundary(eg: EdgeGraph, mask: int) -> int:
-    inside = np.array([(mask >> int(a)) & 1 for a in range(eg.n)], dtype=bool)
-    return int(np.sum(inside[eg.u] != inside[eg.v]))
+def _boundary(nbr: list[int], deg: list[int], mask: int) -> int:
+    """|δ(S)| for the node bitmask S: its degree sum less twice its internal edges."""
+    total = 0
+    x = mask
+    while x:
+        low = x & -x
+        v = low.bit_length() - 1
+        total += deg[v] - (nbr[v] & mask).bit_count()
+        x ^= low
+    return total
+
+
+#: Largest graph whose Fiedler value μ₂ (dense eigensolver, O(n³)) enters the bounds; above it
+#: the spectral bound is dropped, which only weakens the bounds (2,000 nodes: about 2 s).
+MAX_SPECTRAL_NODES = 2000
 
 
 def boundary_profile(eg: EdgeGraph, lam: int, max_size: int = 7) -> tuple[np.ndarray, np.ndarray]:
@@ -66,15 +78,20 @@ def boundary_profile(eg: EdgeGraph, lam: int, max_size: int = 7) -> tuple[np.nda
     layers = connected_sets(eg, max_size)
     s0 = max(layers)
     conn = np.full(n + 1, np.inf)
+    nbr = [0] * n
+    for a, b in zip(eg.u.tolist(), eg.v.tolist(), strict=True):
+        nbr[a] |= 1 << b
+        nbr[b] |= 1 << a
+    deg = [x.bit_count() for x in nbr]
     for size, sets in layers.items():
         if size < n:
-            conn[size] = min(_boundary(eg, s) for s in sets)
+            conn[size] = min(_boundary(nbr, deg, s) for s in sets)
     anyset = np.full(n + 1, np.inf)
     anyset[0] = 0
     for size in range(1, s0 + 1):  # cheapest composition of connected pieces
         anyset[size] = min(anyset[size - j] + conn[j] for j in range(1, size + 1))
     mu2 = 0.0
-    if n > 2:
+    if 2 < n <= MAX_SPECTRAL_NODES:
         from scipy.linalg import eigh
 
         lap = np.zeros((n, n))
@@ -97,28 +114,32 @@ def boundary_profile(eg: EdgeGraph, lam: int, max_size: int = 7) -> tuple[np.nda
     return conn, anyset
 
 
-def kcut_lower_bounds(conn: np.ndarray, degrees: np.ndarray) -> np.ndarray:
+def kcut_lower_bounds(conn: np.ndarray, degrees: np.ndarray, kmax: int | None = None) -> np.ndarray:
     """L[k] ≤ λ_k for k = 1..n from the part-size DP (L[1] = 0).
 
     Singleton parts are counted exactly: j of them have boundaries summing to at least the
-    j smallest degrees. Parts of two or more nodes use ``conn``.
+    j smallest degrees. Parts of two or more nodes use ``conn``. With ``kmax`` only
+    k ≤ kmax are computed (the rest are left 0, a valid but useless bound): the DP over p
+    parts of two or more nodes then stops at p = kmax, which keeps it O(kmax·n²) instead of
+    O(n³) for a truncated matrix.
     """
     n = len(conn) - 1
+    kmax = n if kmax is None else max(1, min(n, kmax))
     big = np.inf
     small = np.concatenate([[0], np.cumsum(np.sort(degrees))])  # small[j] = j smallest degrees
     # multi[p][total]: p parts of size >= 2 covering `total` nodes
     multi = np.full((n + 1, n + 1), big)
     multi[0, 0] = 0
-    for p in range(1, n // 2 + 1):
+    for p in range(1, min(n // 2, kmax) + 1):
         for total in range(2 * p, n + 1):
             s = np.arange(2, total - 2 * (p - 1) + 1)
             multi[p, total] = np.min(multi[p - 1, total - s] + conn[s])
     out = np.zeros(n + 1)
-    for k in range(2, n + 1):
+    for k in range(2, kmax + 1):
         best = big
         for j in range(0, k + 1):  # j singletons, k - j larger parts
             p = k - j
-            if p > n // 2 or j > n:
+            if p > min(n // 2, kmax) or j > n:
                 continue
             rest = n - j
             if p == 0:

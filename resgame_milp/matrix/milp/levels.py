@@ -233,10 +233,15 @@ def solve_level(
     kcut_factory: Callable[..., Any] = solve_kcut,
     augment: Callable[..., Any] = solve_augmentation,
     options: EngineOptions = DEFAULT,
+    limit: int | None = None,
 ) -> dict[str, Any]:
-    """Advance level t until every α_t(τ) ≤ M is known or the deadline passes (mutates ``state``)."""
+    """Advance level t until every α_t(τ) ≤ ``limit`` (default |E|) is known or the deadline
+    passes (mutates ``state``). A level stopped by ``limit`` keeps the proven lower bound > limit
+    of its next target as "pending", which makes every row m^A ≤ limit exact (docs/theory.md,
+    "Bounds under a time limit") and lets a later run with a larger limit resume from it."""
     eg = EdgeGraph(net)
     m = net.m
+    limit = m if limit is None else min(limit, m)
     k = t + 1
     stats = state["stats"]
     t0 = time.perf_counter()
@@ -245,7 +250,7 @@ def solve_level(
         state["cuts"] = [[v] for v in range(net.n)]
     if t == 0 and options.column0 == "partition":
         try:
-            _solve_column0(net, eg, state, deadline, on_progress, kcut_factory, options)
+            _solve_column0(net, eg, state, deadline, on_progress, kcut_factory, options, limit)
         finally:
             stats["seconds"] = stats.get("seconds", 0.0) + time.perf_counter() - t0
         return state
@@ -274,8 +279,11 @@ def solve_level(
             if lb > m:
                 state["done"] = True
                 break
+            if lb > limit:  # every α_t ≤ limit is known
+                _pause(state, tau, lb)
+                break
             master.set_targets(tau, lb)
-            status = _solve_tau(eg, k, tau, lb, state, master, orbit, deadline, stats, augment, options)
+            status = _solve_tau(eg, k, tau, lb, state, master, orbit, deadline, stats, augment, options, limit)
             if status == TIME_LIMIT:
                 break
             if on_progress is not None:
@@ -291,6 +299,8 @@ def column0_dp_into(eg: EdgeGraph, state: dict[str, Any], options: EngineOptions
 
     if state["alpha"] or not options.use_dp or state["stats"].get("column0") == "dp-too-wide":
         return state["done"]
+    if options.reduce and eg.m and np.bincount(np.r_[eg.u, eg.v], minlength=eg.n).min() == 1:
+        return False  # pendant vertices: the level solves the 2-core instead (reductions.py)
     found = column0_by_dp(eg)
     if found is None:
         state["stats"]["column0"] = "dp-too-wide"
@@ -313,6 +323,7 @@ def _solve_column0(
     on_progress: Callable[[dict[str, Any]], None] | None,
     kcut_factory: Callable[..., Any],
     options: EngineOptions = DEFAULT,
+    limit: int | None = None,
 ) -> None:
     """Level 0: α_0(τ) = λ_{τ+1}, the minimum (τ+1)-way cut, for τ = 1..n−1 (F2).
 
@@ -322,8 +333,14 @@ def _solve_column0(
     the partition MILP (:func:`~.highs.solve_kcut`) decides, started from that partition.
     """
     from .kcut_bounds import BoundaryDP, best_split, boundary_profile, kcut_lower_bounds
+    from .reductions import peel_leaves
 
     stats = state["stats"]
+    if options.reduce:
+        peel = peel_leaves(net)
+        if peel.peeled:
+            _column0_by_peeling(net, eg, state, peel, deadline, on_progress, kcut_factory, options, limit)
+            return
     if column0_dp_into(eg, state, options):
         if on_progress is not None:
             on_progress(state)
@@ -333,7 +350,10 @@ def _solve_column0(
     exact_beta = BoundaryDP(net.n, list(net.edges)).beta
     if exact_beta is not None:  # the exact profile over all sets bounds connected sets too
         conn = np.maximum(conn, exact_beta)
-    kbound = kcut_lower_bounds(conn, np.bincount(np.r_[eg.u, eg.v], minlength=net.n))
+    # a truncated matrix needs λ_k only while λ_k ≤ limit, and λ_k ≥ k − 1, so k ≤ limit + 2
+    kbound = kcut_lower_bounds(
+        conn, np.bincount(np.r_[eg.u, eg.v], minlength=net.n), None if limit is None else limit + 2
+    )
     split_cache: dict[bytes, Any] = {}
     while not state["done"]:
         tau = len(state["alpha"]) + 1
@@ -351,6 +371,9 @@ def _solve_column0(
             lb = max(state["alpha"][-1] + 1, int(kbound[k]))
             if state.get("pending") and state["pending"]["tau"] == tau:
                 lb = max(lb, int(state["pending"]["lower"]))
+            if limit is not None and lb > limit:  # every α_0 ≤ limit is known
+                _pause(state, tau, lb)
+                return
             same = prev[eg.u] == prev[eg.v]
             inside = np.bincount(eg.u[same], minlength=net.n) + np.bincount(eg.v[same], minlength=net.n)
             part_size = np.bincount(prev, minlength=net.n)[prev]
@@ -369,6 +392,12 @@ def _solve_column0(
             if ub > lb:
                 rem = _remaining(deadline)
                 if rem is not None and rem <= 0:
+                    _pause(state, tau, lb)
+                    return
+                if net.n * (net.n + 1) // 2 > options.kcut_max_pairs:
+                    # the partition MILP has one variable per node pair (r ≤ v): too large to
+                    # build; the entry stays a proven interval [lb, ub] instead
+                    stats["kcut_too_large"] = stats.get("kcut_too_large", 0) + 1
                     _pause(state, tau, lb)
                     return
                 c_split, lab_split = eg.components(~(split[eg.u] != split[eg.v]))
@@ -392,6 +421,69 @@ def _solve_column0(
         state["pending"] = None
         if on_progress is not None:
             on_progress(state)
+
+
+def _column0_by_peeling(
+    net: Network,
+    eg: EdgeGraph,
+    state: dict[str, Any],
+    peel: Any,
+    deadline: float | None,
+    on_progress: Callable[[dict[str, Any]], None] | None,
+    kcut_factory: Callable[..., Any],
+    options: EngineOptions,
+    limit: int | None,
+) -> None:
+    """Column 0 of a graph with pendant vertices from its 2-core (reductions.py): α_0(τ) = τ for
+    the first p targets, then p + α_0^{core}(τ − p). The core's level state lives inside this
+    one (key "core"), so an interrupted run resumes it."""
+    p = len(peel.peeled)
+    limit = net.m if limit is None else limit
+    state["stats"]["column0"] = f"peeled {p} pendant edges"
+
+    def fill(alpha: list[int], attack: list[list[int]]) -> None:
+        state["alpha"], state["attack"] = alpha, attack
+        restore = []
+        for att in attack:
+            cut = np.zeros(net.m, dtype=bool)
+            cut[att] = True
+            restore.append(np.flatnonzero(eg.min_spanning_tree(cut.astype(float)) & cut).tolist())
+        state["restore"] = restore
+
+    top = min(p, limit)
+    alpha = list(range(1, top + 1))
+    attack = [sorted(peel.peeled[:tau]) for tau in alpha]
+    if peel.core is None or peel.core.m == 0:  # a tree: every edge is a bridge
+        fill(alpha, attack)
+        state["done"] = top == p
+        state["pending"] = None if state["done"] else {"tau": top + 1, "lower": top + 1}
+        return
+    if limit <= p:
+        fill(alpha, attack)
+        state["pending"] = {"tau": top + 1, "lower": top + 1}
+        return
+    core_state = state.get("core") or new_level_state(0)
+    state["core"] = core_state
+
+    def progress(_: dict[str, Any]) -> None:
+        merge()
+        if on_progress is not None:
+            on_progress(state)
+
+    def merge() -> None:
+        alpha2 = alpha + [p + a for a in core_state["alpha"]]
+        attack2 = attack + [sorted([*peel.peeled, *(peel.core_edges[e] for e in att)]) for att in core_state["attack"]]
+        fill(alpha2, attack2)
+        state["done"] = bool(core_state["done"])
+        pend = core_state.get("pending")
+        state["pending"] = None if not pend else {"tau": p + int(pend["tau"]), "lower": p + int(pend["lower"])}
+
+    try:
+        _solve_column0(
+            peel.core, EdgeGraph(peel.core), core_state, deadline, progress, kcut_factory, options, limit - p
+        )
+    finally:
+        merge()
 
 
 def _master_step(
@@ -451,6 +543,7 @@ class _Target:
     hint_ub: int
     hint_attack: list[list[int]]  # column 0's witnesses: α_t(τ) ≤ α_0(τ) with the same attack
     options: EngineOptions = DEFAULT
+    limit: int = 1 << 62  # targets whose α exceeds this are not needed (a truncated matrix)
 
     def accept_hint(self) -> str:
         """Settle τ with column 0's witness (once the lower bound has reached α_0(τ))."""
@@ -585,7 +678,7 @@ def _small_master(ctx: _Target, lb: int) -> tuple[str | None, int]:
     m = ctx.eg.m
     while True:
         rem = _remaining(ctx.deadline)
-        if rem is not None and rem <= 0:
+        if rem is not None and rem <= 0 or lb > ctx.limit:
             return _pause(ctx.state, ctx.tau, lb), lb
         rows = [*ctx.orbit.rows, np.arange(m)]
         need = np.array([float(ctx.tau)] * len(ctx.orbit.rows) + [float(lb)])
@@ -747,13 +840,15 @@ def _solve_tau(
     stats: dict,
     augment: Any,
     options: EngineOptions = DEFAULT,
+    limit: int | None = None,
 ) -> str:
     m = eg.m
+    limit = m if limit is None else limit
     # Column 0 bounds every level: ρ_t ≥ ρ_0, so α_t(τ) ≤ α_0(τ) with the same witness.
     hint = state.get("hint") or {"alpha": [], "attack": []}
     hint_ub = hint["alpha"][tau - 1] if tau <= len(hint["alpha"]) else m + 1
     # (it is not passed as a MIP start: measured, that slows HiGHS down several times)
-    ctx = _Target(eg, k, tau, state, master, orbit, deadline, stats, augment, hint_ub, hint["attack"], options)
+    ctx = _Target(eg, k, tau, state, master, orbit, deadline, stats, augment, hint_ub, hint["attack"], options, limit)
     if lb >= hint_ub:
         return ctx.accept_hint()
     # (highspy only: with --solver NAME every master goes to that solver, as asked)
@@ -774,6 +869,8 @@ def _solve_tau(
         if lb > m:
             state["done"] = True
             return OPTIMAL
+        if lb > limit:
+            return _pause(state, tau, lb)
         if lb != mip_lb:
             mip_spent, mip_lb = 0.0, lb
         master.set_targets(tau, lb)

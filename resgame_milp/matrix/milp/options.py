@@ -67,6 +67,11 @@ class EngineOptions:
     #: Reduce pendant edges and chains of degree-2 vertices exactly before the MILP
     #: (reductions.py, docs/theory.md "Reductions").
     reduce: bool = True
+    #: Largest partition MILP for column 0 (highs.solve_kcut), counted in node-pair variables
+    #: n(n+1)/2. Above it the entry is left as a proven interval: grid:40x40 (1.28 M variables)
+    #: spent 600 s building and solving one such MILP and overran its time limit; grid:20x20
+    #: (80,200) used 900 MB and 300 s without proving λ_3 = 4.
+    kcut_max_pairs: int = 50_000
 
     def __post_init__(self) -> None:
         if self.column0 not in ("partition", "trees"):

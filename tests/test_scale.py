@@ -1,0 +1,240 @@
+"""Issue 9 (scale): truncated matrices, the pendant-leaf reduction, size guards, the k-cut
+bounds restricted to small k, and the partition-MILP size cap, each against enumeration."""
+
+from __future__ import annotations
+
+import json
+import random
+
+import networkx as nx
+import numpy as np
+import pytest
+
+from resgame_milp.energy import PlayerParams
+from resgame_milp.errors import GraphError, InputError
+from resgame_milp.game.backward_induction import solve_game_backward_induction
+from resgame_milp.game.closed_form import solve_game_closed_form
+from resgame_milp.game.instance import GameInstance
+from resgame_milp.graphs import as_network, load_graph
+from resgame_milp.matrix import lambda_hat_matrix
+from resgame_milp.matrix.enumeration import enumerate_matrix
+from resgame_milp.matrix.milp import EngineOptions, milp_matrix
+from resgame_milp.matrix.milp.column0_dp import node_order
+from resgame_milp.matrix.milp.graphops import EdgeGraph
+from resgame_milp.matrix.milp.kcut_bounds import boundary_profile, kcut_lower_bounds
+from resgame_milp.matrix.milp.reductions import peel_leaves
+from resgame_milp.matrix.result import OPTIMAL, from_json, validate_matrix
+from tests.conftest import small_networks
+
+
+def leafy_graph(rng: random.Random) -> nx.Graph:
+    """A random 2-connected-ish core (cycle, complete or G(n,m)) with trees hanging off it."""
+    kind = rng.choice(["cycle", "complete", "gnm", "tree"])
+    k = rng.randint(3, 5)
+    if kind == "cycle":
+        g = nx.cycle_graph(k)
+    elif kind == "complete":
+        g = nx.complete_graph(k)
+    elif kind == "tree":
+        g = nx.path_graph(2)
+    else:
+        while True:
+            g = nx.gnm_random_graph(k, rng.randint(k, k * (k - 1) // 2), seed=rng.randint(0, 10**9))
+            if nx.is_connected(g):
+                break
+    for _ in range(rng.randint(1, 4)):  # pendant trees
+        v = rng.choice(list(g.nodes))
+        w = g.number_of_nodes()
+        g.add_edge(v, w)
+        if rng.random() < 0.5:
+            g.add_edge(w, w + 1)
+    return g
+
+
+LEAFY = [as_network(leafy_graph(random.Random(9000 + i)), name=f"leafy-{i}") for i in range(40)]
+MIXED = small_networks(901, 60, max_nodes=7, max_edges=11)
+
+
+@pytest.mark.parametrize("k", [0, 1, 2, 4])
+def test_truncated_milp_equals_enumeration_rows(k: int) -> None:
+    """milp_matrix(max_attack=K) holds exactly the rows 0..K of the full matrix, with witnesses."""
+    for net in MIXED[:30] + LEAFY[:10]:
+        ref = enumerate_matrix(net)
+        res = milp_matrix(net, max_attack=k)
+        kk = min(k, net.m)
+        assert res.rows == kk + 1 and res.max_attack == kk
+        assert res.is_complete == (kk == net.m)
+        assert res.rows_exact
+        assert (res.values_up_to(kk) == ref.values[: kk + 1, : kk + 1]).all(), net.edges
+        validate_matrix(res)  # every witness of the held rows recomputed from its edges
+        back = from_json(json.loads(res.dumps()))
+        assert back.rows == kk + 1 and (back.lower == res.lower).all()
+
+
+def test_truncation_from_enumeration_and_cache(tmp_path) -> None:
+    net = MIXED[3]
+    full = lambda_hat_matrix(net, method="enumerate", cache_dir=tmp_path)
+    cut = lambda_hat_matrix(net, method="enumerate", cache_dir=tmp_path, max_attack=2)
+    assert cut.stats.get("cached") and cut.rows == min(2, net.m) + 1
+    assert (cut.lower == full.lower[: cut.rows, : cut.rows]).all()
+    # a truncated MILP run must never be stored as the graph's whole matrix
+    other = MIXED[5]
+    milp_cut = lambda_hat_matrix(other, method="milp", cache_dir=tmp_path / "m", max_attack=1, progress=False)
+    assert not milp_cut.is_complete or other.m <= 1
+    again = lambda_hat_matrix(other, method="milp", cache_dir=tmp_path / "m", progress=False)
+    assert again.is_complete and (again.values == enumerate_matrix(other).values).all()
+
+
+def test_max_attack_validation() -> None:
+    net = MIXED[0]
+    for bad in (-1, 1.5, True, "3"):
+        with pytest.raises(InputError, match="max_attack must be an integer >= 0"):
+            lambda_hat_matrix(net, method="enumerate", use_cache=False, max_attack=bad)  # type: ignore[arg-type]
+
+
+def test_truncated_rows_are_guarded() -> None:
+    net = load_graph("cycle:6")
+    res = milp_matrix(net, max_attack=2)
+    with pytest.raises(InputError, match="not held"):
+        res[3, 0]
+    with pytest.raises(InputError, match="holds rows up to 2"):
+        res.values_up_to(3)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_game_on_truncated_matrix_equals_full(seed: int) -> None:
+    """docs/theory.md "Truncated matrices and the game": with K >= (n−1)/β^A the equilibrium
+    computed from rows 0..K is the equilibrium of the whole game (closed form and exhaustive
+    backward induction), and a smaller K is refused with the K that is needed."""
+    rng = random.Random(seed)
+    nets = [n for n in MIXED if n.m >= 4][:12]
+    for net in nets:
+        full = enumerate_matrix(net)
+        for _ in range(6):
+            beta_a = rng.choice([0.3, 0.7, 1.0, 1.6, 2.5, 4.0])
+            beta_d = rng.choice([0.2, 0.5, 1.0, 2.0])
+            attacker = PlayerParams(
+                beta=beta_a, kappa=rng.uniform(0.5, 3), rho=rng.uniform(0.02, min(0.9, 0.9 * beta_a)), gamma=0.1
+            )
+            defender = PlayerParams(
+                beta=beta_d,
+                kappa=rng.uniform(0.5, 3),
+                rho=rng.uniform(0.02, min(0.9, 0.9 * beta_d)),
+                gamma=rng.uniform(0.01, 0.3),
+            )
+            need = min(net.m, max(1, int(np.floor((net.n - 1) / beta_a))))
+            cut = full.truncated(need)
+            ea, ed = rng.uniform(0.5, 8), rng.uniform(0, 8)
+            whole = GameInstance.from_energies(full.game_values(beta_a), attacker, defender, ea, ed)
+            part = GameInstance.from_energies(cut.game_values(beta_a), attacker, defender, ea, ed)
+            for solve in (solve_game_closed_form, solve_game_backward_induction):
+                a, b = solve(whole), solve(part)
+                assert (a.strategy, a.m_attack, a.m_recover) == (b.strategy, b.m_attack, b.m_recover)
+                assert a.utility_attacker == pytest.approx(b.utility_attacker)
+            if need > 1:
+                with pytest.raises(InputError, match=f"--max-attack {need}"):
+                    full.truncated(need - 1).game_values(beta_a)
+
+
+def test_pendant_reduction_equals_enumeration() -> None:
+    """Peeling pendant trees (docs/theory.md "Reductions") gives the enumerated matrix, on
+    leafy graphs with and without truncation, and agrees with the unreduced engine."""
+    peeled = 0
+    for net in LEAFY:
+        ref = enumerate_matrix(net)
+        peel = peel_leaves(net)
+        peeled += bool(peel.peeled)
+        res = milp_matrix(net)
+        assert res.is_exact and (res.values == ref.values).all(), net.edges
+        validate_matrix(res)
+        plain = milp_matrix(net, options=EngineOptions(reduce=False))
+        assert (plain.values == ref.values).all()
+        for k in (1, 3):
+            cut = milp_matrix(net, max_attack=k)
+            kk = min(k, net.m)
+            assert (cut.values_up_to(kk) == ref.values[: kk + 1, : kk + 1]).all()
+    assert peeled >= 30
+
+
+def test_peeling_of_a_tree_and_a_core() -> None:
+    tree = load_graph("path:5")
+    p = peel_leaves(tree)
+    assert p.peeled
+    core = peel_leaves(load_graph("cycle:5"))
+    assert not core.peeled
+
+
+def test_kcut_bounds_restricted_to_small_k_agree() -> None:
+    for net in MIXED[:30]:
+        eg = EdgeGraph(net)
+        conn, _ = boundary_profile(eg, eg.edge_connectivity())
+        deg = np.bincount(np.r_[eg.u, eg.v], minlength=net.n)
+        full = kcut_lower_bounds(conn, deg)
+        for kmax in (2, 3, net.n):
+            part = kcut_lower_bounds(conn, deg, kmax)
+            assert (part[: kmax + 1] == full[: kmax + 1]).all()
+        # the bounds are valid: λ_k from enumeration is the fewest attacked edges leaving k parts
+        ref = enumerate_matrix(net).values
+        for k in range(2, net.n + 1):
+            lam_k = min(a for a in range(net.m + 1) if ref[a, 0] <= -(k - 1))
+            assert full[k] <= lam_k
+
+
+def test_node_order_is_cached_and_deterministic() -> None:
+    net = load_graph("grid:5x6")
+    a = node_order(net.n, net.edges)
+    b = node_order(net.n, list(net.edges))
+    assert a == b and sorted(a[0]) == list(range(net.n))
+    assert node_order(net.n, net.edges, tries=1)[1] >= a[1]
+
+
+def test_partition_milp_cap_gives_proven_bounds() -> None:
+    """With the partition MILP refused (kcut_max_pairs tiny) and the frontier DP off, column 0
+    can stop early: every entry is then an interval that contains the enumerated value, and
+    every entry still marked exact is exact with a valid witness."""
+    opts = EngineOptions(use_dp=False, kcut_max_pairs=1)
+    bounded = 0
+    for net in MIXED[:25]:
+        ref = enumerate_matrix(net).values
+        res = milp_matrix(net, options=opts)
+        tri = np.tril(np.ones_like(ref, dtype=bool))
+        assert ((res.lower <= ref) | ~tri).all() and ((ref <= res.upper) | ~tri).all(), net.edges
+        exact = res.status == OPTIMAL
+        assert (res.lower[exact] == ref[exact]).all()
+        bounded += int((~exact & tri).sum())
+        validate_matrix(res)
+    assert bounded > 0
+
+
+@pytest.mark.parametrize(
+    "spec, rule",
+    [
+        ("path:100001", "at most 50,000 nodes and"),
+        ("complete:1000", "499,500 edges; at most 50,000 nodes and 100,000 edges"),
+        ("grid:1000x1000", "at most"),
+        ("hypercube:31", "at most 30"),
+    ],
+)
+def test_size_guards_refuse_before_building(spec: str, rule: str) -> None:
+    with pytest.raises(GraphError, match=rule):
+        load_graph(spec)
+
+
+def test_size_guard_on_networkx_input_and_files(tmp_path) -> None:
+    g = nx.star_graph(50001)
+    with pytest.raises(GraphError, match="at most 50,000 nodes"):
+        as_network(g)
+    path = tmp_path / "big.txt"
+    path.write_text("".join(f"{i} {i + 1}\n" for i in range(50001)))
+    with pytest.raises(GraphError, match="at most 50,000 nodes"):
+        load_graph(str(path))
+
+
+def test_full_matrix_entry_guard() -> None:
+    net = load_graph("path:2100")
+    with pytest.raises(InputError, match="--max-attack K"):
+        lambda_hat_matrix(net, use_cache=False)
+    res = lambda_hat_matrix(net, use_cache=False, max_attack=2, progress=False)
+    assert res.rows == 3 and res.rows_exact
+    # a tree: every edge is a bridge, so m^A cut edges leave m^A + 1 components (λ̂ = −m^A)
+    assert res[0, 0] == 1 and res[1, 0] == -1 and res[2, 0] == -2 and res[2, 1] == -1 and res[2, 2] == 1
