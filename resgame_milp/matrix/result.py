@@ -159,7 +159,7 @@ class LambdaHatMatrix:
         if self.max_attack < need:
             raise InputError(
                 f"this λ̂_G holds rows m^A <= {self.max_attack}, but with β^A = {beta_attack:g} an attack of up to "
-                f"{need} edges can pay (n − 1 = {self.network.n - 1} components at most, each attacked edge costs β^A): "
+                f"{need} edges can pay (λ̂ ≥ −(n − 1) = {1 - self.network.n}, each attacked edge costs β^A): "
                 f"the game needs --max-attack {need}" + (" (the whole matrix)" if need == self.network.m else "")
             )
         return self.values_up_to(self.max_attack)
