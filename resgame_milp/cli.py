@@ -13,7 +13,7 @@ import json
 import math
 import os
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, NoReturn
 
@@ -39,6 +39,27 @@ class _Parser(argparse.ArgumentParser):
 
 class _Terminated(BaseException):
     """SIGTERM, raised in the main thread so that every ``finally`` cleans up."""
+
+
+def _unraisable_hook(previous: Callable[[Any], None]) -> Callable[[Any], None]:
+    """A hook for exceptions Python cannot raise (a signal landing inside a ``__del__`` or a
+    callback): an interruption there would print a traceback and be lost, so it is raised again
+    a moment later from an alarm, in ordinary code; everything else goes to the previous hook."""
+    import signal
+
+    def hook(args: Any) -> None:
+        if args.exc_type not in (_Terminated, KeyboardInterrupt):
+            previous(args)
+            return
+        exc_type = args.exc_type
+
+        def again(signum: int, frame: Any) -> None:
+            raise exc_type
+
+        signal.signal(signal.SIGALRM, again)
+        signal.setitimer(signal.ITIMER_REAL, 0.05)  # raised in the hook itself, it would be lost again
+
+    return hook
 
 
 class _GuardedStdout(io.TextIOBase):
@@ -753,6 +774,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         raise _Terminated
 
     previous = signal.signal(signal.SIGTERM, on_term) if _main_thread() else None
+    previous_alarm = signal.getsignal(signal.SIGALRM)
+    previous_hook = sys.unraisablehook
+    if previous is not None:  # signals (and so the alarm the hook uses) belong to the main thread
+        sys.unraisablehook = _unraisable_hook(previous_hook)
     stdout = sys.stdout
     sys.stdout = _GuardedStdout(stdout)
     try:
@@ -783,7 +808,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_INTERNAL
     finally:
         sys.stdout = stdout
+        sys.unraisablehook = previous_hook
         if previous is not None:
+            signal.setitimer(signal.ITIMER_REAL, 0)  # a re-sent interruption not yet raised
+            signal.signal(signal.SIGALRM, previous_alarm)
             signal.signal(signal.SIGTERM, previous)
 
 

@@ -89,6 +89,24 @@ def lambda_hat(n: int, edges: Sequence[Edge]) -> int:
     return edge_connectivity(n, edges)
 
 
+def lambda_hat_within(n: int, edges: Sequence[Edge], lam_parent: int) -> int:
+    """λ̂ of a spanning subgraph ``(range(n), edges)`` of a graph whose edge connectivity is
+    ``lam_parent``: the same value as :func:`lambda_hat`, found without max-flows when the bound
+    λ(G') ≤ min(λ(G), min degree of G') (removing edges never raises λ) meets λ(G') ≥ 1.
+
+    >>> lambda_hat_within(4, [(0, 1), (1, 2), (2, 3)], lam_parent=1)
+    1
+    """
+    count, _ = components(n, edges)
+    if count > 1:
+        return -(count - 1)
+    if n >= 2:
+        degree = np.bincount(np.asarray(edges, dtype=np.int64).ravel(), minlength=n) if edges else np.zeros(n)
+        if min(lam_parent, int(degree.min())) <= 1:  # connected, so λ(G') ≥ 1
+            return 1
+    return edge_connectivity(n, edges)
+
+
 def lambda_hat_after(n: int, edges: Sequence[Edge], attacked: Sequence[int], recovered: Sequence[int] = ()) -> int:
     """λ̂((V, (E \\ E^A) ∪ E^D)) for edge-index sets E^A (attacked) and E^D ⊆ E^A (recovered)."""
     gone = set(attacked) - set(recovered)

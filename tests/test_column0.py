@@ -1,4 +1,4 @@
-"""Column 0 (minimum k-way cuts, lamhat.md F2): the frontier DP, the partition MILP, the
+"""Column 0 (minimum k-way cuts, docs/theory.md F2): the frontier DP, the partition MILP, the
 spanning-tree row generation and the combinatorial bounds, all against enumeration."""
 
 from __future__ import annotations

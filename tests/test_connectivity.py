@@ -2,7 +2,7 @@ import random
 
 import networkx as nx
 
-from resgame_milp.connectivity import deficient_cut, edge_connectivity, lambda_hat
+from resgame_milp.connectivity import deficient_cut, edge_connectivity, lambda_hat, lambda_hat_within
 from tests.conftest import random_connected_graph
 
 
@@ -33,3 +33,23 @@ def test_deficient_cut_is_a_real_cut():
         assert side is not None and side[0] and not side.all()
         crossing = sum(1 for u, v in edges if side[u] != side[v])
         assert crossing < lam + 1
+
+
+def test_lambda_hat_within_equals_lambda_hat_on_subgraphs():
+    """The shortcut used when validating matrices (no max-flow when min(λ(G), min degree) ≤ 1)
+    gives λ̂ itself on spanning subgraphs of trees, cycles, complete graphs, graphs with
+    bridges and random graphs."""
+    rng = random.Random(11)
+    bases = [nx.path_graph(6), nx.cycle_graph(7), nx.complete_graph(5), nx.barbell_graph(4, 1)]
+    bases += [random_connected_graph(rng, 8, rng.randint(8, 20)) for _ in range(40)]
+    checked = 0
+    for g in bases:
+        g = nx.convert_node_labels_to_integers(g)
+        n, edges = g.number_of_nodes(), list(g.edges())
+        lam = edge_connectivity(n, edges)
+        for _ in range(15):
+            sub = [e for e in edges if rng.random() < 0.8]
+            assert lambda_hat_within(n, sub, lam) == lambda_hat(n, sub), (edges, sub)
+            checked += 1
+        assert lambda_hat_within(n, edges, lam) == lam
+    assert checked == 15 * len(bases)

@@ -19,7 +19,7 @@ def test_enumeration_equals_definition(net):
 
 @pytest.mark.parametrize("net", small_networks(12, 40, max_nodes=8, max_edges=13), ids=lambda n: n.name)
 def test_structure_facts(net):
-    """lamhat.md F1-F3 (and F4 through validate_matrix) on enumeration results."""
+    """docs/theory.md F1-F3 (and F4 through validate_matrix) on enumeration results."""
     res = enumerate_matrix(net)
     validate_matrix(res)
     v = res.values

@@ -135,3 +135,88 @@ def test_sigterm_leaves_no_temporary_in_the_cache(tmp_path):
         assert p.stat().st_size > 0
         json.loads(p.read_text())
     assert os.listdir(tmp_path)
+
+
+def test_half_recorded_target_is_dropped_before_saving():
+    """A signal between the appends that record one target must not leave an unloadable state."""
+    from resgame_milp.matrix.milp.levels import check_level_state, consistent_prefix, new_level_state
+
+    st = new_level_state(0)
+    st.update(alpha=[1, 2], attack=[[0], [0, 1]], restore=[[0]], done=True)  # restore of τ = 2 missing
+    fixed = consistent_prefix(st)
+    check_level_state(fixed, 0, 4, 4)
+    assert fixed["alpha"] == [1] and fixed["attack"] == [[0]] and not fixed["done"]
+    core = new_level_state(0)
+    core.update(alpha=[2], attack=[[1, 2]], restore=[])
+    st2 = new_level_state(0)
+    st2.update(alpha=[1], attack=[[0]], restore=[[0]], core=core)
+    try:
+        check_level_state(st2, 0, 4, 4)
+    except ValueError:
+        pass
+    else:
+        raise AssertionError("an inconsistent core state passed the check")
+    check_level_state(consistent_prefix(st2), 0, 4, 4)
+
+
+def test_interrupt_inside_pendant_column0_leaves_a_resumable_cache(tmp_path, monkeypatch):
+    """Ctrl-C while the pendant-peeling level records its restorations (found by killing a run
+    on path:2000): the saved level state loads, and the resumed matrix is the enumerated one."""
+    import networkx as nx
+
+    from resgame_milp.graphs import as_network
+    from resgame_milp.matrix import enumerate_matrix
+    from resgame_milp.matrix.milp import levels
+    from resgame_milp.matrix.milp.graphops import EdgeGraph
+
+    g = nx.cycle_graph(5)
+    nx.add_path(g, [4, 5, 6, 7, 8])
+    net = as_network(g, name="cycle-with-tail")
+    calls = {"n": 0}
+    real = EdgeGraph.min_spanning_tree
+
+    def flaky(self, weight):
+        calls["n"] += 1
+        if calls["n"] == 3:
+            raise KeyboardInterrupt
+        return real(self, weight)
+
+    monkeypatch.setattr(EdgeGraph, "min_spanning_tree", flaky)
+    try:
+        lambda_hat_matrix(net, method="milp", cache_dir=tmp_path, progress=False)
+    except KeyboardInterrupt:
+        pass
+    monkeypatch.setattr(EdgeGraph, "min_spanning_tree", real)
+    _reset_warnings()
+    entries = list(tmp_path.glob("*level0.json"))
+    assert entries, "nothing was saved"
+    payload = cache.load(
+        tmp_path, net, kind="level0", check=lambda p: levels.check_level_state(p["level"], 0, net.n, net.m)
+    )
+    assert payload is not None
+    res = lambda_hat_matrix(net, method="milp", cache_dir=tmp_path, progress=False)
+    assert (res.lower == enumerate_matrix(net).lower).all() and res.is_exact
+
+
+def test_sigterm_inside_a_destructor_still_terminates_quietly(monkeypatch, capsys):
+    """A signal landing inside ``__del__`` cannot propagate (Python prints "Exception ignored"
+    and goes on); the CLI sends it again so the run still stops with one line, no traceback."""
+    from resgame_milp import cli
+
+    class Dying:
+        def __del__(self):
+            raise cli._Terminated
+
+    def command(args):
+        Dying()  # freed at once: the exception is unraisable
+        import time
+
+        time.sleep(2)  # ordinary code, where the interruption is raised again
+        return 0
+
+    monkeypatch.setitem(cli.COMMANDS, "game", command)
+    code = cli.main(["game", "paper-fig1-set1"])
+    err = capsys.readouterr().err
+    assert code == cli.EXIT_TERM, err
+    assert "Traceback" not in err and "Exception ignored" not in err
+    assert err.strip() == "resgame: terminated; finished work is kept in the cache"

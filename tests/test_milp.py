@@ -23,7 +23,7 @@ NETS = small_networks(300, 300, max_nodes=8, max_edges=14)
 
 
 def staircase(v: np.ndarray, t: int) -> np.ndarray:
-    """D_t(a) = max{d : v(a, d) <= t} (-1 if none), lamhat.md F6."""
+    """D_t(a) = max{d : v(a, d) <= t} (-1 if none), docs/theory.md F6."""
     m = v.shape[0] - 1
     return np.array([max([d for d in range(a + 1) if v[a, d] <= t], default=-1) for a in range(m + 1)])
 

@@ -90,9 +90,10 @@ def lambda_hat_matrix(
         method = "enumerate" if net.m <= AUTO_ENUMERATE_MAX_EDGES else "milp"
     cdir = Path(cache_dir) if cache_dir is not None else _cache.default_cache_dir()
     if use_cache:
-        payload = _cache.load(cdir, net, check=lambda p: _check_cached_matrix(p, net))
+        parsed: list[LambdaHatMatrix] = []  # the check parses the entry once; keep what it read
+        payload = _cache.load(cdir, net, check=lambda p: parsed.append(_check_cached_matrix(p, net)))
         if payload is not None:
-            res = from_json(payload["matrix"])
+            res = parsed[-1]
             res = LambdaHatMatrix(**{**res.__dict__, "network": net, "stats": {**res.stats, "cached": True}})
             return res if max_attack is None else res.truncated(max_attack)
     if method == "enumerate":
@@ -143,11 +144,12 @@ def load_matrix_file(path: str | Path) -> LambdaHatMatrix:
     return res
 
 
-def _check_cached_matrix(payload: dict[str, Any], net: Network) -> None:
+def _check_cached_matrix(payload: dict[str, Any], net: Network) -> LambdaHatMatrix:
     """Structure of a cached matrix (the checksum already passed): parses, right graph and shape."""
     res = from_json(payload["matrix"])
     if res.network.edges != net.edges or res.lower.shape != (net.m + 1, net.m + 1) or not res.is_exact:
         raise ValueError("cached matrix does not fit this graph or is not exact")
+    return res
 
 
 __all__ = ["LambdaHatMatrix", "lambda_hat_matrix", "load_matrix_file", "validate_matrix", "enumerate_matrix"]

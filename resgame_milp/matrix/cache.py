@@ -102,7 +102,9 @@ def save(cache_dir: Path, net: Network, payload: dict[str, Any], kind: str = "ma
         return None
     payload = dict(payload, kind=kind, graph_key_n=net.n, graph_key_edges=[list(e) for e in net.edges])
     text = json.dumps(payload, sort_keys=True)
-    doc = {"sha256": hashlib.sha256(text.encode()).hexdigest(), "payload": json.loads(text)}
+    # the document {"sha256": ..., "payload": ...} written as text: json.dump would go through
+    # the pure-Python encoder (minutes for a level state of tens of MB), json.dumps uses C
+    doc = f'{{"sha256": "{hashlib.sha256(text.encode()).hexdigest()}", "payload": {text}}}'
     path = _path(cache_dir, net, kind)
     tmp = None
     try:
@@ -110,7 +112,7 @@ def save(cache_dir: Path, net: Network, payload: dict[str, Any], kind: str = "ma
         _remove_stale_temporaries(cache_dir)
         fd, tmp = tempfile.mkstemp(prefix=f"{_TMP}{os.getpid()}-", suffix=".json", dir=cache_dir)
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            json.dump(doc, fh)
+            fh.write(doc)
         if path.is_dir():
             raise IsADirectoryError(f"{path} is a directory")
         os.replace(tmp, path)

@@ -1,7 +1,7 @@
 """Exhaustive enumeration of λ̂_G (eq. (lam)): the oracle every fast engine is tested against.
 
 Restoring d of the a attacked edges is the same as the defender choosing which r = a − d of
-them stay removed, so (``lamhat.md``)
+them stay removed, so (``docs/theory.md``, F5)
 
     v(a, d) = min_{|A| = a} g_{a−d}(A),   g_r(A) = max_{F ⊆ A, |F| = r} w(F),   w(F) = λ̂(G − F).
 

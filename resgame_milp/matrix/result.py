@@ -14,13 +14,13 @@ witness; anything else (``"time_limit"``, ``"interrupted"``) carries proven boun
 from __future__ import annotations
 
 import json
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from ..connectivity import lambda_hat_after
+from ..connectivity import lambda_hat_within
 from ..errors import InputError
 from ..graphs import Network
 from .witnesses import WitnessBuilder, WitnessTable, WitnessView
@@ -301,14 +301,22 @@ def _json_default(obj: Any) -> Any:
 STATUSES = (OPTIMAL, "time_limit", "interrupted", "not_computed")
 
 
+def _only_ints(seq: list[Any]) -> bool:
+    """Every element is a plain int (bool excluded): the type check runs in C, one set per list."""
+    return set(map(type, seq)) <= {int}
+
+
 def _int_grid(data: Any, name: str, size: int) -> np.ndarray:
     if not isinstance(data, list) or len(data) != size or not all(isinstance(r, list) and len(r) == size for r in data):
         raise InputError(f"matrix document: {name!r} must be a {size} x {size} list of lists (|E| + 1 = {size})")
     for row in data:
-        for x in row:
-            if isinstance(x, bool) or not isinstance(x, int):
-                raise InputError(f"matrix document: {name!r} entries must be integers, got {x!r}")
-    return np.asarray(data, dtype=np.int64)
+        if not _only_ints(row):
+            bad = next(x for x in row if type(x) is not int)
+            raise InputError(f"matrix document: {name!r} entries must be integers, got {bad!r}")
+    try:
+        return np.asarray(data, dtype=np.int64)
+    except OverflowError:
+        raise InputError(f"matrix document: {name!r} has an integer outside the 64-bit range") from None
 
 
 def _edge_pairs(data: Any, name: str) -> list[tuple[Any, Any]]:
@@ -336,11 +344,10 @@ def _compact_table(data: Any, m: int, rows: int, where: str) -> WitnessTable:
             raise InputError(f"matrix document: {where}.{key} must be a list of edge-index lists")
         out = []
         for seq in raw:
-            if not isinstance(seq, list) or not all(
-                isinstance(e, int) and not isinstance(e, bool) and 0 <= e < m for e in seq
-            ):
+            arr = np.asarray(seq, dtype=np.int64) if isinstance(seq, list) and _only_ints(seq) and seq else None
+            if not (isinstance(seq, list) and (not seq or (arr is not None and arr.min() >= 0 and arr.max() < m))):
                 raise InputError(f"matrix document: {where}.{key} entries must be edge indices in 0..{m - 1}")
-            out.append(np.asarray(seq, dtype=np.int32))
+            out.append(np.zeros(0, dtype=np.int32) if arr is None else arr.astype(np.int32))
         sets[key] = out
     refs = []
     for key, limit in (("attack_index", len(sets["attack_sets"])), ("recovery_index", len(sets["recovery_sets"]))):
@@ -349,6 +356,13 @@ def _compact_table(data: Any, m: int, rows: int, where: str) -> WitnessTable:
             raise InputError(f"matrix document: {where}.{key} refers to a set that does not exist")
         refs.append(grid.astype(np.int32))
     return WitnessTable(m, tuple(sets["attack_sets"]), tuple(sets["recovery_sets"]), refs[0], refs[1])
+
+
+def _statuses_fit(row: list[Any], a: int) -> bool:
+    """Row a of a status grid is well formed (the fast check; the slow one names the entry)."""
+    if not set(map(type, row)) <= {str}:
+        return False
+    return set(row[: a + 1]) <= set(STATUSES) and set(row[a + 1 :]) <= {""}
 
 
 def from_json(data: Any) -> LambdaHatMatrix:
@@ -382,6 +396,8 @@ def from_json(data: Any) -> LambdaHatMatrix:
     ):
         raise InputError(f"matrix document: 'status' must be a {size} x {size} list of lists")
     for a, row in enumerate(status):
+        if _statuses_fit(row, a):
+            continue
         for d, x in enumerate(row):
             allowed = STATUSES if d <= a else ("",)
             if not isinstance(x, str) or x not in allowed:
@@ -480,6 +496,19 @@ def validate_matrix(result: LambdaHatMatrix, require_witnesses: bool = False) ->
         f"matrix shape must be square with at most |E|+1 = {net.m + 1} rows",
     )
     lam_g = edge_connectivity(net.n, net.edges)
+    # λ̂ of each distinct remaining edge set once; max-flows only where the bound
+    # min(λ(G), min degree) does not settle it (connectivity.lambda_hat_within)
+    seen: dict[frozenset[int], int] = {}
+
+    def value_after(att: Sequence[int], rec: Sequence[int]) -> int:
+        gone = frozenset(att) - frozenset(rec)
+        got = seen.get(gone)
+        if got is None:
+            got = lambda_hat_within(net.n, [e for i, e in enumerate(net.edges) if i not in gone], lam_g)
+            if len(seen) < 100_000:  # bounded memory on huge matrices
+                seen[gone] = got
+        return got
+
     for a in range(m + 1):
         for d in range(a + 1):
             _require(lo[a, d] <= hi[a, d], f"bounds crossed at ({a},{d}): {lo[a, d]} > {hi[a, d]}")
@@ -496,7 +525,7 @@ def validate_matrix(result: LambdaHatMatrix, require_witnesses: bool = False) ->
                 att, rec = w
                 _require(len(set(att)) == a, f"witness at ({a},{d}) attacks {len(set(att))} edges, not {a}")
                 _require(len(set(rec)) == d and set(rec) <= set(att), f"bad recovery witness at ({a},{d})")
-                got = lambda_hat_after(net.n, net.edges, att, rec)
+                got = value_after(att, rec)
                 if st[a, d] == OPTIMAL:
                     _require(got == lo[a, d], f"witness at ({a},{d}) gives λ̂ = {got}, the matrix says {lo[a, d]}")
     exact = st == OPTIMAL

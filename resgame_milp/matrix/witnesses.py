@@ -124,6 +124,11 @@ class WitnessBuilder:
         self.attack_ref[a, d] = self._intern(attack_seq, self._att, self.attack_sets)
         self.recovery_ref[a, d] = self._intern(recovery_seq, self._rec, self.recovery_sets)
 
+    def add_many(self, a: int, ds: Sequence[int], attack_seq: Sequence[int], recovery_seq: Sequence[int]) -> None:
+        """:meth:`add` for the entries (a, d), d in ``ds``, that share both sequences."""
+        self.attack_ref[a, list(ds)] = self._intern(attack_seq, self._att, self.attack_sets)
+        self.recovery_ref[a, list(ds)] = self._intern(recovery_seq, self._rec, self.recovery_sets)
+
     def table(self) -> WitnessTable:
         return WitnessTable(
             self.m, tuple(self.attack_sets), tuple(self.recovery_sets), self.attack_ref, self.recovery_ref

@@ -34,6 +34,7 @@ from .levels import (
     certificate_heuristic,
     check_level_state,
     column0_dp_into,
+    consistent_prefix,
     exact_restore,
     new_level_state,
     seed_level,
@@ -81,7 +82,7 @@ def _run_level(
         if show is not None:
             show(st)
         if cache_dir is not None:
-            _cache.save(Path(cache_dir), net, {"level": st}, kind=f"level{t}")
+            _cache.save(Path(cache_dir), net, {"level": consistent_prefix(st)}, kind=f"level{t}")
 
     try:
         solve_level(net, t, state, deadline, on_progress=save, options=options, limit=limit, **backend(solver, options))
@@ -180,10 +181,13 @@ def _witnesses(
     build = WitnessBuilder(m, rows)
     cuts: dict[int, list[list[int]]] = {t: list(states[t - 1]["cuts"]) for t in range(1, lam + 1)}
     for a in range(rows):
+        # entries sharing a witness: the whole column-0 band (v < 0: one attack, one list of
+        # merging edges, whatever d) and each value v >= 1; grouping the band by its values
+        # instead would redo the merging edges for every d (O(M³) on a tree)
         by_value: dict[int, list[int]] = {}
         for d in range(a + 1):
             if exact[a, d]:
-                by_value.setdefault(int(lower[a, d]), []).append(d)
+                by_value.setdefault(max(int(lower[a, d]), -1), []).append(d)
         for v, ds in by_value.items():
             if a == 0:
                 build.add(0, 0, [], [])
@@ -205,8 +209,7 @@ def _witnesses(
                 if len(rest) > min(ds):
                     _, _, rmask, _ = exact_restore(eg, amask, k, cuts[k], None, stats)
                     rest = np.flatnonzero(rmask).tolist()
-            for d in ds:
-                build.add(a, d, base, rest)
+            build.add_many(a, ds, base, rest)
     return build.table()
 
 

@@ -1,4 +1,4 @@
-"""Column 0 of λ̂_G exactly by dynamic programming over a vertex ordering (``lamhat.md`` F2).
+"""Column 0 of λ̂_G exactly by dynamic programming over a vertex ordering (``docs/theory.md`` F2).
 
 k*(a), the largest number of components that deleting exactly a edges can leave, is computed
 for every a at once. Nodes are processed in an order with a small *frontier* (processed

@@ -1,4 +1,4 @@
-"""Combinatorial bounds on the minimum k-way cuts λ_k (column 0 of λ̂_G, ``lamhat.md`` F2).
+"""Combinatorial bounds on the minimum k-way cuts λ_k (column 0 of λ̂_G, ``docs/theory.md`` F2).
 
 Lower bound. In a partition of V into k connected parts, 2|δ(P)| = Σ_i |δ(V_i)|, so
 λ_k ≥ ⌈½ min_{s_1+…+s_k = n} Σ_i β(s_i)⌉ for any β(s) ≤ min{|δ(S)| : |S| = s}. We use

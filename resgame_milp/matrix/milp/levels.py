@@ -1,4 +1,4 @@
-"""One connectivity level of the exact scheme (``lamhat.md`` F5–F6, organised by target).
+"""One connectivity level of the exact scheme (``docs/theory.md`` F5–F6, organised by target).
 
 For a level t ≥ 0 let ρ_t(A) be the fewest attacked edges the defender must restore so that
 (E \\ A) ∪ R is (t+1)-edge-connected (for t = 0: connected, ρ_0(A) = c(G − A) − 1). ρ_t is
@@ -84,6 +84,10 @@ def check_level_state(state: Any, t: int, n: int, m: int) -> None:
         raise ValueError("level state: attack sizes differ from alpha")
     if not isinstance(state.get("done"), bool) or not isinstance(state.get("stats"), dict):
         raise ValueError("level state: 'done' and 'stats' are missing")
+    if state.get("core") is not None:  # pendant peeling keeps the 2-core's level 0 inside
+        if t != 0:
+            raise ValueError("level state: only level 0 holds a core level")
+        check_level_state(state["core"], 0, n, m)
     pending = state.get("pending")
     if pending is not None and not (
         isinstance(pending, dict)
@@ -91,6 +95,22 @@ def check_level_state(state: Any, t: int, n: int, m: int) -> None:
         and isinstance(pending.get("lower"), int | float)
     ):
         raise ValueError("level state: bad 'pending'")
+
+
+def consistent_prefix(state: dict[str, Any]) -> dict[str, Any]:
+    """The state cut back to the targets whose α, attack and restoration are all recorded.
+
+    A signal (Ctrl-C, SIGTERM) may land between the appends that record one target; the
+    state saved on the way out must still pass :func:`check_level_state`, so the half-recorded
+    target is dropped (it is solved again on resume) and the level is marked unfinished."""
+    out = dict(state)
+    if isinstance(state.get("core"), dict):  # the 2-core's own level (pendant peeling)
+        out["core"] = consistent_prefix(state["core"])
+    k = min(len(state["alpha"]), len(state["attack"]), len(state["restore"]))
+    if not k == len(state["alpha"]) == len(state["attack"]) == len(state["restore"]):
+        out.update(alpha=state["alpha"][:k], attack=state["attack"][:k], restore=state["restore"][:k])
+        out["done"], out["pending"] = False, None
+    return out
 
 
 def seed_level(eg: EdgeGraph, lam: int, state: dict[str, Any]) -> None:
@@ -305,11 +325,15 @@ def column0_dp_into(eg: EdgeGraph, state: dict[str, Any], options: EngineOptions
     if found is None:
         state["stats"]["column0"] = "dp-too-wide"
         return False
+    alpha, attack, restore = [], [], []
     for cut in found[1]:
         tree = eg.min_spanning_tree(cut.astype(float))
-        state["alpha"].append(int(cut.sum()))
-        state["attack"].append(np.flatnonzero(cut).tolist())
-        state["restore"].append(np.flatnonzero(tree & cut).tolist())
+        alpha.append(int(cut.sum()))
+        attack.append(np.flatnonzero(cut).tolist())
+        restore.append(np.flatnonzero(tree & cut).tolist())
+    # all at once: an interruption above leaves the state empty, so a resume runs the DP again
+    # (a partly filled level would send the resume down the MILP path without its partition)
+    state["alpha"], state["attack"], state["restore"] = alpha, attack, restore
     state["done"] = True
     state["stats"]["column0"] = "dp"
     return True
@@ -367,7 +391,11 @@ def _solve_column0(
             labels = np.where(side, 0, int(np.flatnonzero(~side)[0]))
             cut_value, lb = lam, lam
         else:
-            prev = np.asarray(state["labels"])
+            # the previous optimal partition: the components left by its attack (derived, not
+            # stored, so it always matches the recorded attack, also after an interruption)
+            last = np.zeros(eg.m, dtype=bool)
+            last[state["attack"][-1]] = True
+            prev = eg.components(~last)[1]
             lb = max(state["alpha"][-1] + 1, int(kbound[k]))
             if state.get("pending") and state["pending"]["tau"] == tau:
                 lb = max(lb, int(state["pending"]["lower"]))
@@ -411,13 +439,12 @@ def _solve_column0(
                 labels, cut_value = lab, int(round(sol.objective))
         attacked = labels[eg.u] != labels[eg.v]
         assert int(attacked.sum()) == cut_value, "partition and cut value disagree"
-        comps, comp_labels = eg.components(~attacked)
+        comps, _ = eg.components(~attacked)
         assert comps >= k
         tree = eg.min_spanning_tree(attacked.astype(float))
         state["alpha"].append(int(attacked.sum()))
         state["attack"].append(np.flatnonzero(attacked).tolist())
         state["restore"].append(np.flatnonzero(tree & attacked).tolist())
-        state["labels"] = comp_labels.tolist()
         state["pending"] = None
         if on_progress is not None:
             on_progress(state)
@@ -442,13 +469,14 @@ def _column0_by_peeling(
     state["stats"]["column0"] = f"peeled {p} pendant edges"
 
     def fill(alpha: list[int], attack: list[list[int]]) -> None:
-        state["alpha"], state["attack"] = alpha, attack
+        # the restorations first, then all three lists in one statement: an interruption while
+        # they are computed leaves the previous, consistent state to be saved
         restore = []
         for att in attack:
             cut = np.zeros(net.m, dtype=bool)
             cut[att] = True
             restore.append(np.flatnonzero(eg.min_spanning_tree(cut.astype(float)) & cut).tolist())
-        state["restore"] = restore
+        state["alpha"], state["attack"], state["restore"] = alpha, attack, restore
 
     top = min(p, limit)
     alpha = list(range(1, top + 1))

@@ -2,7 +2,7 @@
 
 An automorphism g of G maps every k-certificate S (a spanning subgraph with λ(V, S) ≥ k) to
 a k-certificate g(S), so every image of a pooled certificate is a valid covering row of the
-attacker's master (``lamhat.md`` F5). On symmetric graphs (hypercubes: 384 and 3840
+attacker's master (``docs/theory.md`` F5). On symmetric graphs (hypercubes: 384 and 3840
 automorphisms; the dodecahedron: 120; grids: 8) the master otherwise rediscovers the same
 certificate in every position, one re-solve at a time. Validity never depends on having the
 whole group: any set of automorphisms gives valid rows, so the search is capped in time
