@@ -388,16 +388,13 @@ def _games_table(sim: Any, limit: int | None = None) -> str:
     head = f"{'k':>4} {'t_k':>8} {'str':>4} {'m^A':>4} {'δ^A':>8} {'m^D':>4} {'δ^D':>8} {'λ̂(G^A)':>8} {'λ̂(G^D)':>8} {'E^A':>8} {'E^D':>8}  attacked / recovered"
     lines = [head]
     games = sim.games if limit is None else sim.games[:limit]
+    # the paper's e_12 style ("12") only when every node name is one character, so that no
+    # graph mixes "78" and "9-14"
+    joiner = "" if all(len(str(x)) == 1 for x in net.labels) else "-"
     for g in games:
         r = g.result
-        att = " ".join(
-            f"{u}{v}" if len(str(u)) == 1 and len(str(v)) == 1 else f"{u}-{v}"
-            for u, v in net.edge_labels(g.attacked_edges)
-        )
-        rec = " ".join(
-            f"{u}{v}" if len(str(u)) == 1 and len(str(v)) == 1 else f"{u}-{v}"
-            for u, v in net.edge_labels(g.recovered_edges)
-        )
+        att = " ".join(f"{u}{joiner}{v}" for u, v in net.edge_labels(g.attacked_edges))
+        rec = " ".join(f"{u}{joiner}{v}" for u, v in net.edge_labels(g.recovered_edges))
         lines.append(
             f"{g.k:>4} {g.start:>8.4f} {r.strategy:>4} {r.m_attack:>4} {r.attack_duration:>8.4f} {r.m_recover:>4} "
             f"{r.recover_duration:>8.4f} {g.lambda_hat_attacked:>8} {g.lambda_hat_recovered:>8} "
@@ -710,7 +707,10 @@ def cmd_compare(args: argparse.Namespace) -> int:
             f"{_fmt_short(r.beta_d_critical):>7s} {_fmt_short(r.beta_d_response):>8s}  {g1:18s} {t} "
             f"{r.consensus_time_attack_free:7.3f} {r.consensus_time_bound:8.1f}"
         )
-    print("x0: " + "; ".join(sorted({r.x0_rule for r in results})))
+    by_rule: dict[str, list[str]] = {}
+    for r in results:
+        by_rule.setdefault(r.x0_rule, []).append(r.spec)
+    print("x0: " + "; ".join(f"{rule} for {', '.join(specs)}" for rule, specs in by_rule.items()))
     print("game 1 column: combined strategy (m^A/m^D); T* under the equilibrium, free = attack-free, bound = Prop. 4.1")
     return 0
 

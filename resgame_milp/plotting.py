@@ -79,15 +79,22 @@ def simulation_figure(sim: SimulationResult, title: str = "", t_max: float | Non
         ax.axvline(sim.consensus_time, color="k", ls="--", lw=0.8, label=f"T* = {sim.consensus_time:.3f}")
     ax.set_ylabel("states x_i")
     ax.legend(loc="upper right", fontsize=7, ncol=3)
-    ax.set_title(title or "States (red: attack intervals, green: recovery intervals)")
+    key = "states (red: attack intervals, green: recovery intervals)"
+    ax.set_title(f"{title}: {key}" if title else key[0].upper() + key[1:])
     ts, ea, ed = _energy_curves(sim)
     axes[1].plot(ts, ea, color="red", label="attacker")
     axes[1].plot(ts, ed, color="green", label="defender")
     axes[1].set_ylabel("remaining energy")
     axes[1].legend(fontsize=7)
-    starts = [g.start for g in sim.games]
-    axes[2].step(starts, [g.result.m_attack for g in sim.games], where="post", color="red", label="m^A")
-    axes[2].step(starts, [g.result.m_recover for g in sim.games], where="post", color="green", label="m^D")
+    # each game's choice holds until the next game starts; the last one until the end of the
+    # run (without that end point a single game would draw nothing)
+    starts = [g.start for g in sim.games] + [max(sim.simulated_until, t_end)]
+    m_a = [g.result.m_attack for g in sim.games]
+    m_d = [g.result.m_recover for g in sim.games]
+    if m_a:
+        axes[2].step(starts, [*m_a, m_a[-1]], where="post", color="red", label="m^A")
+        axes[2].step(starts, [*m_d, m_d[-1]], where="post", color="green", label="m^D")
+        axes[2].set_ylim(-0.5, max(max(m_a), max(m_d), 1) + 0.8)
     for g in sim.games:
         if g.start <= t_end:
             axes[2].annotate(

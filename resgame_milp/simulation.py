@@ -7,6 +7,7 @@ equilibrium produces. It also reports the attack-free T* and the bound of Propos
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -31,6 +32,8 @@ from .repeated import GameRecord, iter_games
 MAX_GAMES = 100_000
 #: Games whose states are sampled within each interval for plots; later ones keep their ends only.
 SAMPLED_GAMES = 2_000
+#: Most plot samples in one segment (see :func:`simulate`).
+MAX_SEGMENT_SAMPLES = 100
 
 
 def check_simulation_inputs(
@@ -143,6 +146,7 @@ def simulate(
         return props[edge_idx]
 
     all_edges = tuple(range(net.m))
+    scale = free / 50 if free is not None and math.isfinite(free) else 0.0  # plot sampling step
     t_star: float | None = 0.0 if spread(x) <= epsilon else None
     times = [0.0]
     states = [x.copy()]
@@ -163,11 +167,18 @@ def simulate(
                 s = crossing_time(prop, x, t1 - t0, epsilon)
                 if s is not None:
                     t_star = t0 + s
-            grid = np.linspace(0.0, t1 - t0, samples_per_segment)[1:] if len(games) <= SAMPLED_GAMES else [t1 - t0]
-            for s in grid:
-                times.append(t0 + s)
-                states.append(prop(x, s))
-            x = states[-1]
+            # samples for the plots: at least samples_per_segment − 1 per segment and one per
+            # 1/50 of the attack-free consensus time (at most 100), so that a long segment is a
+            # curve, not a few straight lines; equal steps reuse one matrix exponential
+            steps = 1
+            if len(games) <= SAMPLED_GAMES:
+                fine = math.ceil((t1 - t0) / scale) if scale > 0 else 0
+                steps = int(min(MAX_SEGMENT_SAMPLES, max(samples_per_segment - 1, fine, 1)))
+            h = (t1 - t0) / steps
+            for i in range(steps):
+                x = prop(x, h)
+                times.append(t0 + (t1 - t0) if i == steps - 1 else t0 + (i + 1) * h)
+                states.append(x)
         if horizon is not None:
             if rec.end >= horizon:
                 break

@@ -256,3 +256,20 @@ def test_parallel_levels_with_milp_column0():
     assert res.stats["levels"][0]["column0"] == "partition"  # not the frontier DP
     assert (res.values == enumerate_matrix(net).values).all()
     validate_matrix(res)
+
+
+def test_vectorised_entry_values_equal_the_scalar_rule():
+    """milp_matrix fills the grid with ``_values`` (numpy); it must equal ``_value`` entry by entry,
+    including unfinished staircases (entries −1) and rows beyond a truncation."""
+    from resgame_milp.matrix.milp import _value, _values
+
+    rng = np.random.default_rng(5)
+    for _ in range(200):
+        lam = int(rng.integers(1, 5))
+        m = int(rng.integers(1, 15))
+        stair = rng.integers(-1, m + 1, size=(lam, m + 1))
+        rows = int(rng.integers(1, m + 2))
+        got = _values(stair, rows, lam)
+        for a in range(rows):
+            for d in range(rows):
+                assert got[a, d] == _value(stair, a, d, lam), (stair, a, d)

@@ -306,3 +306,29 @@ def test_lex_leader_pairs_keep_the_lex_largest_point_of_every_orbit(spec):
         assert (lead[pairs[:, 0]] >= lead[pairs[:, 1]]).all(), (spec, y)
         cut += bool((y[pairs[:, 0]] < y[pairs[:, 1]]).any())
     assert cut > 0
+
+
+def test_stable_colouring_is_kept_by_every_automorphism():
+    """nauty is told the colour classes of ``stable_colouring``; that is only sound if every
+    automorphism maps each class onto itself. Checked against nauty's plain group."""
+    import pynauty
+
+    from resgame_milp.matrix.milp.symmetry import _closure, nauty_generators, stable_colouring
+
+    specs = ["petersen", "hypercube:4", "grid:4x5", "cycle:9", "complete:6", "random-regular:3:30:2", "karate"]
+    for spec in specs:
+        net = load_graph(spec)
+        adj = {i: [] for i in range(net.n)}
+        for a, b in net.edges:
+            adj[a].append(b)
+            adj[b].append(a)
+        colours = stable_colouring(net.n, adj)
+        plain, order, *_ = pynauty.autgrp(pynauty.Graph(net.n, directed=False, adjacency_dict=adj))
+        for g in plain:
+            assert all(colours[g[v]] == colours[v] for v in range(net.n)), spec
+        gens = nauty_generators(net)
+        if order == 1:
+            assert gens == []
+        else:  # the coloured call finds the same group
+            group = _closure([np.asarray(g) for g in gens], 10**6)
+            assert len(group) == round(order), spec

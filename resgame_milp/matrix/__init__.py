@@ -99,7 +99,7 @@ def lambda_hat_matrix(
     if method == "enumerate":
         res = enumerate_matrix(net)
         if use_cache:
-            _cache.save(cdir, net, {"matrix": json.loads(res.dumps())})
+            _cache.save(cdir, net, {"matrix": res.to_json()})
         return res if max_attack is None else res.truncated(max_attack)
     else:
         from .milp import milp_matrix
@@ -118,7 +118,7 @@ def lambda_hat_matrix(
     # is_exact implies complete: a truncated matrix is never stored under the graph's key (it
     # would be read back as the whole one); the level states of a truncated run stay cached
     if use_cache and res.is_exact:
-        _cache.save(cdir, net, {"matrix": json.loads(res.dumps())})
+        _cache.save(cdir, net, {"matrix": res.to_json()})
     return res
 
 

@@ -259,7 +259,9 @@ class LambdaHatMatrix:
         return json.dumps(self.to_json(witnesses), default=_json_default, allow_nan=False)
 
     def table(self) -> str:
-        """The matrix as text; entries that are only bounded print as ``[lo,hi]``."""
+        """The matrix as text; entries that are only bounded print as ``[lo,hi]``. Above the
+        diagonal (m^D > m^A, not a game state) it prints 0, as the paper writes λ̂_G for Fig. 1;
+        the CSV leaves those cells empty instead."""
         rows = self.rows
         cells = []
         for a in range(rows):

@@ -29,7 +29,7 @@ from ...graphs import Network
 from .. import cache as _cache
 from ..result import OPTIMAL, LambdaHatMatrix
 from ..witnesses import WitnessBuilder, WitnessTable
-from .graphops import EdgeGraph, UnionFind
+from .graphops import EdgeGraph
 from .levels import (
     certificate_heuristic,
     check_level_state,
@@ -131,6 +131,17 @@ def _value(stair: np.ndarray, a: int, d: int, lam: int) -> int:
     return lam
 
 
+def _values(stair: np.ndarray, rows: int, lam: int) -> np.ndarray:
+    """:func:`_value` for every (a, d) of a rows × rows grid at once (loops only over t < λ)."""
+    a = np.arange(rows)[:, None]
+    d = np.arange(rows)[None, :]
+    out = np.full((rows, rows), lam, dtype=np.int64)
+    for t in range(lam - 1, 0, -1):  # the smallest t with d ≤ D_t(a) wins
+        out = np.where(d <= stair[t, :rows][a], t, out)
+    col0 = stair[0, :rows][a]
+    return np.where(d <= col0, d - (col0 + 1), out)
+
+
 def _pad(base: list[int], size: int, m: int, avoid: set[int] | None = None) -> list[int]:
     out = list(base)
     have = set(out)
@@ -145,10 +156,7 @@ def _pad(base: list[int], size: int, m: int, avoid: set[int] | None = None) -> l
 
 def _merging_edges(eg: EdgeGraph, amask: np.ndarray, attacked: list[int]) -> list[int]:
     """Attacked edges that, restored in order, each merge two components of G − A."""
-    uf = UnionFind(eg.n)
-    for e in np.flatnonzero(~amask):
-        uf.union(int(eg.u[e]), int(eg.v[e]))
-    return [e for e in attacked if uf.union(int(eg.u[e]), int(eg.v[e]))]
+    return eg.merging_edges(amask, attacked)
 
 
 def _witnesses(
@@ -308,16 +316,12 @@ def milp_matrix(
             client.close()
     d_lo, d_hi, src = _staircases(states, m, lam)
     rows = limit + 1
-    lower = np.zeros((rows, rows), dtype=np.int64)
-    upper = np.zeros((rows, rows), dtype=np.int64)
-    status = np.full((rows, rows), "", dtype=object)
-    for a in range(rows):
-        for d in range(a + 1):
-            # every λ̂ lies in [−(n−1), λ]: an unfinished staircase can give looser bounds
-            lo = max(_value(d_hi, a, d, lam), 1 - net.n)
-            hi = min(_value(d_lo, a, d, lam), lam)
-            lower[a, d], upper[a, d] = lo, hi
-            status[a, d] = OPTIMAL if lo == hi else "time_limit"
+    below = np.tril(np.ones((rows, rows), dtype=bool))  # d ≤ a: the game's entries
+    # every λ̂ lies in [−(n−1), λ]: an unfinished staircase can give looser bounds
+    lower = np.where(below, np.maximum(_values(d_hi, rows, lam), 1 - net.n), 0)
+    upper = np.where(below, np.minimum(_values(d_lo, rows, lam), lam), 0)
+    status = np.where(lower == upper, OPTIMAL, "time_limit").astype(object)
+    status[~below] = ""
     exact = status == OPTIMAL
     wstats: dict[str, Any] = {"augment": 0}
     table = _witnesses(net, states, d_lo, src, lower, exact, lam, wstats)

@@ -14,6 +14,9 @@ import numpy as np
 
 from ...graphs import Network
 
+#: λ(G) of recent graphs, keyed by (n, edges): each level builds its own EdgeGraph of G.
+_LAMBDA: dict[tuple[int, tuple[tuple[int, int], ...]], int] = {}
+
 
 class UnionFind:
     """Disjoint sets over nodes 0..n-1 (path halving)."""
@@ -46,6 +49,8 @@ class EdgeGraph:
         self.u = np.array([e[0] for e in net.edges], dtype=np.int32)
         self.v = np.array([e[1] for e in net.edges], dtype=np.int32)
         self._ends = [(int(a), int(b)) for a, b in net.edges]  # plain ints: the path loops index these
+        self._ends_u = [a for a, _ in self._ends]
+        self._ends_v = [b for _, b in self._ends]
         self.adj: list[list[tuple[int, int, int]]] = [[] for _ in range(self.n)]
         for e, (a, b) in enumerate(net.edges):
             self.adj[a].append((b, e, 1))
@@ -129,10 +134,15 @@ class EdgeGraph:
         cached = getattr(self, "_lambda", None)
         if cached is not None:
             return int(cached)
-        full = np.ones(self.m, dtype=bool)
-        k = 1
-        while self.is_k_connected(full, k + 1):
-            k += 1
+        key = (self.n, tuple(self._ends))
+        k = _LAMBDA.get(key)
+        if k is None:  # compiled max-flows (scipy), kept for the other EdgeGraphs of this graph
+            from ...connectivity import edge_connectivity
+
+            k = edge_connectivity(self.n, self._ends)
+            if len(_LAMBDA) >= 16:
+                _LAMBDA.pop(next(iter(_LAMBDA)))
+            _LAMBDA[key] = k
         self._lambda = k
         return k
 
@@ -142,21 +152,70 @@ class EdgeGraph:
     def reverse_delete(self, mask: np.ndarray, k: int, order: np.ndarray) -> np.ndarray:
         """Drop edges of ``mask`` in ``order`` while the graph stays k-edge-connected."""
         alive = mask.tolist()
+        # an end of degree k keeps its edge (without it that end has fewer than k edges):
+        # no path search needed, and on a k-regular graph none at all
+        degree = (np.bincount(self.u[mask], minlength=self.n) + np.bincount(self.v[mask], minlength=self.n)).tolist()
         for e in order.tolist():
             if not alive[e]:
                 continue
+            a, b = self._ends[e]
+            if degree[a] <= k or degree[b] <= k:
+                continue
             alive[e] = False
-            got, _ = self._paths(alive, *self._ends[e], k)
+            got, _ = self._paths(alive, a, b, k)
             if got < k:
                 alive[e] = True
+            else:
+                degree[a] -= 1
+                degree[b] -= 1
         return np.array(alive, dtype=bool)
 
     def min_spanning_tree(self, weight: np.ndarray) -> np.ndarray:
-        """Edge mask of a minimum-weight spanning tree (Kruskal; ties by edge index)."""
-        uf = UnionFind(self.n)
-        tree = np.zeros(self.m, dtype=bool)
-        uu, vv = self.u.tolist(), self.v.tolist()
+        """Edge mask of a minimum-weight spanning tree (Kruskal; ties by edge index).
+
+        The union-find is written out inline and the scan stops at n − 1 tree edges: this runs
+        once per target and per witness, O(M²) calls on a large sparse graph."""
+        parent = list(range(self.n))
+        chosen: list[int] = []
+        need = self.n - 1
+        uu, vv = self._ends_u, self._ends_v
         for e in np.argsort(weight, kind="stable").tolist():
-            if uf.union(uu[e], vv[e]):
-                tree[e] = True
+            a, b = uu[e], vv[e]
+            while parent[a] != a:
+                parent[a] = parent[parent[a]]
+                a = parent[a]
+            while parent[b] != b:
+                parent[b] = parent[parent[b]]
+                b = parent[b]
+            if a != b:
+                parent[a] = b
+                chosen.append(e)
+                if len(chosen) == need:
+                    break
+        tree = np.zeros(self.m, dtype=bool)
+        tree[chosen] = True
         return tree
+
+    def merging_edges(self, attacked_mask: np.ndarray, order: list[int]) -> list[int]:
+        """The edges of ``order`` (attacked ones) that, restored one after another, each join two
+        components of G minus the attacked edges."""
+        parent = list(range(self.n))
+
+        def root(x: int) -> int:
+            while parent[x] != x:
+                parent[x] = parent[parent[x]]
+                x = parent[x]
+            return x
+
+        uu, vv = self._ends_u, self._ends_v
+        for e in np.flatnonzero(~attacked_mask).tolist():
+            a, b = root(uu[e]), root(vv[e])
+            if a != b:
+                parent[a] = b
+        out = []
+        for e in order:
+            a, b = root(uu[e]), root(vv[e])
+            if a != b:
+                parent[a] = b
+                out.append(e)
+        return out

@@ -640,6 +640,8 @@ def _lp_phase(ctx: _Target, lb: int, exact: bool) -> tuple[str | None, int]:
         lb = max(lb, math.ceil(sol.objective - EPS))
         if lb >= ctx.hint_ub:
             return ctx.accept_hint(), lb
+        if lb > ctx.limit:  # a truncated matrix needs no more: α_t(τ) > limit is proven
+            return _pause(ctx.state, ctx.tau, lb), lb
         if _separate_point(ctx, np.clip(sol.x, 0.0, 1.0), exact):
             continue
         break
