@@ -96,7 +96,7 @@ def slope(xs: list[float], ys: list[float]) -> float | None:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--time-limit", type=float, default=120.0)
-    ap.add_argument("--plot", default="benchmarks/scaling.png")
+    ap.add_argument("--plot", default="docs/images/scaling.png")
     ap.add_argument("--json", default="benchmarks/scaling.json")
     ap.add_argument("--quick", action="store_true", help="a few small sizes only")
     ap.add_argument("--from-json", help="redo the fits and the plot from a saved --json file, without running")
@@ -127,10 +127,10 @@ def main() -> None:
                 if "error" not in base:
                     r["seconds_no_reduce"] = base["seconds"]
                     r["exact_no_reduce"] = base["exact"]
-                    more = "" if base["exact"] else "+ (stopped)"
-                    note = (
-                        f"without reduction {base['seconds']:.1f} s{more}, ratio {base['seconds'] / r['seconds']:.1f}"
-                    )
+                    if base["exact"] and r["exact"]:
+                        note = f"without reduction {base['seconds']:.1f} s, ratio {base['seconds'] / r['seconds']:.1f}"
+                    else:  # a ratio of two stopped runs says nothing
+                        note = f"without reduction {base['seconds']:.1f} s, {'exact' if base['exact'] else 'not exact'}"
             r.update(family=fam, spec=spec, rows=k)
             rows.append(r)
             print(
@@ -183,9 +183,18 @@ def main() -> None:
         ax.xaxis.set_minor_formatter(NullFormatter())  # the minor labels overlap on a log axis
         ax.yaxis.set_minor_formatter(NullFormatter())
     axes[0].axhline(args.time_limit, color="grey", linestyle=":", linewidth=1)
-    axes[0].legend(title="family (hollow: not exact: time limit or bounds only)", fontsize=8, title_fontsize=8)
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(
+        handles,
+        labels,
+        loc="lower center",
+        ncol=4,
+        fontsize=8,
+        title="family (filled: exact; hollow: not exact, by the time limit or bounds only)",
+        title_fontsize=8,
+    )
     fig.suptitle("λ̂_G by the MILP engine: full matrices, and rows m^A ≤ 3 (K=3) for large graphs")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.14, 1, 1))
     fig.savefig(args.plot, dpi=110)
     print(f"plot: {args.plot}")
 

@@ -80,7 +80,8 @@ def simulation_figure(sim: SimulationResult, title: str = "", t_max: float | Non
     ax.set_ylabel("states x_i")
     ax.legend(loc="upper right", fontsize=7, ncol=3)
     key = "states (red: attack intervals, green: recovery intervals)"
-    ax.set_title(f"{title}: {key}" if title else key[0].upper() + key[1:])
+    # the legend of the shading on its own line: scenario descriptions can be long
+    ax.set_title(f"{title}\n{key}" if title else key[0].upper() + key[1:], fontsize=10)
     ts, ea, ed = _energy_curves(sim)
     axes[1].plot(ts, ea, color="red", label="attacker")
     axes[1].plot(ts, ed, color="green", label="defender")

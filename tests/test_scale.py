@@ -238,3 +238,19 @@ def test_full_matrix_entry_guard() -> None:
     assert res.rows == 3 and res.rows_exact
     # a tree: every edge is a bridge, so m^A cut edges leave m^A + 1 components (λ̂ = −m^A)
     assert res[0, 0] == 1 and res[1, 0] == -1 and res[2, 0] == -2 and res[2, 1] == -1 and res[2, 2] == 1
+
+
+@pytest.mark.parametrize("spec", ["random-regular:3:20:1", "dodecahedron", "random-regular:4:14:3", "grid:4x5"])
+def test_truncated_rows_equal_the_full_milp_matrix_beyond_the_small_master(spec: str) -> None:
+    """Graphs above options.small_master_edges = 24 edges, so targets go through the LP phase,
+    which stops as soon as ⌈LP⌉ > K proves a target is not needed: rows 0..K stay exact and
+    equal the full matrix's (issue 9 asks for this check against the full MILP matrix)."""
+    net = load_graph(spec)
+    assert net.m > EngineOptions().small_master_edges
+    full = milp_matrix(net)
+    assert full.is_exact
+    for k in (1, 2, 3, 5):
+        res = milp_matrix(net, max_attack=k)
+        assert res.rows_exact
+        assert (res.values_up_to(k) == full.values[: k + 1, : k + 1]).all(), (spec, k)
+        validate_matrix(res)

@@ -37,22 +37,27 @@ def _growth(nb: set[int], done: list[bool], left: list[int], w: int) -> tuple[in
 #: (each start costs O(n·width·degree); grid:40x40 took 20 s with 12 starts).
 NODE_ORDER_MANY_TRIES = 400
 
-_ORDER_CACHE: dict[tuple[int, tuple[tuple[int, int], ...]], tuple[list[int], int]] = {}
+_ORDER_CACHE: dict[tuple[int, tuple[tuple[int, int], ...], int | None], tuple[list[int], int]] = {}
 
 
-def node_order(n: int, edges: Iterable[tuple[int, int]], tries: int | None = None) -> tuple[list[int], int]:
+def node_order(
+    n: int, edges: Iterable[tuple[int, int]], tries: int | None = None, give_up_above: int | None = None
+) -> tuple[list[int], int]:
     """A node order with a small maximum frontier (greedy, several starts), and that width.
 
+    With ``give_up_above`` a start is abandoned as soon as its frontier is wider (the callers
+    only use orders up to a width cap; on a random 3-regular graph with 2,000 nodes the full
+    greedy took 8 s); the width returned is then only known to exceed the cap.
     The last few results are kept: the frontier DP and the boundary DP ask for the same graph.
     """
     edge_key = tuple((int(a), int(b)) for a, b in edges)
     default = 12 if n <= NODE_ORDER_MANY_TRIES else 2
     tries = default if tries is None else tries
-    key = (n, edge_key) if tries == default else None
+    key = (n, edge_key, give_up_above) if tries == default else None
     if key is not None and key in _ORDER_CACHE:
         order, width = _ORDER_CACHE[key]
         return list(order), width
-    result = _node_order(n, edge_key, tries)
+    result = _node_order(n, edge_key, tries, give_up_above)
     if key is not None:
         if len(_ORDER_CACHE) >= 4:
             _ORDER_CACHE.pop(next(iter(_ORDER_CACHE)))
@@ -60,7 +65,9 @@ def node_order(n: int, edges: Iterable[tuple[int, int]], tries: int | None = Non
     return result
 
 
-def _node_order(n: int, edges: tuple[tuple[int, int], ...], tries: int) -> tuple[list[int], int]:
+def _node_order(
+    n: int, edges: tuple[tuple[int, int], ...], tries: int, give_up_above: int | None = None
+) -> tuple[list[int], int]:
     nbrs: list[set[int]] = [set() for _ in range(n)]
     for a, b in edges:
         nbrs[a].add(b)
@@ -85,7 +92,7 @@ def _node_order(n: int, edges: tuple[tuple[int, int], ...], tries: int) -> tuple
             frontier.add(cur)
             frontier = {x for x in frontier if left[x] > 0}
             width = max(width, len(frontier) + 1)
-            if len(order) == n:
+            if len(order) == n or (give_up_above is not None and width > give_up_above):
                 break
             cand = {w for x in frontier for w in nbrs[x] if not done[w]} or {i for i in range(n) if not done[i]}
 
@@ -105,7 +112,7 @@ def column0_by_dp(eg: EdgeGraph) -> tuple[np.ndarray, list[np.ndarray]] | None:
     """(kmax, witnesses): kmax[a] = most components after deleting exactly a edges, and for
     every k = 2..n an edge mask of a minimum k-way cut. None if the graph is too wide."""
     m = eg.m
-    order, width = node_order(eg.n, zip(eg.u.tolist(), eg.v.tolist(), strict=True))
+    order, width = node_order(eg.n, zip(eg.u.tolist(), eg.v.tolist(), strict=True), give_up_above=MAX_FRONTIER)
     if width > MAX_FRONTIER:
         return None
     pos = {v: i for i, v in enumerate(order)}

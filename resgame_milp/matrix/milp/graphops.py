@@ -139,7 +139,9 @@ class EdgeGraph:
         if k is None:  # compiled max-flows (scipy), kept for the other EdgeGraphs of this graph
             from ...connectivity import edge_connectivity
 
-            k = edge_connectivity(self.n, self._ends)
+            degree = np.bincount(np.r_[self.u, self.v], minlength=self.n)
+            # a vertex of degree 1 settles it (G is connected): no n − 1 max-flows on a leafy graph
+            k = 1 if self.n >= 2 and degree.min() == 1 else edge_connectivity(self.n, self._ends)
             if len(_LAMBDA) >= 16:
                 _LAMBDA.pop(next(iter(_LAMBDA)))
             _LAMBDA[key] = k

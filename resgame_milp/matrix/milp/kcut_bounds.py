@@ -174,7 +174,7 @@ class BoundaryDP:
         for a, b in edges:
             nbrs[a].append(b)
             nbrs[b].append(a)
-        order, width = node_order(n, edges)
+        order, width = node_order(n, edges, give_up_above=max_width)
         if width > max_width:
             return
         pos = {v: i for i, v in enumerate(order)}

@@ -266,6 +266,9 @@ def solve_level(
     stats = state["stats"]
     t0 = time.perf_counter()
     lam = None
+    rem = _remaining(deadline)
+    if rem is not None and rem <= 0:  # out of time before the setup (automorphisms, rows) even starts
+        return state
     if not state["cuts"] and k > 1:
         state["cuts"] = [[v] for v in range(net.n)]
     if t == 0 and options.column0 == "partition":

@@ -353,7 +353,25 @@ def edge_orbits(perms: np.ndarray) -> np.ndarray:
     return connected_components(graph, directed=False)[1]
 
 
+#: lex_leader_pairs of recent groups: every level of one matrix asks for the same group's pairs
+#: (the perms array from the edge_automorphisms cache; kept here so that its id is not reused).
+_LEX_CACHE: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+
+
 def lex_leader_pairs(perms: np.ndarray) -> np.ndarray:
+    """:func:`lex_leader_pairs_of`, computed once per perms array."""
+    hit = _LEX_CACHE.get(id(perms))
+    if hit is not None and hit[0] is perms:
+        return hit[1]
+    pairs = lex_leader_pairs_of(perms)
+    pairs.setflags(write=False)  # shared by the levels
+    if len(_LEX_CACHE) >= 8:
+        _LEX_CACHE.pop(next(iter(_LEX_CACHE)))
+    _LEX_CACHE[id(perms)] = (perms, pairs)
+    return pairs
+
+
+def lex_leader_pairs_of(perms: np.ndarray) -> np.ndarray:
     """Pairs (i, j), i < j, with y_i ≥ y_j valid for the lexicographically largest point of
     every orbit: shape (p, 2).
 
