@@ -29,9 +29,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from ..graphs import Network
+from .result import json_default
 
 #: Bump when an engine change could alter cached results (older entries become misses).
 ENGINE_VERSION = "3"  # 3: compact witness tables (issue 12), level states with a peeled core (issue 9)
@@ -98,23 +97,12 @@ def _remove_stale_temporaries(cache_dir: Path) -> None:
                 pass
 
 
-def _plain(obj: Any) -> Any:
-    """numpy scalars and arrays as JSON numbers and lists (payloads come straight from to_json)."""
-    if isinstance(obj, np.integer):
-        return int(obj)
-    if isinstance(obj, np.floating):
-        return float(obj)
-    if isinstance(obj, np.ndarray):
-        return obj.tolist()
-    raise TypeError(f"cannot cache a {type(obj).__name__}")
-
-
 def save(cache_dir: Path, net: Network, payload: dict[str, Any], kind: str = "matrix") -> Path | None:
     """Store ``payload`` atomically; None (after one warning) when the cache cannot be written."""
     if f"save:{cache_dir}" in _warned:
         return None
     payload = dict(payload, kind=kind, graph_key_n=net.n, graph_key_edges=[list(e) for e in net.edges])
-    text = json.dumps(payload, sort_keys=True, default=_plain, allow_nan=False)
+    text = json.dumps(payload, sort_keys=True, default=json_default, allow_nan=False)
     # the document {"sha256": ..., "payload": ...} written as text: json.dump would go through
     # the pure-Python encoder (minutes for a level state of tens of MB), json.dumps uses C
     doc = f'{{"sha256": "{hashlib.sha256(text.encode()).hexdigest()}", "payload": {text}}}'

@@ -256,7 +256,7 @@ class LambdaHatMatrix:
         return out
 
     def dumps(self, witnesses: str = "compact") -> str:
-        return json.dumps(self.to_json(witnesses), default=_json_default, allow_nan=False)
+        return json.dumps(self.to_json(witnesses), default=json_default, allow_nan=False)
 
     def table(self) -> str:
         """The matrix as text; entries that are only bounded print as ``[lo,hi]``. Above the
@@ -289,7 +289,8 @@ def witnesses_from_entries(
     return b.table()
 
 
-def _json_default(obj: Any) -> Any:
+def json_default(obj: Any) -> Any:
+    """numpy scalars and arrays as JSON numbers and lists (``json.dumps(..., default=...)``)."""
     if isinstance(obj, np.integer):
         return int(obj)
     if isinstance(obj, np.floating):

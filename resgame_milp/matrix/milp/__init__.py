@@ -123,6 +123,8 @@ def _staircases(states: list[dict], m: int, lam: int) -> tuple[np.ndarray, np.nd
 
 
 def _value(stair: np.ndarray, a: int, d: int, lam: int) -> int:
+    """Entry (a, d) from the staircases, one at a time: the rule :func:`_values` vectorises,
+    kept as its reference (tests/test_milp.py)."""
     if d <= stair[0, a]:
         return int(-(stair[0, a] + 1) + d)
     for t in range(1, lam):
@@ -152,11 +154,6 @@ def _pad(base: list[int], size: int, m: int, avoid: set[int] | None = None) -> l
             out.append(e)
             have.add(e)
     return sorted(out)
-
-
-def _merging_edges(eg: EdgeGraph, amask: np.ndarray, attacked: list[int]) -> list[int]:
-    """Attacked edges that, restored in order, each merge two components of G − A."""
-    return eg.merging_edges(amask, attacked)
 
 
 def _witnesses(
@@ -210,7 +207,7 @@ def _witnesses(
             amask = np.zeros(m, dtype=bool)
             amask[att] = True
             if v < 0:
-                rest = _merging_edges(eg, amask, att)
+                rest = eg.merging_edges(amask, att)
             else:
                 k = min(v, lam)
                 rest = np.flatnonzero(certificate_heuristic(eg, amask, k) & amask).tolist()

@@ -112,7 +112,12 @@ def column0_by_dp(eg: EdgeGraph) -> tuple[np.ndarray, list[np.ndarray]] | None:
     """(kmax, witnesses): kmax[a] = most components after deleting exactly a edges, and for
     every k = 2..n an edge mask of a minimum k-way cut. None if the graph is too wide."""
     m = eg.m
-    order, width = node_order(eg.n, zip(eg.u.tolist(), eg.v.tolist(), strict=True), give_up_above=MAX_FRONTIER)
+    from .kcut_bounds import MAX_BOUNDARY_WIDTH
+
+    # the boundary DP's cap, not ours: both ask for this graph's order, and with one cap the
+    # cached order serves both (the order is the same whenever its width is within our cap)
+    cap = max(MAX_FRONTIER, MAX_BOUNDARY_WIDTH)
+    order, width = node_order(eg.n, zip(eg.u.tolist(), eg.v.tolist(), strict=True), give_up_above=cap)
     if width > MAX_FRONTIER:
         return None
     pos = {v: i for i, v in enumerate(order)}

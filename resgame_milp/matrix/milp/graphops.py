@@ -201,23 +201,8 @@ class EdgeGraph:
     def merging_edges(self, attacked_mask: np.ndarray, order: list[int]) -> list[int]:
         """The edges of ``order`` (attacked ones) that, restored one after another, each join two
         components of G minus the attacked edges."""
-        parent = list(range(self.n))
-
-        def root(x: int) -> int:
-            while parent[x] != x:
-                parent[x] = parent[parent[x]]
-                x = parent[x]
-            return x
-
-        uu, vv = self._ends_u, self._ends_v
+        uf = UnionFind(self.n)
+        uu, vv = self._ends_u, self._ends_v  # plain ints: numpy scalars cost more than the search
         for e in np.flatnonzero(~attacked_mask).tolist():
-            a, b = root(uu[e]), root(vv[e])
-            if a != b:
-                parent[a] = b
-        out = []
-        for e in order:
-            a, b = root(uu[e]), root(vv[e])
-            if a != b:
-                parent[a] = b
-                out.append(e)
-        return out
+            uf.union(uu[e], vv[e])
+        return [e for e in order if uf.union(uu[e], vv[e])]

@@ -64,8 +64,8 @@ class EngineOptions:
     #: it never gave up. hypercube:4: 4,000 nodes cost 0.42 s in give-ups, 300 nodes 0.06 s.
     small_cover_columns: int = 30
     small_cover_nodes: int = 500
-    #: Reduce pendant edges and chains of degree-2 vertices exactly before the MILP
-    #: (reductions.py, docs/theory.md "Reductions").
+    #: Peel pendant trees off exactly before the MILP (reductions.py, docs/theory.md
+    #: "Reductions"; chains of degree-2 vertices are not reduced yet).
     reduce: bool = True
     #: Largest partition MILP for column 0 (highs.solve_kcut), counted in node-pair variables
     #: n(n+1)/2. Above it the entry is left as a proven interval: grid:40x40 (1.28 M variables)
