@@ -132,6 +132,19 @@ def _matrix_options(p: argparse.ArgumentParser) -> None:
     )
 
 
+def _positive_int(name: str):
+    def conv(text: str) -> int:
+        try:
+            v = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be an integer, got {text!r}") from None
+        if v < 1:
+            raise argparse.ArgumentTypeError(f"{name} must be >= 1, got {v}")
+        return v
+
+    return conv
+
+
 def _nonnegative_int(name: str):
     def conv(text: str) -> int:
         try:
@@ -265,6 +278,34 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--plot", default=None, help="write a comparison figure (.png, .pdf or .svg)")
     _matrix_options(p)
 
+    p = sub.add_parser("harden", help="which K links to protect or add so that the attacker gains least (exact search)")
+    p.add_argument("graph", help="named graph or graph file")
+    how = p.add_mutually_exclusive_group(required=True)
+    how.add_argument("--protect", type=_positive_int("--protect"), metavar="K", help="protect K links (unjammable)")
+    how.add_argument("--add", type=_positive_int("--add"), metavar="K", help="add K new links")
+    p.add_argument(
+        "--candidates",
+        default=None,
+        metavar="FILE",
+        help="edge-list file of the links that may be chosen (default: every edge / every non-edge)",
+    )
+    p.add_argument(
+        "--objective",
+        choices=["profile", "consensus"],
+        default="profile",
+        help="λ̂ profile, lexicographic with column 0 first (default), or the scenario's consensus time",
+    )
+    p.add_argument("--scenario", default=None, help="players, x0 and ε for --objective consensus (and T* reports)")
+    p.add_argument("--x0-seed", type=int, default=0, help="seed of the x0 draw when GRAPH is not the scenario's")
+    p.add_argument("--format", choices=["table", "json"], default="table")
+    _matrix_options(p)
+
+    p = sub.add_parser("weights", help="consensus-optimal link weights for a scenario's equilibrium graphs (SDP)")
+    p.add_argument("--scenario", required=True, help="a scenario (.toml or a name)")
+    p.add_argument("--budget", type=_positive("--budget", 1e6), default=None, help="total link weight (default |E|)")
+    p.add_argument("--format", choices=["table", "json"], default="table")
+    _matrix_options(p)
+
     p = sub.add_parser("reproduce", help="the main job: reproduce Section V into a directory")
     p.add_argument("--out", default="results", help="output directory (default: results)")
     p.add_argument(
@@ -364,12 +405,15 @@ def cmd_game(args: argparse.Namespace) -> int:
 
 def _simulate_scenario(args: argparse.Namespace, scen: Any):
     from .graphs import load_graph
-    from .simulation import check_simulation_inputs, simulate
+    from .simulation import check_simulation_inputs, check_weights, simulate
 
     net = load_graph(scen.graph)
     horizon = args.horizon if getattr(args, "horizon", None) is not None else scen.horizon
     # the whole input is checked before the matrix is computed (and cached)
     check_simulation_inputs(net.n, scen.attacker, scen.defender, scen.x0, scen.epsilon, horizon)
+    weights = scen.weight_vector(net)
+    if weights is not None:
+        check_weights(net, weights)
     res = _get_matrix(args, net)
     return simulate(
         res,
@@ -380,6 +424,7 @@ def _simulate_scenario(args: argparse.Namespace, scen: Any):
         horizon=horizon,
         solver=getattr(args, "game_solver", "closed_form"),
         cross_check=True,
+        weights=weights,
     )
 
 
@@ -725,6 +770,166 @@ def _player_summary(scen: Any) -> dict[str, float]:
     return player_parameters(scen.attacker, scen.defender)
 
 
+def _profile_cols(v: Any, cols: int = 2, most: int = 12) -> str:
+    """The first columns of the λ̂ profile, each cut after ``most`` entries."""
+
+    def col(d: int) -> str:
+        vals = [str(int(x)) for x in v[d:, d]]
+        return " ".join(vals[:most]) + (" …" if len(vals) > most else "")
+
+    return "; ".join(f"m^D={d}: {col(d)}" for d in range(min(cols, v.shape[0])))
+
+
+def cmd_harden(args: argparse.Namespace) -> int:
+    import time
+
+    from .graphs import _read_edge_list, load_graph
+    from .harden import harden
+    from .matrix import lambda_hat_matrix
+    from .scenarios import load_scenario
+
+    net = load_graph(args.graph)
+    mode, k = ("protect", args.protect) if args.protect is not None else ("add", args.add)
+    scen = load_scenario(args.scenario) if args.scenario is not None else None
+    if args.objective == "consensus" and scen is None:
+        raise InputError("--objective consensus needs --scenario")
+    cands = None
+    if args.candidates is not None:
+        path = Path(args.candidates)
+        if not path.is_file():
+            raise InputError(f"--candidates: file {args.candidates!r} does not exist")
+        cands = _read_edge_list(path)
+    deadline = None if args.time_limit is None else time.time() + args.time_limit
+
+    def get(g: Any) -> Any:  # every matrix of the search shares the one --time-limit
+        rem = None if deadline is None else max(deadline - time.time(), 1e-3)
+        return lambda_hat_matrix(
+            g,
+            method=args.method,
+            use_cache=not args.no_cache,
+            cache_dir=args.cache_dir,
+            time_limit=rem,
+            jobs=args.jobs,
+            scheduler=args.scheduler,
+            solver=args.solver,
+        )
+
+    res = harden(
+        net,
+        mode,
+        k,
+        objective=args.objective,
+        candidates=cands,
+        get_matrix=get,
+        scenario=scen,
+        x0_seed=args.x0_seed,
+        time_limit=args.time_limit,
+        progress=not args.quiet and sys.stderr.isatty(),
+    )
+    if args.format == "json":
+        _print_json(res.to_json())
+        return 0
+    what = "λ̂ profile (lexicographic: column 0 from m^A = 0, then column 1, ...)"
+    if res.objective == "consensus":
+        what = f"consensus time T* of scenario {res.scenario} (ties: the better λ̂ profile)"
+    print(f"harden {net.name} (n = {net.n}, |E| = {net.m}): {mode} {k} link{'s' if k > 1 else ''}; objective: {what}")
+    classes = f"{res.classes:,} classes under Aut(G)" if res.objective == "profile" else "no symmetry classes (x0)"
+    print(
+        f"search: {res.subsets:,} choices, {classes}, {res.evaluated:,} evaluated, {res.pruned:,} excluded by "
+        f"proven bounds; {res.seconds:.2f} s; status {res.status}"
+    )
+    if res.best is None:
+        print("no choice was evaluated before the time limit")
+    else:
+        links = " ".join(f"{u}-{v}" for u, v in res.best.links)
+        proven = "optimal" if res.optimal else "best found, not proven optimal"
+        unit = "class" if res.objective == "profile" else "choice"
+        print(
+            f"{mode}: {links}   ({proven}; {res.ties} {unit}{'es' if unit == 'class' and res.ties != 1 else 's' if res.ties != 1 else ''} this good)"
+        )
+    rows = [("before", res.baseline)] + ([("after", res.best)] if res.best is not None else [])
+    for name, ch in rows:
+        v = ch.matrix.values
+        line = f"  {name:6s} λ = {int(v[0, 0])}   {_profile_cols(v)}"
+        if ch.consensus_time is not None or scen is not None:
+            line += f"   T* = {_fmt_short(ch.consensus_time)}"
+        print(line)
+    if res.upper is not None:
+        from .harden import profile_columns
+
+        rows = res.best.matrix.rows if res.best is not None else (net.m - k + 1 if mode == "protect" else net.m + k + 1)
+        cols = profile_columns(res.upper, rows)
+        shown = "; ".join(
+            f"m^D={d}: " + " ".join(map(str, c[:12])) + (" …" if len(c) > 12 else "") for d, c in enumerate(cols[:2])
+        )
+        print(f"  bound  (no choice is lexicographically above it)   {shown}")
+        if res.best is not None:
+            first = next((i for i, (x, y) in enumerate(zip(res.best.profile, res.upper, strict=True)) if x != y), None)
+            if first is not None:
+                d = next(d for d in range(rows) if sum(rows - j for j in range(d + 1)) > first)
+                a = d + first - sum(rows - j for j in range(d))
+                print(f"  the best found meets the bound up to entry (m^A, m^D) = ({a}, {d}), where it is lower")
+    if res.objective == "consensus" and not res.optimal:
+        print("the consensus objective has no proven bound (T* is not monotone in the graph)")
+    if res.x0_rule is not None:
+        print(f"x0: {res.x0_rule}")
+    if res.best is not None and res.best.matrix.rows <= 17:
+        print("λ̂ after (rows m^A, columns m^D):")
+        print(res.best.matrix.table())
+    return 0
+
+
+def cmd_weights(args: argparse.Namespace) -> int:
+    from .scenarios import load_scenario
+    from .weights import equilibrium_phases, optimal_weights
+
+    scen = load_scenario(args.scenario)
+    sim = _simulate_scenario(args, scen)
+    net = sim.matrix.network
+    design = optimal_weights(net, equilibrium_phases(sim), args.budget)
+    from .simulation import simulate
+
+    after = simulate(
+        sim.matrix, scen.attacker, scen.defender, scen.x0, scen.epsilon, scen.horizon, weights=design.weights
+    )
+    if args.format == "json":
+        _print_json(
+            design.to_json()
+            | {
+                "consensus_time_unit_weights": sim.consensus_time,
+                "consensus_time_weighted": after.consensus_time,
+                "consensus_time_attack_free_unit_weights": sim.consensus_time_attack_free,
+                "consensus_time_attack_free_weighted": after.consensus_time_attack_free,
+            }
+        )
+        return 0
+    print(
+        f"scenario {scen.name}: graph {net.name}, {len(sim.games)} games, {len(design.phases)} connected phase graphs"
+        + (
+            f" ({design.dropped} disconnected phase{'s' if design.dropped > 1 else ''} left out: λ₂ = 0 whatever the weights)"
+            if design.dropped
+            else ""
+        )
+    )
+    print(
+        f"budget Σw = {design.budget:g}; smallest λ₂ over the phases: {design.lambda2_unit:.4f} (unit weights, scaled) -> {design.lambda2:.4f}"
+    )
+    print(f"{'':28s} {'unit weights':>13s} {'optimised':>10s}")
+    print(
+        f"{'T* under the equilibrium':28s} {_fmt_short(sim.consensus_time):>13s} {_fmt_short(after.consensus_time):>10s}"
+    )
+    print(
+        f"{'attack-free T*':28s} {_fmt_short(sim.consensus_time_attack_free):>13s} {_fmt_short(after.consensus_time_attack_free):>10s}"
+    )
+    print(
+        f"{'Proposition 4.1 bound':28s} {_fmt_short(sim.consensus_time_bound):>13s} {_fmt_short(after.consensus_time_bound):>10s}"
+    )
+    print("[weights]  # for the scenario file")
+    for (u, v), w in zip(net.edge_labels(), design.weights, strict=True):
+        print(f'"{u}-{v}" = {w:.6g}')  # 6 digits: the SDP's accuracy is about 1e-8
+    return 0
+
+
 def cmd_reproduce(args: argparse.Namespace) -> int:
     from .output import check_results_dir
     from .reproduce import reproduce
@@ -747,6 +952,8 @@ COMMANDS = {
     "sweep": cmd_sweep,
     "thresholds": cmd_thresholds,
     "compare": cmd_compare,
+    "harden": cmd_harden,
+    "weights": cmd_weights,
     "reproduce": cmd_reproduce,
 }
 

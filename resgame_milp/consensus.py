@@ -63,14 +63,16 @@ def validate_consensus_inputs(n: int, x0: Sequence[float], epsilon: float) -> np
     return x
 
 
-def laplacian(n: int, edges: Sequence[Edge]) -> np.ndarray:
-    """Graph Laplacian L = D − A (dense)."""
+def laplacian(n: int, edges: Sequence[Edge], weights: Sequence[float] | None = None) -> np.ndarray:
+    """Graph Laplacian L = D − A (dense); with ``weights`` (one per edge, ≥ 0) the weighted
+    Laplacian Σ_e w_e (1_u − 1_v)(1_u − 1_v)ᵀ of ẋ_i = Σ_j w_ij (x_j − x_i)."""
     lap = np.zeros((n, n))
-    for u, v in edges:
-        lap[u, v] -= 1
-        lap[v, u] -= 1
-        lap[u, u] += 1
-        lap[v, v] += 1
+    for i, (u, v) in enumerate(edges):
+        w = 1.0 if weights is None else float(weights[i])
+        lap[u, v] -= w
+        lap[v, u] -= w
+        lap[u, u] += w
+        lap[v, v] += w
     return lap
 
 
@@ -80,11 +82,11 @@ def spread(x: np.ndarray) -> float:
 
 
 class Propagator:
-    """x(t + s) = exp(−L s) x(t) for one fixed graph."""
+    """x(t + s) = exp(−L s) x(t) for one fixed graph (weighted when ``weights`` is given)."""
 
-    def __init__(self, n: int, edges: Sequence[Edge]):
+    def __init__(self, n: int, edges: Sequence[Edge], weights: Sequence[float] | None = None):
         self.n = n
-        self.lap = laplacian(n, edges)
+        self.lap = laplacian(n, edges, weights)
         self.sparse = n >= SPARSE_FROM
         if self.sparse:
             a = csr_matrix(self.lap)
@@ -114,10 +116,12 @@ def crossing_time(prop: Propagator, x: np.ndarray, duration: float, epsilon: flo
     return float(brentq(lambda s: spread(prop(x, s)) - epsilon, 0.0, duration, xtol=1e-12, rtol=1e-12))
 
 
-def attack_free_consensus_time(n: int, edges: Sequence[Edge], x0: np.ndarray, epsilon: float) -> float:
+def attack_free_consensus_time(
+    n: int, edges: Sequence[Edge], x0: np.ndarray, epsilon: float, weights: Sequence[float] | None = None
+) -> float:
     """T*(x0) with no attacks (L constant)."""
     x0 = validate_consensus_inputs(n, x0, epsilon)
-    prop = Propagator(n, edges)
+    prop = Propagator(n, edges, weights)
     if spread(x0) <= epsilon:
         return 0.0
     hi = 1.0
@@ -137,18 +141,21 @@ def proposition_41_bound(
     epsilon: float,
     attacker: PlayerParams,
     gamma_defend: float,
+    weights: Sequence[float] | None = None,
 ) -> float:
     """Proposition 4.1 (eq. (proposition-result)) upper bound on T*(x0).
 
     With P = exp(−γ^A L), p̲ = max_j min_i P_ij and
     k* = ⌈(ln ε − ln V(x0)) / ln(1 − p̲)⌉:  T* ≤ (β^A(γ^A + γ^D) k* + κ^A) / (β^A − ρ^A).
-    Returns 0 when V(x0) ≤ ε (x0 already in D_ε; the proposition assumes it is not).
+    Returns 0 when V(x0) ≤ ε (x0 already in D_ε; the proposition assumes it is not). With link
+    weights L is the weighted Laplacian: the proof only uses that exp(−γ^A L) is a stochastic
+    matrix applied over the attack-free γ^A of every game, which holds for any weights ≥ 0.
     """
     x0 = validate_consensus_inputs(n, x0, epsilon)
     v0 = spread(x0)
     if v0 <= epsilon:
         return 0.0
-    p = expm(-attacker.gamma * laplacian(n, edges))
+    p = expm(-attacker.gamma * laplacian(n, edges, weights))
     p_low = float(np.max(np.min(p, axis=0)))
     k_star = math.ceil((math.log(epsilon) - math.log(v0)) / math.log(1.0 - p_low))
     return (attacker.beta * (attacker.gamma + gamma_defend) * k_star + attacker.kappa) / (attacker.beta - attacker.rho)

@@ -34,8 +34,9 @@ from pathlib import Path
 from typing import Any
 
 import networkx as nx
+import numpy as np
 
-from .errors import GraphError
+from .errors import GraphError, InputError
 
 #: The graph of the paper's Fig. 1: edges e12, e13, e23, e34, e14.
 PAPER_FIG1_EDGES: tuple[tuple[int, int], ...] = ((1, 2), (1, 3), (2, 3), (3, 4), (1, 4))
@@ -396,3 +397,47 @@ def load_graph(spec: str | Path | nx.Graph | Network) -> Network:
     }:
         raise GraphError(f"graph file {text!r} does not exist")
     return as_network(named_graph(text), name=text)
+
+
+def node_index(net: Network, label: Any, argument: str) -> int:
+    """The index of node ``label`` (a label, or its text as typed on a command line)."""
+    lookup = {lab: i for i, lab in enumerate(net.labels)}
+    if label in lookup:
+        return lookup[label]
+    text = {str(lab): i for i, lab in enumerate(net.labels)}
+    if str(label) in text:
+        return text[str(label)]
+    raise InputError(f"{argument}: node {label!r} is not in graph {net.name!r}")
+
+
+def parse_pairs(text: str, argument: str) -> list[tuple[str, str]]:
+    """Node pairs written ``u-v`` (or ``u:v``), separated by commas or spaces: ``"0-1, 2-3"``."""
+    out = []
+    for item in text.replace(",", " ").split():
+        sep = ":" if ":" in item else "-"
+        parts = item.split(sep)
+        if len(parts) != 2 or not all(parts):
+            raise InputError(f"{argument} must list node pairs as u-v (or u:v), got {item!r}")
+        out.append((parts[0], parts[1]))
+    return out
+
+
+def edge_indices(net: Network, pairs: Iterable[Any], argument: str) -> tuple[int, ...]:
+    """Indices of the edges named by ``pairs`` (label pairs, either order; or edge indices), sorted,
+    each once; an InputError naming ``argument`` for a pair that is not an edge of ``net``."""
+    index = {e: i for i, e in enumerate(net.edges)}
+    out: set[int] = set()
+    for p in pairs:
+        if isinstance(p, int | np.integer) and not isinstance(p, bool):
+            if not 0 <= int(p) < net.m:
+                raise InputError(f"{argument}: edge index {p} is not in 0..{net.m - 1}")
+            out.add(int(p))
+            continue
+        if not (isinstance(p, tuple | list) and len(p) == 2):
+            raise InputError(f"{argument}: every edge must be a pair of nodes, got {p!r}")
+        u, v = (node_index(net, x, argument) for x in p)
+        e = index.get((min(u, v), max(u, v)))
+        if e is None:
+            raise InputError(f"{argument}: {p[0]}-{p[1]} is not an edge of {net.name!r}")
+        out.add(e)
+    return tuple(sorted(out))

@@ -21,6 +21,10 @@ Format (keys follow the paper's symbols)::
     rho = 0.1
     gamma = 0.3
 
+    [weights]                     # optional link weights of ẋ_i = Σ_j w_ij (x_j − x_i);
+    "1-2" = 1.25                  # "u-v" = w ≥ 0, links not named keep weight 1
+    "1-3" = 0.0                   # (``resgame weights`` prints such a table)
+
 Unknown keys are errors (a typo must not silently fall back to a default).
 """
 
@@ -36,7 +40,7 @@ from .energy import PlayerParams
 from .errors import InputError
 
 MODELS_DIR = Path(__file__).resolve().parent.parent / "models"
-_TOP_KEYS = {"name", "description", "graph", "epsilon", "x0", "horizon", "attacker", "defender"}
+_TOP_KEYS = {"name", "description", "graph", "epsilon", "x0", "horizon", "attacker", "defender", "weights"}
 _PLAYER_KEYS = {"beta", "kappa", "rho", "gamma"}
 
 
@@ -52,6 +56,20 @@ class Scenario:
     x0: tuple[float, ...]
     horizon: float | None = None
     description: str = ""
+    #: link weights as (u, v, w) with node names as written; None = every weight 1
+    weights: tuple[tuple[str, str, float], ...] | None = None
+
+    def weight_vector(self, net: Any) -> list[float] | None:
+        """One weight per edge of ``net`` (canonical order; 1 where none is given), or None."""
+        if self.weights is None:
+            return None
+        from .graphs import edge_indices
+
+        out = [1.0] * net.m
+        for u, v, w in self.weights:
+            (e,) = edge_indices(net, [(u, v)], f"scenario {self.name}: weights")
+            out[e] = w
+        return out
 
 
 #: Largest |x0_i| accepted (V(x0) and the states stay far from double-precision overflow).
@@ -153,6 +171,23 @@ def load_scenario(spec: str | Path) -> Scenario:
     eps = _number(where, "epsilon", data["epsilon"])
     if eps <= 0:
         raise InputError(f"{where}: epsilon must be > 0, got {eps:g}")
+    weights = None
+    if "weights" in data:
+        table = data["weights"]
+        if not isinstance(table, dict):
+            raise InputError(f'{where}: weights must be a table of "u-v" = w, got {_toml_type(table)}')
+        from .graphs import parse_pairs
+
+        weights = []
+        for key, value in table.items():
+            pairs = parse_pairs(key, f"{where}: weights key")
+            if len(pairs) != 1:
+                raise InputError(f"{where}: weights key must name one link u-v, got {key!r}")
+            w = _number(where, f"weights.{key}", value)
+            if not (0 <= w <= 1e6):
+                raise InputError(f"{where}: weights.{key} must be in [0, 1e6], got {w:g}")
+            weights.append((*pairs[0], w))
+        weights = tuple(weights)
     return Scenario(
         name=_text(where, "name", data.get("name", path.stem)),
         graph=graph,
@@ -162,4 +197,5 @@ def load_scenario(spec: str | Path) -> Scenario:
         x0=tuple(x0v),
         horizon=horizon,
         description=_text(where, "description", data.get("description", "")),
+        weights=weights,
     )

@@ -60,6 +60,27 @@ def check_simulation_inputs(
     return x
 
 
+def check_weights(net: Any, weights: Sequence[float]) -> list[float]:
+    """The one validator for link weights (consensus ẋ_i = Σ_j w_ij (x_j − x_i)): one finite
+    number ≥ 0 per edge of ``net`` (canonical edge order), and the edges of positive weight must
+    connect G (else consensus is never reached without attacks either)."""
+    from .connectivity import components
+    from .energy import real_number
+
+    if isinstance(weights, str | bytes) or not hasattr(weights, "__len__"):
+        raise TypeError(f"weights must be a sequence of numbers, got {type(weights).__name__}")
+    vals = [real_number(f"weights[{i}]", v) for i, v in enumerate(list(weights))]
+    if len(vals) != net.m:
+        raise InputError(f"weights must have one value per edge (|E| = {net.m}), got {len(vals)}")
+    for i, v in enumerate(vals):
+        if not (math.isfinite(v) and 0 <= v <= 1e6):
+            raise InputError(f"weights[{i}] (edge {net.edge_labels([i])[0]}) must be in [0, 1e6], got {v}")
+    c, _ = components(net.n, [e for e, v in zip(net.edges, vals, strict=True) if v > 0])
+    if c > 1:
+        raise InputError(f"the edges of positive weight leave G in {c} components: consensus needs them to connect it")
+    return vals
+
+
 @dataclass(frozen=True)
 class SimulationResult:
     """Games, consensus time and the trajectory samples for plotting.
@@ -125,6 +146,7 @@ def simulate(
     solver: str = "closed_form",
     cross_check: bool = False,
     samples_per_segment: int = 6,
+    weights: Sequence[float] | None = None,
 ) -> SimulationResult:
     """Play games until ``horizon`` (or, if None, until consensus and the end of that game).
 
@@ -135,14 +157,17 @@ def simulate(
         raise TypeError(f"matrix must be a LambdaHatMatrix (from lambda_hat_matrix), got {type(matrix).__name__}")
     net = matrix.network
     x = check_simulation_inputs(net.n, attacker, defender, x0, epsilon, horizon).copy()
-    bound = proposition_41_bound(net.n, net.edges, x, epsilon, attacker, defender.gamma)
-    free = attack_free_consensus_time(net.n, net.edges, x, epsilon)
+    w = None if weights is None else check_weights(net, weights)
+    bound = proposition_41_bound(net.n, net.edges, x, epsilon, attacker, defender.gamma, w)
+    free = attack_free_consensus_time(net.n, net.edges, x, epsilon, w)
     stop_at = horizon if horizon is not None else max(bound, 1e-9)
     props: dict[tuple[int, ...], Propagator] = {}
 
     def prop_for(edge_idx: tuple[int, ...]) -> Propagator:
         if edge_idx not in props:
-            props[edge_idx] = Propagator(net.n, [net.edges[e] for e in edge_idx])
+            props[edge_idx] = Propagator(
+                net.n, [net.edges[e] for e in edge_idx], None if w is None else [w[e] for e in edge_idx]
+            )
         return props[edge_idx]
 
     all_edges = tuple(range(net.m))
@@ -206,6 +231,7 @@ def simulate(
             "defender": {k: getattr(defender, k) for k in ("beta", "kappa", "rho", "gamma")},
             "solver": solver,
             "horizon": horizon,
+            "weights": w,
         },
         stopped_at_game_limit=capped and t_star is None,
     )

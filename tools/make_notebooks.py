@@ -1,6 +1,6 @@
-"""Write and execute the three notebooks (outputs kept so a reader sees the figures).
+"""Write and execute the notebooks (outputs kept so a reader sees the figures).
 
-    python tools/make_notebooks.py notebooks
+    python tools/make_notebooks.py notebooks [NAME ...]   (default: all four)
 
 The notebooks are generated from this file so that their text and code stay reviewable as
 Python; CI executes the committed notebooks themselves (nbmake).
@@ -377,7 +377,149 @@ need its own exact λ̂_G.
 """),
 ]
 
-for name, cells in [("paper_section5", section5), ("cost_thresholds", thresholds_nb), ("large_graphs", large_nb)]:
+hardening_nb = [
+    md("""
+# Network hardening: which links to protect, and consensus-optimal weights
+
+The paper says graphs with a larger generalized edge connectivity are more resilient, but not what to
+change. `resgame_milp.harden` answers "which K links should be made unjammable (or added) so that the
+attacker gains least", exactly: every choice up to the graph's symmetries, each bounded from the
+unprotected λ̂_G before it is evaluated (docs/theory.md, "Protected edges" and "Hardening bounds").
+The objective is the λ̂ profile, maximised lexicographically with column 0 first (the attacker's best
+damage for m^A = 0, 1, ...), or a scenario's consensus time T*. `resgame_milp.weights` then chooses
+link weights (total |E|) that maximise the worst algebraic connectivity over the graphs the
+equilibrium leaves, a semidefinite programme solved by cvxpy with Clarabel.
+"""),
+    code("""
+%matplotlib inline
+import dataclasses
+import matplotlib.pyplot as plt
+from resgame_milp.graphs import load_graph
+from resgame_milp.harden import harden
+from resgame_milp.matrix import lambda_hat_matrix
+from resgame_milp.scenarios import load_scenario
+from resgame_milp.simulation import simulate
+from resgame_milp.weights import equilibrium_phases, optimal_weights
+from resgame_milp.compare import initial_state
+"""),
+    md("""
+## The Fig. 1 graph
+
+Protecting K = 1 or 2 links, for the λ̂ profile and for T* under both Section V player sets.
+"""),
+    code("""
+fig1 = load_graph("paper-fig1")
+rows = []
+for scen_name in ("paper-fig1-set1", "paper-fig1-set2"):
+    scen = load_scenario(scen_name)
+    for k in (1, 2):
+        prof = harden(fig1, "protect", k, scenario=scen)
+        cons = harden(fig1, "protect", k, objective="consensus", scenario=scen)
+        rows.append((scen_name, k, prof, cons))
+        print(f"{scen_name} K = {k}: profile-optimal protect {prof.best.links} ({prof.status}), column 0 "
+              f"{prof.baseline.column0()} -> {prof.best.column0()}, T* {prof.baseline.consensus_time:.3f} -> "
+              f"{prof.best.consensus_time:.3f};  T*-optimal protect {cons.best.links}: T* = {cons.best.consensus_time:.3f}")
+"""),
+    md("""
+Protecting one link of the Fig. 1 graph cannot stop the attacker from disconnecting it with two
+jammed links (column 0 keeps λ̂_G(2,0) = −1), but two protected links make every two-link attack
+leave the graph connected (λ̂(2,0) = 1). The consensus time is not monotone in the protection: under
+the set-1 players the best single protected link for T* is a different one from the profile's, and a
+protected link can even make T* longer than no protection, because the attacker re-plans with the
+links it has left (the equilibrium changes, not only the graph).
+
+## A bus network: IEEE 14
+
+The 14-bus system has a bridge (bus 8 hangs on bus 7), so λ = 1 and a single jammed link isolates a
+bus. Protecting K links, then the set-2 players of Section V on this graph (x0 drawn as
+`resgame compare` does).
+"""),
+    code("""
+bus = load_graph("ieee14")
+s2 = load_scenario("paper-fig1-set2")
+x0, rule = initial_state(s2, bus, load_graph(s2.graph), 0)
+bus_scen = dataclasses.replace(s2, name="set-2 players on ieee14", graph="ieee14", x0=tuple(x0))
+bus_rows = {}
+for k in (1, 2):
+    res = harden(bus, "protect", k, scenario=bus_scen)
+    bus_rows[k] = res
+    print(f"K = {k}: protect {res.best.links} ({res.status}; {res.classes} classes, {res.evaluated} evaluated, "
+          f"{res.pruned} excluded by bounds, {res.seconds:.1f} s)")
+    print("   column 0 before", res.baseline.column0()[:10], "…")
+    print("   column 0 after ", res.best.column0()[:10], "…")
+    print(f"   T* {res.baseline.consensus_time:.3f} -> {res.best.consensus_time:.3f}")
+"""),
+    md("""
+Protecting for the λ̂ profile is not protecting for consensus time. Unprotected, the set-2 attacker
+jams the bridge 7–8 and the defender restores it 2.08 time units later, so T* is the attack-free
+time; with the bridge protected the attacker jams the three links 6–11, 9–10, 10–11 instead (λ̂ = −2,
+two buses cut off) and keeps the defender busy for 6.2 time units. The consensus objective searches
+for that directly (no symmetry classes here: x0 is not symmetric):
+"""),
+    code("""
+best_t = harden(bus, "protect", 1, objective="consensus", scenario=bus_scen)
+print(f"T*-optimal protect {best_t.best.links} ({best_t.status}, {best_t.evaluated} choices): "
+      f"T* {best_t.baseline.consensus_time:.3f} -> {best_t.best.consensus_time:.3f}; column 0 {best_t.best.column0()[:8]} …")
+"""),
+    md("""
+No single protected link shortens consensus here: the unprotected equilibrium already ends within
+0.001 of the attack-free time, and the best protection for T* (6–11) only keeps it there.
+
+## Consensus-optimal weights
+
+The weights design on the graphs each scenario's equilibrium leaves (unit weights against optimised
+weights with the same total).
+"""),
+    code("""
+def weighted(scen, mat):
+    before = simulate(mat, scen.attacker, scen.defender, scen.x0, scen.epsilon, scen.horizon)
+    design = optimal_weights(mat.network, equilibrium_phases(before))
+    after = simulate(mat, scen.attacker, scen.defender, scen.x0, scen.epsilon, scen.horizon, weights=design.weights)
+    return before, design, after
+
+results = {}
+for scen in (load_scenario("paper-fig1-set1"), load_scenario("paper-fig1-set2"), bus_scen):
+    before, design, after = weighted(scen, lambda_hat_matrix(scen.graph))
+    results[scen.name] = (before, design, after)
+    print(f"{scen.name}: λ2 {design.lambda2_unit:.3f} -> {design.lambda2:.3f} over {len(design.phases)} connected phases "
+          f"({design.dropped} disconnected); T* {before.consensus_time:.3f} -> {after.consensus_time:.3f}; "
+          f"attack-free {before.consensus_time_attack_free:.3f} -> {after.consensus_time_attack_free:.3f}")
+"""),
+    code("""
+fig, ax = plt.subplots(1, 2, figsize=(11, 3.8))
+for k, res in bus_rows.items():
+    ax[0].step(range(len(res.best.column0())), res.best.column0(), where="post", label=f"protect {k}",
+               linestyle="--" if k == 1 else ":", linewidth=2.5 if k == 1 else 2)
+ax[0].step(range(len(res.baseline.column0())), res.baseline.column0(), where="post", color="k", label="as built", linewidth=1)
+ax[0].set_xlabel("jammed links m^A"); ax[0].set_ylabel("λ̂_G(m^A, 0)"); ax[0].set_title("ieee14: column 0")
+ax[0].legend()
+names = list(results)
+ax[1].bar([i - 0.2 for i in range(len(names))], [results[n][0].consensus_time for n in names], width=0.4, label="unit weights")
+ax[1].bar([i + 0.2 for i in range(len(names))], [results[n][2].consensus_time for n in names], width=0.4, label="SDP weights")
+ax[1].set_xticks(range(len(names)), [n.replace(" players on ", "\\non ") for n in names], fontsize=8)
+ax[1].set_ylabel("T* under the equilibrium"); ax[1].set_title("consensus time"); ax[1].legend()
+fig.tight_layout()
+"""),
+    md("""
+On both Section V scenarios the optimised weights shorten T* (1.510 → 1.267 and 4.009 → 3.887 with
+the same total weight). On ieee14 they do not: the SDP raises the worst λ₂ from 0.458 to 0.637, but
+λ₂ bounds the decay of the whole disagreement vector, while T* is the first time the spread of this
+particular x0 falls below ε, which depends on how x0 lies on the other eigenvectors; the attack
+phase is disconnected (λ₂ = 0 whatever the weights), so it cannot be helped at all. The weights
+maximise a guaranteed rate, not one run's T*; `resgame weights` prints both so that the user sees
+which one moved.
+"""),
+]
+
+chosen = set(sys.argv[2:])
+for name, cells in [
+    ("paper_section5", section5),
+    ("cost_thresholds", thresholds_nb),
+    ("large_graphs", large_nb),
+    ("hardening", hardening_nb),
+]:
+    if chosen and name not in chosen:
+        continue
     nb = nbformat.v4.new_notebook()
     nb.cells = cells
     nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}

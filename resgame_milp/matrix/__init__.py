@@ -122,6 +122,43 @@ def lambda_hat_matrix(
     return res
 
 
+def protected_lambda_hat_matrix(
+    graph: str | Path | nx.Graph | Network,
+    protected: Any,
+    method: str = "auto",
+    time_limit: float | None = None,
+) -> LambdaHatMatrix:
+    """λ̂_G when the edges ``protected`` (node-label pairs or edge indices) cannot be attacked
+    (docs/theory.md, "Protected edges"): rows m^A = 0..|E| − |P|, witnesses whose attacks avoid P.
+    Enumeration up to :data:`AUTO_ENUMERATE_MAX_EDGES` edges (``method="auto"``), else the protected
+    MILP engine (:mod:`.milp.protected`). Not cached: the cache is keyed by the graph alone.
+
+    >>> m = protected_lambda_hat_matrix("cycle:4", [(0, 1)])
+    >>> m.max_attack, [int(x) for x in m.values[:, 0]]  # one jammed edge of C4 leaves a path
+    (3, [2, 1, -1, -2])
+    """
+    from ..graphs import edge_indices
+
+    if method not in METHODS:
+        raise InputError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
+    net = load_graph(graph)
+    idx = edge_indices(net, protected, "protected")
+    if not idx:
+        return lambda_hat_matrix(net, method=method, time_limit=time_limit)
+    rows = net.m - len(idx) + 1
+    if rows * rows > MAX_FULL_ENTRIES:
+        raise InputError(
+            f"λ̂_G of {net.name} with {len(idx)} protected edges has {rows * rows:,} entries; at most {MAX_FULL_ENTRIES:,}"
+        )
+    if method == "auto":
+        method = "enumerate" if net.m <= AUTO_ENUMERATE_MAX_EDGES else "milp"
+    if method == "enumerate":
+        return enumerate_matrix(net, protected=idx)
+    from .milp.protected import protected_matrix
+
+    return protected_matrix(net, idx, time_limit=time_limit)
+
+
 def load_matrix_file(path: str | Path) -> LambdaHatMatrix:
     """Read a matrix saved with ``resgame matrix --format json``: parsed strictly
     (:func:`~.result.from_json`) and checked with :func:`~.result.validate_matrix`, the validator

@@ -73,8 +73,11 @@ def removal_values(net: Network) -> np.ndarray:
     return np.where(comps > 1, -(comps - 1), dist).astype(np.int16)
 
 
-def enumerate_matrix(net: Network, max_edges: int = MAX_EDGES) -> LambdaHatMatrix:
+def enumerate_matrix(net: Network, max_edges: int = MAX_EDGES, protected: tuple[int, ...] = ()) -> LambdaHatMatrix:
     """λ̂_G by exhaustive enumeration, with witnesses for every entry.
+
+    ``protected`` edges cannot be attacked (docs/theory.md, "Protected edges"): the minimum of
+    eq. (lam) runs over attack sets of the other edges only, rows m^A = 0..|E| − |P|.
 
     Raises
     ------
@@ -91,16 +94,19 @@ def enumerate_matrix(net: Network, max_edges: int = MAX_EDGES) -> LambdaHatMatri
     masks = np.arange(size, dtype=np.int64)
     w = removal_values(net)
     pop = _popcount(masks)
-    by_size = [np.flatnonzero(pop == a) for a in range(m + 1)]
+    shield = sum(1 << e for e in set(protected))
+    top = m - len(set(protected))  # the largest attack
+    allowed = (masks & shield) == 0
+    by_size = [np.flatnonzero((pop == a) & allowed) for a in range(top + 1)]
     neg = np.int16(-(net.n + 5))
-    lower = np.zeros((m + 1, m + 1), dtype=np.int64)
-    status = np.full((m + 1, m + 1), "", dtype=object)
-    found = WitnessBuilder(m, m + 1)
-    joint = WitnessBuilder(m, m + 1)
-    j_value = np.zeros((m + 1, m + 1), dtype=np.int64)
+    lower = np.zeros((top + 1, top + 1), dtype=np.int64)
+    status = np.full((top + 1, top + 1), "", dtype=object)
+    found = WitnessBuilder(m, top + 1, protected)
+    joint = WitnessBuilder(m, top + 1, protected)
+    j_value = np.zeros((top + 1, top + 1), dtype=np.int64)
     col0 = np.array([int(w[idx].min()) for idx in by_size])
     joint_sets = [idx[w[idx] == col0[a]] for a, idx in enumerate(by_size)]
-    for r in range(m + 1):
+    for r in range(top + 1):
         keep = pop == r
         h = np.where(keep, w, neg).astype(np.int16)
         arg = np.where(keep, masks, -1).astype(np.int64)
@@ -110,7 +116,7 @@ def enumerate_matrix(net: Network, max_edges: int = MAX_EDGES) -> LambdaHatMatri
             better = hv[:, 0, :] > hv[:, 1, :]
             hv[:, 1, :] = np.where(better, hv[:, 0, :], hv[:, 1, :])
             av[:, 1, :] = np.where(better, av[:, 0, :], av[:, 1, :])
-        for a in range(r, m + 1):
+        for a in range(r, top + 1):
             d = a - r
             idx = by_size[a]
             vals = h[idx]
@@ -135,4 +141,5 @@ def enumerate_matrix(net: Network, max_edges: int = MAX_EDGES) -> LambdaHatMatri
         joint_values=j_value,
         method="enumerate",
         stats={"seconds": time.perf_counter() - t0, "subsets": size},
+        protected=tuple(sorted(set(protected))),
     )

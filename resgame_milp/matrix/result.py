@@ -13,6 +13,7 @@ witness; anything else (``"time_limit"``, ``"interrupted"``) carries proven boun
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -55,6 +56,9 @@ class LambdaHatMatrix:
         The engine that produced it.
     stats : dict
         Solve statistics (time, subproblems, ...).
+    protected : tuple of int
+        Edges the attacker cannot jam (``harden --protect``; docs/theory.md, "Protected edges").
+        Attacks are subsets of the other edges, so the complete matrix has |E| − |P| + 1 rows.
     """
 
     network: Network
@@ -66,6 +70,12 @@ class LambdaHatMatrix:
     joint_values: np.ndarray | None = None
     method: str = "enumerate"
     stats: Mapping[str, Any] = field(default_factory=dict)
+    protected: tuple[int, ...] = ()
+
+    @property
+    def attackable(self) -> int:
+        """|E| − |P|: the largest attack there is (every edge unless some are protected)."""
+        return self.network.m - len(self.protected)
 
     @property
     def size(self) -> int:
@@ -84,8 +94,8 @@ class LambdaHatMatrix:
 
     @property
     def is_complete(self) -> bool:
-        """Every row m^A = 0..|E| is held."""
-        return self.rows == self.network.m + 1
+        """Every row m^A = 0..|E| − |P| is held."""
+        return self.rows == self.attackable + 1
 
     def _tri(self) -> np.ndarray:
         return np.tril(np.ones((self.rows, self.rows), dtype=bool))
@@ -105,7 +115,7 @@ class LambdaHatMatrix:
         """The exact matrix (raises if it is truncated or any entry is only bounded)."""
         if not self.is_complete:
             raise InputError(
-                f"λ̂_G is truncated to rows m^A <= {self.max_attack} of {self.network.m}; this needs the whole matrix "
+                f"λ̂_G is truncated to rows m^A <= {self.max_attack} of {self.attackable}; this needs the whole matrix "
                 "(rerun without --max-attack)"
             )
         return self.values_up_to(self.max_attack)
@@ -133,7 +143,9 @@ class LambdaHatMatrix:
         def cut(t: WitnessTable | None) -> WitnessTable | None:
             if t is None:
                 return None
-            return WitnessTable(t.m, t.attack_sets, t.recovery_sets, t.attack_ref[:r, :r], t.recovery_ref[:r, :r])
+            return WitnessTable(
+                t.m, t.attack_sets, t.recovery_sets, t.attack_ref[:r, :r], t.recovery_ref[:r, :r], t.protected
+            )
 
         return LambdaHatMatrix(
             network=self.network,
@@ -145,6 +157,7 @@ class LambdaHatMatrix:
             joint_values=None if self.joint_values is None else self.joint_values[:r, :r],
             method=self.method,
             stats={**self.stats, "max_attack": k},
+            protected=self.protected,
         )
 
     def game_values(self, beta_attack: float) -> np.ndarray:
@@ -155,12 +168,12 @@ class LambdaHatMatrix:
         if self.is_complete:
             return self.values
         # at least one row of attacks: a game needs M >= 1 even when no attack can pay
-        need = min(self.network.m, max(1, int(np.floor((self.network.n - 1) / float(beta_attack)))))
+        need = min(self.attackable, max(1, int(np.floor((self.network.n - 1) / float(beta_attack)))))
         if self.max_attack < need:
             raise InputError(
                 f"this λ̂_G holds rows m^A <= {self.max_attack}, but with β^A = {beta_attack:g} an attack of up to "
                 f"{need} edges can pay (λ̂ ≥ −(n − 1) = {1 - self.network.n}, each attacked edge costs β^A): "
-                f"the game needs --max-attack {need}" + (" (the whole matrix)" if need == self.network.m else "")
+                f"the game needs --max-attack {need}" + (" (the whole matrix)" if need == self.attackable else "")
             )
         return self.values_up_to(self.max_attack)
 
@@ -222,6 +235,8 @@ class LambdaHatMatrix:
             "edges": [list(e) for e in self.network.edge_labels()],
             "stats": dict(self.stats),
         }
+        if self.protected:
+            doc["protected"] = [list(e) for e in self.network.edge_labels(self.protected)]
         if witnesses == "compact":
             doc["witnesses"] = self.witnesses.to_json()
             if self.joint is not None and self.joint_values is not None:
@@ -385,9 +400,24 @@ def from_json(data: Any) -> LambdaHatMatrix:
         raise InputError("matrix document: 'graph' must be an object with 'edges'")
     name = g.get("name", "graph")
     net = as_network(_edge_pairs(g.get("edges"), "graph.edges"), name=name if isinstance(name, str) else "graph")
-    k = data.get("max_attack", net.m)
-    if isinstance(k, bool) or not isinstance(k, int) or not 0 <= k <= net.m:
-        raise InputError(f"matrix document: 'max_attack' must be an integer in 0..{net.m}, got {k!r}")
+    index = {e: i for i, e in enumerate(net.edge_labels())}
+
+    def idx(edges: Any, where: str) -> Witness:
+        out = []
+        for u, v in _edge_pairs(edges, where):
+            if (u, v) in index:
+                out.append(index[(u, v)])
+            elif (v, u) in index:
+                out.append(index[(v, u)])
+            else:
+                raise InputError(f"matrix document: {where} names an edge {u!r}-{v!r} that is not in the graph")
+        return tuple(sorted(out))
+
+    protected = idx(data["protected"], "protected") if data.get("protected") is not None else ()
+    top = net.m - len(set(protected))
+    k = data.get("max_attack", top)
+    if isinstance(k, bool) or not isinstance(k, int) or not 0 <= k <= top:
+        raise InputError(f"matrix document: 'max_attack' must be an integer in 0..{top}, got {k!r}")
     size = k + 1
     lower = _int_grid(data.get("lower"), "lower", size)
     upper = _int_grid(data.get("upper"), "upper", size)
@@ -405,18 +435,6 @@ def from_json(data: Any) -> LambdaHatMatrix:
             allowed = STATUSES if d <= a else ("",)
             if not isinstance(x, str) or x not in allowed:
                 raise InputError(f"matrix document: status ({a},{d}) must be one of {list(allowed)}, got {x!r}")
-    index = {e: i for i, e in enumerate(net.edge_labels())}
-
-    def idx(edges: Any, where: str) -> Witness:
-        out = []
-        for u, v in _edge_pairs(edges, where):
-            if (u, v) in index:
-                out.append(index[(u, v)])
-            elif (v, u) in index:
-                out.append(index[(v, u)])
-            else:
-                raise InputError(f"matrix document: {where} names an edge {u!r}-{v!r} that is not in the graph")
-        return tuple(sorted(out))
 
     raw = data.get("witnesses")
     joint = joint_values = None
@@ -453,6 +471,10 @@ def from_json(data: Any) -> LambdaHatMatrix:
             joint, joint_values = witnesses_from_entries(net.m, size, j_att, j_rec), jv
     else:
         raise InputError("matrix document: 'witnesses' must be a compact table, a list or absent")
+    if protected:  # the padding rule skips protected edges
+        table = dataclasses.replace(table, protected=tuple(sorted(set(protected))))
+        if joint is not None:
+            joint = dataclasses.replace(joint, protected=tuple(sorted(set(protected))))
     method = data.get("method", "json")
     stats = data.get("stats", {})
     return LambdaHatMatrix(
@@ -465,6 +487,7 @@ def from_json(data: Any) -> LambdaHatMatrix:
         joint_values=joint_values,
         method=method if isinstance(method, str) else "json",
         stats=stats if isinstance(stats, dict) else {},
+        protected=tuple(sorted(set(protected))),
     )
 
 
@@ -495,9 +518,10 @@ def validate_matrix(result: LambdaHatMatrix, require_witnesses: bool = False) ->
     m = rows - 1  # the last row held (|E| unless truncated)
     lo, hi, st = result.lower, result.upper, result.status
     _require(
-        lo.shape == hi.shape == st.shape == (rows, rows) and rows <= net.m + 1,
-        f"matrix shape must be square with at most |E|+1 = {net.m + 1} rows",
+        lo.shape == hi.shape == st.shape == (rows, rows) and rows <= result.attackable + 1,
+        f"matrix shape must be square with at most |E|-|P|+1 = {result.attackable + 1} rows",
     )
+    shielded = frozenset(result.protected)
     lam_g = edge_connectivity(net.n, net.edges)
     # λ̂ of each distinct remaining edge set once; max-flows only where the bound
     # min(λ(G), min degree) does not settle it (connectivity.lambda_hat_within)
@@ -527,6 +551,7 @@ def validate_matrix(result: LambdaHatMatrix, require_witnesses: bool = False) ->
             if w is not None:
                 att, rec = w
                 _require(len(set(att)) == a, f"witness at ({a},{d}) attacks {len(set(att))} edges, not {a}")
+                _require(not shielded & set(att), f"witness at ({a},{d}) attacks a protected edge")
                 _require(len(set(rec)) == d and set(rec) <= set(att), f"bad recovery witness at ({a},{d})")
                 got = value_after(att, rec)
                 if st[a, d] == OPTIMAL:

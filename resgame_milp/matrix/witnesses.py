@@ -4,7 +4,7 @@ An entry (a, d) refers to one stored *attack sequence* and one stored *recovery 
 indices in the canonical order). Its witness is read off them by the padding rule:
 
 * attack E^A: the first a edges of the attack sequence, then the lowest-index edges not yet in it
-  until there are a;
+  until there are a (never a protected edge: ``harden --protect``);
 * recovery E^D: the first d edges of the recovery sequence that lie in E^A, then the
   lowest-index edges of E^A not yet in it until there are d.
 
@@ -24,7 +24,7 @@ import numpy as np
 #: The padding rule in words, written into JSON documents.
 RULE = (
     "attack = the first a edges of attack_sets[attack_index[a][d]], padded with the lowest-index "
-    "edges not in it up to a; recovery = its first d edges that are attacked, padded with the "
+    "unprotected edges not in it up to a; recovery = its first d edges that are attacked, padded with the "
     "lowest-index attacked edges not in it up to d; -1 = no witness"
 )
 
@@ -56,6 +56,7 @@ class WitnessTable:
     """Distinct sequences and per-entry references (module docstring).
 
     ``attack_ref`` and ``recovery_ref`` have the matrix's shape (rows × rows); −1 = no witness.
+    ``protected`` edges are never used to pad an attack.
     """
 
     m: int
@@ -63,6 +64,7 @@ class WitnessTable:
     recovery_sets: tuple[np.ndarray, ...]
     attack_ref: np.ndarray
     recovery_ref: np.ndarray
+    protected: tuple[int, ...] = ()
 
     def get(self, a: int, d: int) -> tuple[tuple[int, ...], tuple[int, ...]] | None:
         """(E^A, E^D) of entry (a, d), or None."""
@@ -71,7 +73,8 @@ class WitnessTable:
         i, j = int(self.attack_ref[a, d]), int(self.recovery_ref[a, d])
         if i < 0 or j < 0:
             return None
-        attack = padded(self.attack_sets[i], a, range(self.m))
+        free = range(self.m) if not self.protected else sorted(set(range(self.m)) - set(self.protected))
+        attack = padded(self.attack_sets[i], a, free)
         return attack, padded(self.recovery_sets[j], d, attack)
 
     def has(self, a: int, d: int) -> bool:
@@ -101,8 +104,9 @@ class WitnessTable:
 class WitnessBuilder:
     """Collects witnesses entry by entry, storing each distinct sequence once."""
 
-    def __init__(self, m: int, rows: int):
+    def __init__(self, m: int, rows: int, protected: Sequence[int] = ()):
         self.m = m
+        self.protected = tuple(sorted(set(protected)))
         self._att: dict[bytes, int] = {}
         self._rec: dict[bytes, int] = {}
         self.attack_sets: list[np.ndarray] = []
@@ -131,7 +135,12 @@ class WitnessBuilder:
 
     def table(self) -> WitnessTable:
         return WitnessTable(
-            self.m, tuple(self.attack_sets), tuple(self.recovery_sets), self.attack_ref, self.recovery_ref
+            self.m,
+            tuple(self.attack_sets),
+            tuple(self.recovery_sets),
+            self.attack_ref,
+            self.recovery_ref,
+            self.protected,
         )
 
 

@@ -165,6 +165,7 @@ def _witnesses(
     exact: np.ndarray,
     lam: int,
     stats: dict,
+    avoid: set[int] | None = None,
 ) -> WitnessTable:
     """A witness for every exact entry, stored compactly (matrix/witnesses.py).
 
@@ -178,12 +179,13 @@ def _witnesses(
     * v = λ: any a edges (the lowest-index ones); the fewest restorations for λ-connectivity.
 
     The attack sequences are the levels' stored attacks, shared by every a they serve; the
-    recovery sequences depend on the padded attack, one per (a, band).
+    recovery sequences depend on the padded attack, one per (a, band). Attacks are padded with
+    edges outside ``avoid`` (the protected edges, which no attack may contain).
     """
     eg = EdgeGraph(net)
     m = net.m
     rows = lower.shape[0]
-    build = WitnessBuilder(m, rows)
+    build = WitnessBuilder(m, rows, sorted(avoid or ()))
     cuts: dict[int, list[list[int]]] = {t: list(states[t - 1]["cuts"]) for t in range(1, lam + 1)}
     for a in range(rows):
         # entries sharing a witness: the whole column-0 band (v < 0: one attack, one list of
@@ -203,7 +205,7 @@ def _witnesses(
                 base = states[int(src[v, a])]["attack"][int(d_lo[v, a])]  # τ = D_v(a) + 1
             else:
                 base = []
-            att = _pad(base, a, m)
+            att = _pad(base, a, m, avoid)
             amask = np.zeros(m, dtype=bool)
             amask[att] = True
             if v < 0:

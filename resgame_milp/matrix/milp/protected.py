@@ -1,0 +1,141 @@
+"""λ̂_G when some edges cannot be attacked (``harden --protect``; docs/theory.md, "Protected edges").
+
+With a protected set P the minimum of eq. (lam) runs over attacks A ⊆ E \\ P only. Every fact the
+level scheme uses still holds with that restriction (the proofs in docs/theory.md only ever
+remove edges from an attack or pick the attack's own edges), except the shortcuts that read
+an attack off a minimum cut: α_t(1) = λ − t (F1), pendant peeling, the k-cut dynamic programme and
+graph automorphisms all assume that every edge can be attacked. This engine therefore solves
+each level by plain row generation on the covering MILP of F6 with the protected columns fixed
+to zero:
+
+    α_t^P(τ) = min Σ y_e  s.t.  y(S) ≥ τ for every (t+1)-certificate S,  y_e = 0 on P,
+
+exact separation by :func:`.levels.exact_restore` (ρ_t of the master's attack, with the
+certificate it leaves as the new row). A level ends at τ_max = ρ_t(E \\ P), the most
+restorations an attack of every free edge forces: beyond it no attack exists (α = ∞). It is
+meant for the graphs ``harden`` evaluates (tens of edges); the unprotected engine
+(:func:`.milp_matrix`) stays the fast path when P is empty.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Any
+
+import numpy as np
+
+from ...graphs import Network
+from ..result import OPTIMAL, LambdaHatMatrix
+from .graphops import EdgeGraph
+from .highs import INFEASIBLE, CoverMaster
+from .levels import exact_restore, minimalise, new_level_state
+
+
+def _remaining(deadline: float | None) -> float | None:
+    return None if deadline is None else deadline - time.time()
+
+
+def solve_protected_level(
+    eg: EdgeGraph, t: int, shield: np.ndarray, state: dict[str, Any], deadline: float | None
+) -> None:
+    """Level t with the edges in ``shield`` unattackable (mutates ``state``, the format of
+    :func:`.levels.new_level_state`; "pending" keeps a proven lower bound when time runs out)."""
+    k = t + 1
+    stats = state["stats"]
+    t0 = time.perf_counter()
+    if k > 1 and not state["cuts"]:
+        state["cuts"] = [[v] for v in range(eg.n)]
+    free = ~shield
+    status, tau_max, _, _ = exact_restore(eg, free, k, state["cuts"], deadline, stats)
+    if status != OPTIMAL:
+        return
+    master = CoverMaster(eg.m)
+    master.set_fixings(np.zeros(0, dtype=np.int64), np.flatnonzero(shield))
+    try:
+        while len(state["alpha"]) < tau_max:
+            tau = len(state["alpha"]) + 1
+            lb = max(tau, state["alpha"][-1] + 1 if state["alpha"] else 0)  # ρ_t(A) ≤ |A|; α strictly increasing
+            master.set_targets(tau, lb)
+            while True:
+                rem = _remaining(deadline)
+                if rem is not None and rem <= 0:
+                    state["pending"] = {"tau": tau, "lower": lb}
+                    return
+                sol = master.solve(True, rem)
+                stats["master"] += 1
+                if sol.status == INFEASIBLE:  # cannot happen for τ ≤ τ_max: a bug, never a silent value
+                    raise RuntimeError(
+                        f"protected level {t}: no attack forces {tau} restorations, but τ_max = {tau_max}"
+                    )
+                if sol.status != OPTIMAL:
+                    bound = sol.bound if math.isfinite(sol.bound) else lb
+                    state["pending"] = {"tau": tau, "lower": max(lb, math.ceil(bound - 1e-6))}
+                    return
+                attacked = (sol.x > 0.5) & free
+                status, rho, rmask, _ = exact_restore(eg, attacked, k, state["cuts"], deadline, stats)
+                stats["separations"] += 1
+                if status != OPTIMAL:
+                    state["pending"] = {"tau": tau, "lower": max(lb, round(sol.objective))}
+                    return
+                if rho >= tau:  # the master is a relaxation, so its optimum is α_t^P(τ)
+                    att = np.flatnonzero(attacked).tolist()
+                    state["alpha"], state["attack"], state["restore"] = (
+                        [*state["alpha"], len(att)],
+                        [*state["attack"], att],
+                        [*state["restore"], np.flatnonzero(rmask).tolist()],
+                    )
+                    state["pending"] = None
+                    break
+                # (E \ A) ∪ R is a k-certificate meeting A in ρ < τ edges: a violated row
+                cert = minimalise(eg, ~attacked | rmask, k, attacked)
+                state["pool"].append(np.flatnonzero(cert).tolist())
+                master.add([np.flatnonzero(cert).astype(np.int32)])
+        state["done"] = True
+    finally:
+        stats["seconds"] = stats.get("seconds", 0.0) + time.perf_counter() - t0
+
+
+def protected_matrix(net: Network, protected: tuple[int, ...], time_limit: float | None = None) -> LambdaHatMatrix:
+    """Exact λ̂_G with the edges ``protected`` unattackable, rows m^A = 0..|E| − |P|, witnesses
+    for every exact entry (their attacks avoid P); bounds and status "time_limit" otherwise."""
+    from . import _staircases, _values, _witnesses
+
+    t0 = time.perf_counter()
+    deadline = None if time_limit is None else time.time() + time_limit
+    eg = EdgeGraph(net)
+    lam = eg.edge_connectivity()
+    m = net.m
+    shield = np.zeros(m, dtype=bool)
+    shield[list(protected)] = True
+    top = int(m - shield.sum())
+    states = []
+    for t in range(lam):
+        st = new_level_state(t)
+        solve_protected_level(eg, t, shield, st, deadline)
+        states.append(st)
+    d_lo, d_hi, src = _staircases(states, m, lam)
+    rows = top + 1
+    below = np.tril(np.ones((rows, rows), dtype=bool))
+    lower = np.where(below, np.maximum(_values(d_hi, rows, lam), 1 - net.n), 0)
+    upper = np.where(below, np.minimum(_values(d_lo, rows, lam), lam), 0)
+    status = np.where(lower == upper, OPTIMAL, "time_limit").astype(object)
+    status[~below] = ""
+    exact = status == OPTIMAL
+    table = _witnesses(net, states, d_lo, src, lower, exact, lam, {"augment": 0}, avoid=set(protected))
+    stats = {
+        "seconds": time.perf_counter() - t0,
+        "lambda": lam,
+        "levels": [{"alpha": list(st["alpha"]), "done": st["done"], "master": st["stats"]["master"]} for st in states],
+        "protected": len(set(protected)),
+    }
+    return LambdaHatMatrix(
+        network=net,
+        lower=lower,
+        upper=upper,
+        status=status,
+        witnesses=table,
+        method="milp-protected",
+        stats=stats,
+        protected=tuple(sorted(set(protected))),
+    )

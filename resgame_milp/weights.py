@@ -1,0 +1,168 @@
+"""Consensus-optimal link weights for the graphs the equilibrium leaves (beyond the paper).
+
+During a repeated game the agents run ẋ = −L_w(t)x on a few graphs only: G between attacks,
+G − E^A while the attack is unanswered and G − E^A + E^D after the recovery (one pair per game
+record of :func:`~resgame_milp.simulation.simulate`). The spread decays at least as fast as
+exp(−λ₂(L_w(H)) t) on a connected phase H (λ₂ = algebraic connectivity; M. Fiedler, "Algebraic
+connectivity of graphs", Czech. Math. J. 23 (1973)), so weights w ≥ 0 on the links with a total
+budget B that maximise the smallest λ₂ over the connected phases speed up consensus in the
+worst phase. That is the semidefinite programme
+
+    maximise s  subject to  Qᵀ L_w(H) Q ⪰ s I  for every connected phase H,  Σ_e w_e = B,  w ≥ 0,
+
+with Q an orthonormal basis of 1^⊥ (L_w(H) = Σ_{e ∈ H} w_e b_e b_eᵀ is linear in w, and its
+eigenvalues on 1^⊥ are λ₂ ≤ ... ≤ λ_n), in the spirit of S. Boyd, "Convex optimization of graph
+Laplacian eigenvalues", ICM 2006. A phase that is disconnected has λ₂ = 0 whatever the weights
+and is left out (reported). The default budget B = |E| makes the unit weights of the paper one
+feasible point, so the optimum is never worse than them in this measure.
+
+cvxpy (``pip install "resgame_milp[design]"``: cvxpy-base with the Clarabel interior-point
+solver) states and solves it; docs/design.md says why this is the one place cvxpy is used.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .consensus import laplacian
+from .errors import InputError
+from .graphs import Network
+
+
+def algebraic_connectivity(n: int, edges: Sequence[tuple[int, int]], weights: Sequence[float] | None = None) -> float:
+    """λ₂ of the (weighted) Laplacian, by a dense symmetric eigensolver (0 when disconnected)."""
+    if n < 2:
+        return 0.0
+    vals = np.linalg.eigvalsh(laplacian(n, edges, weights))
+    return float(max(vals[1], 0.0))
+
+
+@dataclass(frozen=True)
+class WeightDesign:
+    """The optimum of the SDP (module docstring).
+
+    ``weights`` follow the canonical edge order of ``network``; ``lambda2`` is the smallest λ₂ over
+    ``phases`` under them, recomputed by an eigensolver (not the solver's own value), and
+    ``lambda2_unit`` the same for unit weights. ``dropped`` counts the disconnected phases."""
+
+    network: Network
+    weights: tuple[float, ...]
+    budget: float
+    phases: tuple[tuple[int, ...], ...]
+    lambda2: float
+    lambda2_unit: float
+    solver_value: float
+    dropped: int
+    status: str
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "budget": self.budget,
+            "weights": {f"{u}-{v}": w for (u, v), w in zip(self.network.edge_labels(), self.weights, strict=True)},
+            "phases": len(self.phases),
+            "dropped_disconnected_phases": self.dropped,
+            "lambda2_min": self.lambda2,
+            "lambda2_min_unit_weights": self.lambda2_unit,
+            "solver_value": self.solver_value,
+            "status": self.status,
+        }
+
+
+def _require_cvxpy() -> Any:
+    try:
+        import cvxpy as cp
+    except ImportError:
+        raise InputError(
+            'the weights design needs cvxpy: pip install "resgame_milp[design]" (cvxpy-base and Clarabel)'
+        ) from None
+    return cp
+
+
+def optimal_weights(net: Network, phases: Sequence[Sequence[int]], budget: float | None = None) -> WeightDesign:
+    """Solve the SDP of the module docstring for the phase graphs ``phases`` (edge-index sets of
+    ``net``; G itself is always included). ``budget`` defaults to |E|.
+
+    >>> from resgame_milp.graphs import load_graph
+    >>> d = optimal_weights(load_graph("path:3"), [])  # one phase, G: both links equally
+    >>> [round(w, 3) for w in d.weights], round(d.lambda2, 3)
+    ([1.0, 1.0], 1.0)
+    """
+    from .connectivity import components
+
+    cp = _require_cvxpy()
+    b = float(net.m if budget is None else budget)
+    if not (math.isfinite(b) and 0 < b <= 1e6):
+        raise InputError(f"budget must be in (0, 1e6], got {budget}")
+    allp = {tuple(range(net.m))}
+    for p in phases:
+        idx = tuple(sorted({int(e) for e in p}))
+        if any(not 0 <= e < net.m for e in idx):
+            raise InputError(f"phase edge indices must be in 0..{net.m - 1}")
+        allp.add(idx)
+    connected = []
+    dropped = 0
+    for p in sorted(allp, key=lambda x: (-len(x), x)):
+        c, _ = components(net.n, [net.edges[e] for e in p])
+        if c == 1:
+            connected.append(p)
+        else:
+            dropped += 1
+    n = net.n
+    # orthonormal basis of 1^⊥: the last n − 1 columns of a Householder-completed basis
+    q, _ = np.linalg.qr(np.c_[np.ones(n), np.eye(n)[:, : n - 1]])
+    basis = q[:, 1:]
+    w = cp.Variable(net.m, nonneg=True)
+    s = cp.Variable()
+    cons = [cp.sum(w) == b]
+    for p in connected:
+        inc = np.zeros((n, len(p)))
+        for j, e in enumerate(p):
+            u, v = net.edges[e]
+            inc[u, j], inc[v, j] = 1.0, -1.0
+        proj = basis.T @ inc  # (n−1) × |p|
+        lap = proj @ cp.diag(w[list(p)]) @ proj.T
+        cons.append((lap + lap.T) / 2 - s * np.eye(n - 1) >> 0)
+    prob = cp.Problem(cp.Maximize(s), cons)
+    prob.solve(solver=cp.CLARABEL)
+    if prob.status not in ("optimal", "optimal_inaccurate") or w.value is None:
+        raise RuntimeError(f"the weights SDP ended with status {prob.status!r}")
+    # interior-point solutions are accurate to about 1e-8: weights that small are zeros, and the
+    # rest is rescaled to the exact budget
+    weights = np.clip(np.asarray(w.value, dtype=float), 0.0, None)
+    weights[weights < 1e-6 * b] = 0.0
+    weights *= b / weights.sum()
+
+    def worst(ws: Sequence[float] | None) -> float:
+        return min(
+            algebraic_connectivity(n, [net.edges[e] for e in p], None if ws is None else [ws[e] for e in p])
+            for p in connected
+        )
+
+    return WeightDesign(
+        network=net,
+        weights=tuple(float(x) for x in weights),
+        budget=b,
+        phases=tuple(connected),
+        lambda2=worst(weights.tolist()),
+        lambda2_unit=worst(None) * b / net.m,  # unit weights scaled to the same budget
+        solver_value=float(s.value),
+        dropped=dropped,
+        status=str(prob.status),
+    )
+
+
+def equilibrium_phases(sim: Any) -> list[tuple[int, ...]]:
+    """The phase graphs of a simulation (edge-index sets): G − E^A and G − E^A + E^D per game."""
+    net = sim.matrix.network
+    out = set()
+    for g in sim.games:
+        gone_a = set(g.attacked_edges)
+        gone_d = gone_a - set(g.recovered_edges)
+        out.add(tuple(e for e in range(net.m) if e not in gone_a))
+        out.add(tuple(e for e in range(net.m) if e not in gone_d))
+    return sorted(out)
