@@ -479,6 +479,11 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         print(_games_table(sim))
         for line in _consensus_lines(sim):
             print(line)
+        if scen.weights is not None:  # the same run with every weight 1, for comparison
+            from .simulation import simulate
+
+            unit = simulate(sim.matrix, scen.attacker, scen.defender, scen.x0, scen.epsilon, sim.params["horizon"])
+            print(f"with the scenario's [weights]; every weight 1 instead: T* = {_fmt_short(unit.consensus_time)}")
     return 0
 
 

@@ -223,6 +223,20 @@ def test_harden_consensus_objective_equals_brute_force():
     assert res.ties == sum(1 for t in times if t == min(times))
 
 
+def test_harden_add_consensus_objective_equals_brute_force():
+    scen = load_scenario("paper-path4")
+    net = load_graph(scen.graph)
+    res = harden(net, "add", 1, objective="consensus", scenario=scen, get_matrix=_get)
+    times = {}
+    for u, v in [(0, 2), (0, 3), (1, 3)]:
+        net2 = as_network([*net.edges, (u, v)])
+        sim = simulate(_get(net2), scen.attacker, scen.defender, scen.x0, scen.epsilon)
+        times[(net.labels[u], net.labels[v])] = sim.consensus_time
+    best = min(times.values())
+    assert res.optimal and res.best.consensus_time == pytest.approx(best)
+    assert times[res.best.links[0]] == best
+
+
 def test_harden_input_errors():
     net = load_graph("paper-fig1")
     with pytest.raises(ValueError, match="k .* must be an integer >= 1"):
@@ -331,6 +345,9 @@ def test_weights_improve_consensus_on_the_fig1_scenario(tmp_path, capsys):
     assert main(["simulate", str(text), "--format", "json", "--no-cache"]) == 0
     doc = json.loads(capsys.readouterr().out)
     assert doc["consensus_time"] == pytest.approx(after.consensus_time, rel=1e-5)
+    assert main(["simulate", str(text), "--no-cache"]) == 0
+    out = capsys.readouterr().out
+    assert f"every weight 1 instead: T* = {before.consensus_time:.4g}" in out
 
 
 def test_weights_input_errors(tmp_path, capsys):
