@@ -73,6 +73,16 @@ def test_protected_milp_equals_enumeration_on_random_graphs():
     assert seen == {"tree", "other"}
 
 
+def test_protected_milp_row_generation_for_column0(monkeypatch):
+    """Level 0 without the contracted-graph DP (what wide graphs use) against enumeration."""
+    import resgame_milp.matrix.milp.protected as prot
+
+    monkeypatch.setattr(prot, "column0_contracted", lambda eg, shield, state: False)
+    for net, p in _random_cases(9, 30, 10):
+        got = prot.protected_matrix(net, p)
+        assert np.array_equal(got.values, enumerate_matrix(net, protected=p).values), (net.edges, p)
+
+
 @pytest.mark.parametrize("spec", ["complete:5", "petersen", "grid:3x3", "cycle:6"])
 def test_protected_milp_on_named_graphs(spec):
     net = load_graph(spec)

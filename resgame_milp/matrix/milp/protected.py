@@ -11,7 +11,8 @@ to zero:
     α_t^P(τ) = min Σ y_e  s.t.  y(S) ≥ τ for every (t+1)-certificate S,  y_e = 0 on P,
 
 exact separation by :func:`.levels.exact_restore` (ρ_t of the master's attack, with the
-certificate it leaves as the new row). A level ends at τ_max = ρ_t(E \\ P), the most
+certificate it leaves as the new row), except level 0 when the frontier DP applies to the
+contracted multigraph G/P (:func:`column0_contracted`). A level ends at τ_max = ρ_t(E \\ P), the most
 restorations an attack of every free edge forces: beyond it no attack exists (α = ∞). It is
 meant for the graphs ``harden`` evaluates (tens of edges); the unprotected engine
 (:func:`.milp_matrix`) stays the fast path when P is empty.
@@ -36,6 +37,47 @@ def _remaining(deadline: float | None) -> float | None:
     return None if deadline is None else deadline - time.time()
 
 
+def column0_contracted(eg: EdgeGraph, shield: np.ndarray, state: dict[str, Any]) -> bool:
+    """Level 0 with protected edges by the frontier DP on G/P (docs/theory.md, "Protected edges"):
+    an attack avoiding P leaves k components iff it contains every edge between the parts of a
+    partition into k parts that no protected edge crosses, i.e. a k-way cut of the multigraph G/P
+    (protected edges contracted, parallel edges kept, loops dropped). False when the DP does not
+    apply (too wide); the caller then uses row generation."""
+    from ...graphs import Network
+    from .column0_dp import column0_by_dp
+    from .graphops import UnionFind
+
+    uf = UnionFind(eg.n)
+    for e in np.flatnonzero(shield):
+        uf.union(int(eg.u[e]), int(eg.v[e]))
+    roots = sorted({uf.find(v) for v in range(eg.n)})
+    comp = {r: i for i, r in enumerate(roots)}
+    cu = [comp[uf.find(int(x))] for x in eg.u]
+    cv = [comp[uf.find(int(x))] for x in eg.v]
+    keep = [e for e in range(eg.m) if not shield[e] and cu[e] != cv[e]]
+    if len(roots) == 1:  # P connects G: no attack disconnects it
+        state["alpha"], state["attack"], state["restore"], state["done"] = [], [], [], True
+        return True
+    # a Network built directly, not through as_network: G/P has parallel edges, which the DP
+    # handles one by one (each is cut or kept), and as_network would reject
+    multi = Network(labels=tuple(range(len(roots))), edges=tuple((min(cu[e], cv[e]), max(cu[e], cv[e])) for e in keep))
+    found = column0_by_dp(EdgeGraph(multi))
+    if found is None:
+        return False
+    alpha, attack, restore = [], [], []
+    for cut in found[1]:
+        amask = np.zeros(eg.m, dtype=bool)
+        amask[[keep[i] for i in np.flatnonzero(cut)]] = True
+        tree = eg.min_spanning_tree(amask.astype(float))
+        alpha.append(int(amask.sum()))
+        attack.append(np.flatnonzero(amask).tolist())
+        restore.append(np.flatnonzero(tree & amask).tolist())
+    state["alpha"], state["attack"], state["restore"] = alpha, attack, restore
+    state["done"] = True
+    state["stats"]["column0"] = "dp-contracted"
+    return True
+
+
 def solve_protected_level(
     eg: EdgeGraph, t: int, shield: np.ndarray, state: dict[str, Any], deadline: float | None
 ) -> None:
@@ -46,6 +88,9 @@ def solve_protected_level(
     t0 = time.perf_counter()
     if k > 1 and not state["cuts"]:
         state["cuts"] = [[v] for v in range(eg.n)]
+    if t == 0 and column0_contracted(eg, shield, state):
+        stats["seconds"] = stats.get("seconds", 0.0) + time.perf_counter() - t0
+        return
     free = ~shield
     status, tau_max, _, _ = exact_restore(eg, free, k, state["cuts"], deadline, stats)
     if status != OPTIMAL:
