@@ -38,6 +38,37 @@ def test_every_optimal_entry_has_a_witness_under_a_time_limit(limit):
             assert (mat.lower[exact] == ref.lower[exact]).all()
 
 
+@pytest.mark.parametrize("grace", [-1e9, None])
+def test_witness_extraction_stops_at_the_time_limit(monkeypatch, grace):
+    """Rows whose witnesses are not extracted before the limit (plus WITNESS_GRACE) keep their
+    proven values as bounds, not as exact entries; the rows that were reached stay exact."""
+    import resgame_milp.matrix.milp as engine
+
+    net = load_graph("grid:3x4")
+    ref = enumerate_matrix(net)
+    if grace is None:  # stop partway: after 8 rows
+        real = engine._witnesses
+
+        def partial(*args, **kwargs):
+            kwargs["stop_at"] = None
+            out = real(*args, **kwargs)
+            args[-1]["rows"] = 8
+            return out
+
+        monkeypatch.setattr(engine, "_witnesses", partial)
+    else:
+        monkeypatch.setattr(engine, "WITNESS_GRACE", grace)
+    mat = engine.milp_matrix(net, time_limit=60)
+    validate_matrix(mat, require_witnesses=True)
+    assert not mat.is_exact
+    tri = np.tril(np.ones((mat.rows, mat.rows), dtype=bool))
+    assert (mat.lower[tri] == ref.lower[tri]).all() and (mat.upper[tri] == ref.lower[tri]).all()
+    first = 0 if grace is not None else 8
+    assert (mat.status[first:][tri[first:]] == "time_limit").all()
+    assert (mat.status[:first][tri[:first]] == OPTIMAL).all()
+    assert mat.stats["witness_rows_skipped"] == mat.rows - first
+
+
 def test_every_optimal_entry_has_a_witness_after_an_interruption(tmp_path, monkeypatch):
     import resgame_milp.matrix.milp.levels as levels
 

@@ -332,3 +332,19 @@ def test_stable_colouring_is_kept_by_every_automorphism():
         else:  # the coloured call finds the same group
             group = _closure([np.asarray(g) for g in gens], 10**6)
             assert len(group) == round(order), spec
+
+
+def test_lex_leader_pairs_cut_short_by_a_deadline_are_a_valid_prefix():
+    import time
+
+    import resgame_milp.matrix.milp.symmetry as sym
+    from resgame_milp.matrix.milp.symmetry import lex_leader_pairs, lex_leader_pairs_of
+
+    sym._LEX_CACHE.clear()  # a complete list cached by an earlier test would be returned at once
+    perms = edge_automorphisms(load_graph("hypercube:3"), seconds=10.0)
+    full, complete = lex_leader_pairs_of(perms)
+    assert complete
+    none, complete = lex_leader_pairs_of(perms, deadline=time.time() - 1)
+    assert not complete and len(none) == 0  # a prefix (here empty) of the full list: fewer rows, still valid
+    assert len(lex_leader_pairs(perms, deadline=time.time() - 1)) == 0  # not cached ...
+    assert np.array_equal(lex_leader_pairs(perms), full)  # ... so the next caller gets the whole list

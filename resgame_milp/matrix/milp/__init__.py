@@ -45,6 +45,10 @@ from .parallel import executor, stop_workers
 
 __all__ = ["EngineOptions", "milp_matrix", "best_recovery"]
 
+#: Seconds past the time limit that witness extraction may still use; the rows it does not reach
+#: keep their proven values as bounds (lower == upper) with status "time_limit" and no witness.
+WITNESS_GRACE = 1.0
+
 
 def backend(solver: str, options: EngineOptions = DEFAULT) -> dict[str, Any]:
     """The three MILPs for ``solver``: highspy directly (default) or through Pyomo."""
@@ -166,6 +170,7 @@ def _witnesses(
     lam: int,
     stats: dict,
     avoid: set[int] | None = None,
+    stop_at: float | None = None,
 ) -> WitnessTable:
     """A witness for every exact entry, stored compactly (matrix/witnesses.py).
 
@@ -181,13 +186,21 @@ def _witnesses(
     The attack sequences are the levels' stored attacks, shared by every a they serve; the
     recovery sequences depend on the padded attack, one per (a, band). Attacks are padded with
     edges outside ``avoid`` (the protected edges, which no attack may contain).
+
+    ``stop_at`` (a time.time() value) ends the extraction there, between rows; ``stats["rows"]``
+    records how many rows got their witnesses (the caller downgrades the exact entries of the
+    others: an entry is only presented as exact with a witness).
     """
     eg = EdgeGraph(net)
     m = net.m
     rows = lower.shape[0]
     build = WitnessBuilder(m, rows, sorted(avoid or ()))
     cuts: dict[int, list[list[int]]] = {t: list(states[t - 1]["cuts"]) for t in range(1, lam + 1)}
+    stats["rows"] = rows
     for a in range(rows):
+        if stop_at is not None and a % 8 == 0 and time.time() > stop_at:
+            stats["rows"] = a
+            break
         # entries sharing a witness: the whole column-0 band (v < 0: one attack, one list of
         # merging edges, whatever d) and each value v >= 1; grouping the band by its values
         # instead would redo the merging edges for every d (O(M³) on a tree)
@@ -323,7 +336,14 @@ def milp_matrix(
     status[~below] = ""
     exact = status == OPTIMAL
     wstats: dict[str, Any] = {"augment": 0}
-    table = _witnesses(net, states, d_lo, src, lower, exact, lam, wstats)
+    stop_at = None if deadline is None else deadline + WITNESS_GRACE
+    table = _witnesses(net, states, d_lo, src, lower, exact, lam, wstats, stop_at=stop_at)
+    skipped = 0
+    if wstats["rows"] < rows:  # out of time: the values of the later rows are proven, their witnesses not extracted
+        late = exact.copy()
+        late[: wstats["rows"]] = False
+        skipped = int(late.sum())
+        status[late] = "time_limit"
     stats = {
         "seconds": time.perf_counter() - t0,
         "lambda": lam,
@@ -338,6 +358,8 @@ def milp_matrix(
             for st in states
         ],
         "witness_augmentations": wstats["augment"],
+        "witness_rows_skipped": rows - wstats["rows"],
+        "exact_without_witness": skipped,
         "resumed_targets": resumed,
         "jobs": jobs,
         "solver": solver,

@@ -287,7 +287,7 @@ def solve_level(
     stats["automorphisms"] = len(perms)
     orbit = OrbitPool(perms, m)
     if options.lex_min_group and len(perms) >= options.lex_min_group and hasattr(master, "add_order"):
-        master.add_order(lex_leader_pairs(perms))
+        master.add_order(lex_leader_pairs(perms, deadline))
         master.use_order(True)
     for s in state["pool"]:
         orbit.add(np.asarray(s, dtype=np.int32))

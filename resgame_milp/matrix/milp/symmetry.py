@@ -358,12 +358,15 @@ def edge_orbits(perms: np.ndarray) -> np.ndarray:
 _LEX_CACHE: dict[int, tuple[np.ndarray, np.ndarray]] = {}
 
 
-def lex_leader_pairs(perms: np.ndarray) -> np.ndarray:
-    """:func:`lex_leader_pairs_of`, computed once per perms array."""
+def lex_leader_pairs(perms: np.ndarray, deadline: float | None = None) -> np.ndarray:
+    """:func:`lex_leader_pairs_of`, computed once per perms array (a list cut short by the
+    deadline is valid but not kept)."""
     hit = _LEX_CACHE.get(id(perms))
     if hit is not None and hit[0] is perms:
         return hit[1]
-    pairs = lex_leader_pairs_of(perms)
+    pairs, complete = lex_leader_pairs_of(perms, deadline)
+    if not complete:
+        return pairs
     pairs.setflags(write=False)  # shared by the levels
     if len(_LEX_CACHE) >= 8:
         _LEX_CACHE.pop(next(iter(_LEX_CACHE)))
@@ -371,9 +374,10 @@ def lex_leader_pairs(perms: np.ndarray) -> np.ndarray:
     return pairs
 
 
-def lex_leader_pairs_of(perms: np.ndarray) -> np.ndarray:
+def lex_leader_pairs_of(perms: np.ndarray, deadline: float | None = None) -> tuple[np.ndarray, bool]:
     """Pairs (i, j), i < j, with y_i ≥ y_j valid for the lexicographically largest point of
-    every orbit: shape (p, 2).
+    every orbit: shape (p, 2), and whether the list is complete (``deadline``, a time.time()
+    value, stops it between edges: the pairs of every edge handled are valid on their own).
 
     For g in the pointwise stabiliser of edges 0..i−1, y ≥_lex g(y) compares first at i, so
     y_i ≥ y_{g(i)} for every j = g(i) in the orbit of i under that stabiliser (the
@@ -388,7 +392,9 @@ def lex_leader_pairs_of(perms: np.ndarray) -> np.ndarray:
     for i in range(m):
         if len(cur) <= 1:
             break
+        if deadline is not None and time.time() > deadline:
+            return np.asarray(pairs, dtype=np.int32).reshape(-1, 2), False
         label = edge_orbits(cur)
         pairs.extend((i, int(j)) for j in np.flatnonzero(label == label[i]) if j != i)
         cur = cur[cur[:, i] == i]
-    return np.asarray(pairs, dtype=np.int32).reshape(-1, 2)
+    return np.asarray(pairs, dtype=np.int32).reshape(-1, 2), True
