@@ -819,6 +819,15 @@ def cmd_harden(args: argparse.Namespace) -> int:
             solver=args.solver,
         )
 
+    def get_protected(g: Any, chosen: tuple[int, ...], rem: float | None) -> Any:
+        from .harden import ENUMERATE_MAX_EDGES
+        from .matrix import protected_lambda_hat_matrix
+
+        method = args.method if args.method != "auto" else ("enumerate" if g.m <= ENUMERATE_MAX_EDGES else "milp")
+        return protected_lambda_hat_matrix(
+            g, chosen, method=method, time_limit=rem, use_cache=not args.no_cache, cache_dir=args.cache_dir
+        )
+
     res = harden(
         net,
         mode,
@@ -826,6 +835,7 @@ def cmd_harden(args: argparse.Namespace) -> int:
         objective=args.objective,
         candidates=cands,
         get_matrix=get,
+        get_protected=get_protected,
         scenario=scen,
         x0_seed=args.x0_seed,
         time_limit=args.time_limit,
@@ -838,9 +848,13 @@ def cmd_harden(args: argparse.Namespace) -> int:
     if res.objective == "consensus":
         what = f"consensus time T* of scenario {res.scenario} (ties: the better λ̂ profile)"
     print(f"harden {net.name} (n = {net.n}, |E| = {net.m}): {mode} {k} link{'s' if k > 1 else ''}; objective: {what}")
-    classes = f"{res.classes:,} classes under Aut(G)" if res.objective == "profile" else "no symmetry classes (x0)"
+    classes = (
+        f"{res.classes:,} class{'es' if res.classes != 1 else ''} under Aut(G)"
+        if res.objective == "profile"
+        else "no symmetry classes (x0)"
+    )
     print(
-        f"search: {res.subsets:,} choices, {classes}, {res.evaluated:,} evaluated, {res.pruned:,} excluded by "
+        f"search: {res.subsets:,} choice{'s' if res.subsets != 1 else ''}, {classes}, {res.evaluated:,} evaluated, {res.pruned:,} excluded by "
         f"proven bounds; {res.seconds:.2f} s; status {res.status}"
     )
     if res.best is None:

@@ -319,6 +319,7 @@ def harden(
     objective: str = "profile",
     candidates: Sequence[Pair] | None = None,
     get_matrix: Callable[[Network], LambdaHatMatrix] | None = None,
+    get_protected: Callable[[Network, tuple[int, ...], float | None], LambdaHatMatrix] | None = None,
     scenario: Any = None,
     x0_seed: int = 0,
     time_limit: float | None = None,
@@ -327,7 +328,9 @@ def harden(
     """Search the K-subsets of the candidates exactly (module docstring).
 
     ``get_matrix`` computes λ̂ of a graph (default: :func:`~resgame_milp.matrix.lambda_hat_matrix`,
-    cached); ``scenario`` (a :class:`~resgame_milp.scenarios.Scenario`) is needed for
+    cached) and ``get_protected(net, edge_indices, time_limit)`` λ̂ with protected edges (default:
+    :func:`~resgame_milp.matrix.protected_lambda_hat_matrix`, cached, enumeration up to
+    :data:`ENUMERATE_MAX_EDGES` edges); ``scenario`` (a :class:`~resgame_milp.scenarios.Scenario`) is needed for
     ``objective="consensus"``.
     """
     from tqdm import tqdm
@@ -342,9 +345,16 @@ def harden(
     t0 = time.perf_counter()
     deadline = None if time_limit is None else time.time() + time_limit
     get = get_matrix if get_matrix is not None else (lambda g: lambda_hat_matrix(g))
+
+    def default_protected(g: Network, chosen: tuple[int, ...], rem: float | None) -> LambdaHatMatrix:
+        method = "enumerate" if g.m <= ENUMERATE_MAX_EDGES else "milp"
+        return protected_lambda_hat_matrix(g, chosen, method=method, time_limit=rem)
+
+    get_prot = get_protected if get_protected is not None else default_protected
     items = candidate_items(net, mode, candidates)
     if k > len(items):
-        raise InputError(f"k = {k} is more than the {len(items)} candidate links to {mode}")
+        why = " (the graph is complete)" if mode == "add" and candidates is None and not items else ""
+        raise InputError(f"k = {k} is more than the {len(items)} candidate links to {mode}{why}")
     subsets_total = math.comb(len(items), k)
     if subsets_total > MAX_SUBSETS:
         raise InputError(
@@ -367,6 +377,11 @@ def harden(
             return None, None
         from .simulation import simulate
 
+        if mat.attackable == 0:  # every link protected: the attacker has nothing to jam, no game is played
+            from .consensus import attack_free_consensus_time
+
+            free = attack_free_consensus_time(mat.network.n, mat.network.edges, np.asarray(x0), scenario.epsilon)
+            return free, free
         sim = simulate(mat, scenario.attacker, scenario.defender, x0, scenario.epsilon, scenario.horizon)
         return sim.consensus_time, sim.consensus_time_attack_free
 
@@ -377,8 +392,7 @@ def harden(
         rem = remaining()
         if mode == "protect":
             chosen = tuple(net.edges.index(items[i]) for i in s)
-            method = "enumerate" if net.m <= ENUMERATE_MAX_EDGES else "milp"
-            return protected_lambda_hat_matrix(net, chosen, method=method, time_limit=rem)
+            return get_prot(net, chosen, rem)
         net2 = as_network([*net.edge_labels(), *labels(s)], name=f"{net.name}+{len(s)}")
         return get(net2)
 

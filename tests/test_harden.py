@@ -107,6 +107,19 @@ def test_no_protection_is_the_plain_matrix_and_json_round_trips():
             assert back.witness(a, d) == got.witness(a, d)
 
 
+def test_protected_matrices_are_cached_per_protected_set(tmp_path):
+    first = protected_lambda_hat_matrix("petersen", [0, 5], method="milp", cache_dir=tmp_path)
+    again = protected_lambda_hat_matrix("petersen", [5, 0], method="milp", cache_dir=tmp_path)
+    other = protected_lambda_hat_matrix("petersen", [0, 6], method="milp", cache_dir=tmp_path)
+    assert again.stats.get("cached") and not other.stats.get("cached")
+    assert np.array_equal(first.values, again.values) and again.protected == (0, 5)
+    validate_matrix(again, require_witnesses=True)
+    for f in tmp_path.iterdir():  # damaged entries are recomputed, never misread
+        f.write_text(f.read_text()[:-20])
+    redo = protected_lambda_hat_matrix("petersen", [0, 5], method="milp", cache_dir=tmp_path)
+    assert not redo.stats.get("cached") and np.array_equal(redo.values, first.values)
+
+
 def test_protected_matrix_errors_name_the_argument():
     with pytest.raises(ValueError, match="protected: 0-2 is not an edge"):
         protected_lambda_hat_matrix("cycle:4", [(0, 2)])

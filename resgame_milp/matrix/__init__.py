@@ -127,11 +127,15 @@ def protected_lambda_hat_matrix(
     protected: Any,
     method: str = "auto",
     time_limit: float | None = None,
+    *,
+    use_cache: bool = True,
+    cache_dir: str | Path | None = None,
 ) -> LambdaHatMatrix:
     """λ̂_G when the edges ``protected`` (node-label pairs or edge indices) cannot be attacked
     (docs/theory.md, "Protected edges"): rows m^A = 0..|E| − |P|, witnesses whose attacks avoid P.
     Enumeration up to :data:`AUTO_ENUMERATE_MAX_EDGES` edges (``method="auto"``), else the protected
-    MILP engine (:mod:`.milp.protected`). Not cached: the cache is keyed by the graph alone.
+    MILP engine (:mod:`.milp.protected`). Exact results are cached under the graph's key and the
+    protected set (an interrupted ``harden`` resumes without recomputing them).
 
     >>> m = protected_lambda_hat_matrix("cycle:4", [(0, 1)])
     >>> m.max_attack, [int(x) for x in m.values[:, 0]]  # one jammed edge of C4 leaves a path
@@ -144,19 +148,39 @@ def protected_lambda_hat_matrix(
     net = load_graph(graph)
     idx = edge_indices(net, protected, "protected")
     if not idx:
-        return lambda_hat_matrix(net, method=method, time_limit=time_limit)
+        return lambda_hat_matrix(net, method=method, time_limit=time_limit, use_cache=use_cache, cache_dir=cache_dir)
     rows = net.m - len(idx) + 1
     if rows * rows > MAX_FULL_ENTRIES:
         raise InputError(
             f"λ̂_G of {net.name} with {len(idx)} protected edges has {rows * rows:,} entries; at most {MAX_FULL_ENTRIES:,}"
         )
+    import hashlib
+
+    kind = "protected-" + hashlib.sha256(json.dumps(list(idx)).encode()).hexdigest()[:16]
+    cdir = Path(cache_dir) if cache_dir is not None else _cache.default_cache_dir()
+    if use_cache:
+        parsed: list[LambdaHatMatrix] = []
+
+        def check(p: dict[str, Any]) -> None:
+            res = from_json(p["matrix"])
+            if res.network.edges != net.edges or res.protected != idx or not res.is_exact:
+                raise ValueError("cached matrix does not fit this graph and protected set")
+            parsed.append(res)
+
+        if _cache.load(cdir, net, kind=kind, check=check) is not None:
+            res = parsed[-1]
+            return LambdaHatMatrix(**{**res.__dict__, "network": net, "stats": {**res.stats, "cached": True}})
     if method == "auto":
         method = "enumerate" if net.m <= AUTO_ENUMERATE_MAX_EDGES else "milp"
     if method == "enumerate":
-        return enumerate_matrix(net, protected=idx)
-    from .milp.protected import protected_matrix
+        res = enumerate_matrix(net, protected=idx)
+    else:
+        from .milp.protected import protected_matrix
 
-    return protected_matrix(net, idx, time_limit=time_limit)
+        res = protected_matrix(net, idx, time_limit=time_limit)
+    if use_cache and res.is_exact:
+        _cache.save(cdir, net, {"matrix": res.to_json()}, kind=kind)
+    return res
 
 
 def load_matrix_file(path: str | Path) -> LambdaHatMatrix:
