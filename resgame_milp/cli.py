@@ -194,6 +194,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--full", action="store_true", help="print the whole table even for large graphs")
     p.add_argument("--plot", default=None, help="write a heatmap (.png, .pdf or .svg), with the graph if n <= 60")
     p.add_argument("--show-entry", default=None, metavar="A,D", help="the entry whose witness the drawing shows")
+    p.add_argument(
+        "--protect",
+        default=None,
+        metavar="EDGES",
+        help='links the attacker cannot jam, as u-v pairs: "1-2,3-4" (see also resgame harden)',
+    )
     _matrix_options(p)
 
     p = sub.add_parser("game", help="solve one game: Theorem 3.3 cross-checked by backward induction")
@@ -347,7 +353,23 @@ def cmd_matrix(args: argparse.Namespace) -> int:
             raise InputError(f"--show-entry: A must be at most |E| = {net.m}, got {entry[0]}")
         if net.n > DRAW_MAX_NODES:
             raise InputError(f"--show-entry draws the graph, which needs at most {DRAW_MAX_NODES} nodes (n = {net.n})")
-    res = _get_matrix(args, net)
+    if args.protect is not None:
+        from .graphs import edge_indices, parse_pairs
+        from .matrix import protected_lambda_hat_matrix
+
+        if args.max_attack is not None:
+            raise InputError("--protect gives the whole matrix (rows up to |E| - |P|); it does not take --max-attack")
+        chosen = edge_indices(net, parse_pairs(args.protect, "--protect"), "--protect")
+        res = protected_lambda_hat_matrix(
+            net,
+            chosen,
+            method=args.method,
+            time_limit=args.time_limit,
+            use_cache=not args.no_cache,
+            cache_dir=args.cache_dir,
+        )
+    else:
+        res = _get_matrix(args, net)
     if args.plot is not None:
         from .plotting import plot_matrix
 
@@ -361,7 +383,7 @@ def cmd_matrix(args: argparse.Namespace) -> int:
         timing = "" if secs is None else f"  ({'cached' if res.stats.get('cached') else f'{secs:.3f} s'})"
         print(summary(res) + timing)
         if args.full or res.rows <= FULL_TABLE_MAX_EDGES + 1:
-            top = "|E|" if res.is_complete else str(res.max_attack)
+            top = ("|E|-|P|" if res.protected else "|E|") if res.is_complete else str(res.max_attack)
             print(
                 f"rows m^A = 0..{top}, columns m^D = 0..{top}"
                 + ("" if res.rows_exact else "; [lo,hi] = not proven exact")

@@ -21,8 +21,8 @@ the same matrix, so for the profile objective one choice per class is evaluated 
 the automorphism generators of nauty). Before a class is evaluated it gets a proven entrywise
 upper bound U on its matrix from the unprotected matrix of G alone; any matrix ≤ U entrywise is
 ≤ U lexicographically, so a class whose U is lexicographically below the best profile found is
-skipped unevaluated. Classes are visited in decreasing order of U, so once one is skipped all
-are. When ``time_limit`` cuts the search (or a candidate's matrix is not exact in the time left)
+skipped unevaluated. Classes are visited in decreasing order of U (under a time limit the bounds
+get half of it; classes it did not reach share one coarse bound and come last). When ``time_limit`` cuts the search (or a candidate's matrix is not exact in the time left)
 the result is the best choice found with status "time_limit" and ``upper``: the lexicographic
 maximum of the bounds still open, a proven bound on every choice's profile, never called optimal.
 The consensus objective has no such bound (T* is not monotone in the graph); a cut search says so.
@@ -423,26 +423,28 @@ def harden(
             for cls in classes:
                 s = subsets[cls[0]]
                 if bound_until is not None and time.time() >= bound_until:  # the rest keep the coarse bound
-                    bounded.append((coarse, s))
+                    bounded.append((coarse, s, False))
                     continue
                 if mode == "protect":
                     ub = _protect_upper(base, {net.edges.index(items[i]) for i in s}, k)
                 else:
                     ub = _add_upper(base, net_plus(s), [items[i] for i in s], k)
-                bounded.append((profile_of(ub), s))
+                bounded.append((profile_of(ub), s, True))
                 bar.update(1)
         finally:
             bar.close()
-        bounded.sort(key=lambda x: x[0], reverse=True)
+        # classes with their own bound first, in decreasing order of it, then those that only got the
+        # coarse bound (a time limit cut the bounding short): the order the search stops in
+        bounded.sort(key=lambda x: (x[2], x[0]), reverse=True)
         bar = tqdm(total=len(bounded), desc=f"harden {mode} {k}", unit="class", disable=not progress, file=sys.stderr)
         try:
-            for i, (ub, s) in enumerate(bounded):
-                if best is not None and ub < best_key:
-                    pruned = len(bounded) - i  # sorted: every later bound is no larger
-                    break
+            for i, (ub, s, _) in enumerate(bounded):
+                if best is not None and ub < best_key:  # proven no better than the best found
+                    pruned += 1
+                    continue
                 rem = remaining()
                 if rem is not None and rem <= 0:
-                    open_uppers.extend(u for u, _ in bounded[i:])
+                    open_uppers.extend(u for u, _, _ in bounded[i:])
                     cut = True
                     break
                 mat = evaluate(s)
@@ -450,7 +452,7 @@ def harden(
                 bar.update(1)
                 if not mat.is_exact:  # out of time inside this candidate: its proven upper matrix stays open
                     open_uppers.append(profile_of(mat.upper))
-                    open_uppers.extend(u for u, _ in bounded[i + 1 :])
+                    open_uppers.extend(u for u, _, _ in bounded[i + 1 :])
                     cut = True
                     break
                 prof = profile_of(mat.values)

@@ -397,6 +397,8 @@ def matrix_figure(mat: Any, entry: tuple[int, int] | None = None):  # noqa: ANN2
     ax.set_xlabel("m^D (restored)")
     ax.set_ylabel("m^A (attacked)")
     trunc = "" if mat.is_complete else f", rows ≤ {mat.max_attack}"
+    if mat.protected:
+        trunc += f", {len(mat.protected)} protected"
     hatch = "; hatched: bounds only" if bounded.any() else ""
     ax.set_title(f"λ̂_G of {net.name} (n = {net.n}, |E| = {net.m}, λ = {lam}{trunc}){hatch}", fontsize=9)
     if draw:
@@ -423,9 +425,13 @@ def _draw_witness(ax: Any, mat: Any, entry: tuple[int, int]) -> None:
     nx.draw_networkx_edges(g, pos, edgelist=kept, ax=ax, edge_color="#555555", width=1.0)
     nx.draw_networkx_edges(g, pos, edgelist=gone, ax=ax, edge_color="red", style="dashed", width=1.6)
     nx.draw_networkx_edges(g, pos, edgelist=back, ax=ax, edge_color="green", width=2.6)
+    shielded = [net.edges[e] for e in mat.protected]  # never attacked: drawn over the kept edges
+    nx.draw_networkx_edges(g, pos, edgelist=shielded, ax=ax, edge_color="#1f4e9c", width=3.2)
     if w is None:
         what = "not exact: no witness"
     else:
         what = f"λ̂ = {int(mat.lower[a, d])}: {len(attacked)} attacked (red dashed), {len(restored)} restored (green)"
+    if shielded:
+        what += f", {len(shielded)} protected (blue)"
     ax.set_title(f"entry (m^A, m^D) = ({a}, {d}): {what}", fontsize=9)
     ax.axis("off")

@@ -281,6 +281,25 @@ def _exit(argv) -> int:
         return int(exc.code)
 
 
+def test_cli_matrix_protect(tmp_path, capsys):
+    out = tmp_path / "m.png"
+    assert main(["matrix", "paper-fig1", "--protect", "1-2,1-4", "--no-cache", "--plot", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "protected (unjammable) links: 1-2 1-4" in text and out.stat().st_size > 0
+    assert main(["matrix", "paper-fig1", "--protect", "1-2", "--format", "json", "--no-cache"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["protected"] == [[1, 2]] and doc["max_attack"] == 4 and doc["complete"]
+    back = from_json(doc)
+    assert np.array_equal(back.values, enumerate_matrix(back.network, protected=back.protected).values)
+    for argv, msg in [
+        (["--protect", "1-9"], "node '9' is not in graph"),
+        (["--protect", "2-4"], "2-4 is not an edge"),
+        (["--protect", "1-2", "--max-attack", "2"], "does not take --max-attack"),
+    ]:
+        assert _exit(["matrix", "paper-fig1", *argv, "--no-cache"]) == 2
+        assert msg in capsys.readouterr().err
+
+
 def test_cli_harden(tmp_path, capsys):
     assert main(["harden", "paper-fig1", "--protect", "1", "--no-cache"]) == 0
     out = capsys.readouterr().out
