@@ -810,7 +810,7 @@ def _profile_cols(v: Any, cols: int = 2, most: int = 12) -> str:
 def cmd_harden(args: argparse.Namespace) -> int:
     import time
 
-    from .graphs import _read_edge_list, load_graph
+    from .graphs import _read_edge_list, load_graph, pair_text
     from .harden import harden
     from .matrix import lambda_hat_matrix
     from .scenarios import load_scenario
@@ -882,7 +882,7 @@ def cmd_harden(args: argparse.Namespace) -> int:
     if res.best is None:
         print("no choice was evaluated before the time limit")
     else:
-        links = " ".join(f"{u}-{v}" for u, v in res.best.links)
+        links = ", ".join(pair_text(u, v) for u, v in res.best.links)
         proven = "optimal" if res.optimal else "best found, not proven optimal"
         unit = "class" if res.objective == "profile" else "choice"
         print(
@@ -933,13 +933,23 @@ def cmd_weights(args: argparse.Namespace) -> int:
     after = simulate(
         sim.matrix, scen.attacker, scen.defender, scen.x0, scen.epsilon, scen.horizon, weights=design.weights
     )
+    if args.budget is not None and args.budget != net.m:  # compare with uniform weights of the same total
+        sim = simulate(
+            sim.matrix,
+            scen.attacker,
+            scen.defender,
+            scen.x0,
+            scen.epsilon,
+            scen.horizon,
+            weights=[design.budget / net.m] * net.m,
+        )
     if args.format == "json":
         _print_json(
             design.to_json()
             | {
-                "consensus_time_unit_weights": sim.consensus_time,
+                "consensus_time_uniform_weights": sim.consensus_time,
                 "consensus_time_weighted": after.consensus_time,
-                "consensus_time_attack_free_unit_weights": sim.consensus_time_attack_free,
+                "consensus_time_attack_free_uniform_weights": sim.consensus_time_attack_free,
                 "consensus_time_attack_free_weighted": after.consensus_time_attack_free,
             }
         )
@@ -953,9 +963,10 @@ def cmd_weights(args: argparse.Namespace) -> int:
         )
     )
     print(
-        f"budget Σw = {design.budget:g}; smallest λ₂ over the phases: {design.lambda2_unit:.4f} (unit weights, scaled) -> {design.lambda2:.4f}"
+        f"budget Σw = {design.budget:g}; smallest λ₂ over the phases: {design.lambda2_unit:.4f} (uniform weights "
+        f"{design.budget / net.m:.4g}) -> {design.lambda2:.4f} (SDP status {design.status})"
     )
-    print(f"{'':28s} {'unit weights':>13s} {'optimised':>10s}")
+    print(f"{'':28s} {'uniform':>13s} {'optimised':>10s}")
     print(
         f"{'T* under the equilibrium':28s} {_fmt_short(sim.consensus_time):>13s} {_fmt_short(after.consensus_time):>10s}"
     )
@@ -966,8 +977,10 @@ def cmd_weights(args: argparse.Namespace) -> int:
         f"{'Proposition 4.1 bound':28s} {_fmt_short(sim.consensus_time_bound):>13s} {_fmt_short(after.consensus_time_bound):>10s}"
     )
     print("[weights]  # for the scenario file")
+    from .graphs import pair_text
+
     for (u, v), w in zip(net.edge_labels(), design.weights, strict=True):
-        print(f'"{u}-{v}" = {w:.6g}')  # 6 digits: the SDP's accuracy is about 1e-8
+        print(f"{json.dumps(pair_text(u, v))} = {w:.6g}")  # a TOML key; 6 digits: the SDP is accurate to about 1e-8
     return 0
 
 

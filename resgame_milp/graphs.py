@@ -410,16 +410,27 @@ def node_index(net: Network, label: Any, argument: str) -> int:
     raise InputError(f"{argument}: node {label!r} is not in graph {net.name!r}")
 
 
+def parse_pair(text: str, argument: str) -> tuple[str, str]:
+    """One node pair written ``u-v``, or ``u:v`` when a name contains "-" (``"bus 1:bus 2"``)."""
+    item = text.strip()
+    sep = ":" if ":" in item else "-"
+    parts = [p.strip() for p in item.split(sep)]
+    if len(parts) != 2 or not all(parts):
+        raise InputError(f"{argument} must name node pairs as u-v (or u:v when a name contains '-'), got {item!r}")
+    return parts[0], parts[1]
+
+
+def pair_text(u: Any, v: Any) -> str:
+    """A node pair as :func:`parse_pair` reads it back: ``u-v``, or ``u:v`` when a name has "-"."""
+    a, b = str(u), str(v)
+    return f"{a}:{b}" if "-" in a + b else f"{a}-{b}"
+
+
 def parse_pairs(text: str, argument: str) -> list[tuple[str, str]]:
-    """Node pairs written ``u-v`` (or ``u:v``), separated by commas or spaces: ``"0-1, 2-3"``."""
-    out = []
-    for item in text.replace(",", " ").split():
-        sep = ":" if ":" in item else "-"
-        parts = item.split(sep)
-        if len(parts) != 2 or not all(parts):
-            raise InputError(f"{argument} must list node pairs as u-v (or u:v), got {item!r}")
-        out.append((parts[0], parts[1]))
-    return out
+    """Node pairs separated by commas (``"0-1, 2-3"``; names may then contain spaces) or, without
+    commas, by spaces (``"0-1 2-3"``); each as :func:`parse_pair`."""
+    items = text.split(",") if "," in text else text.split()
+    return [parse_pair(item, argument) for item in items if item.strip()]
 
 
 def edge_indices(net: Network, pairs: Iterable[Any], argument: str) -> tuple[int, ...]:

@@ -176,17 +176,15 @@ def load_scenario(spec: str | Path) -> Scenario:
         table = data["weights"]
         if not isinstance(table, dict):
             raise InputError(f'{where}: weights must be a table of "u-v" = w, got {_toml_type(table)}')
-        from .graphs import parse_pairs
+        from .graphs import parse_pair
 
         weights = []
         for key, value in table.items():
-            pairs = parse_pairs(key, f"{where}: weights key")
-            if len(pairs) != 1:
-                raise InputError(f"{where}: weights key must name one link u-v, got {key!r}")
+            pair = parse_pair(key, f"{where}: weights key")
             w = _number(where, f"weights.{key}", value)
             if not (0 <= w <= 1e6):
                 raise InputError(f"{where}: weights.{key} must be in [0, 1e6], got {w:g}")
-            weights.append((*pairs[0], w))
+            weights.append((*pair, w))
         weights = tuple(weights)
     return Scenario(
         name=_text(where, "name", data.get("name", path.stem)),

@@ -23,6 +23,7 @@ solver) states and solves it; docs/design.md says why this is the one place cvxp
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -31,7 +32,7 @@ import numpy as np
 
 from .consensus import laplacian
 from .errors import InputError
-from .graphs import Network
+from .graphs import Network, pair_text
 
 
 def algebraic_connectivity(n: int, edges: Sequence[tuple[int, int]], weights: Sequence[float] | None = None) -> float:
@@ -48,7 +49,9 @@ class WeightDesign:
 
     ``weights`` follow the canonical edge order of ``network``; ``lambda2`` is the smallest λ₂ over
     ``phases`` under them, recomputed by an eigensolver (not the solver's own value), and
-    ``lambda2_unit`` the same for unit weights. ``dropped`` counts the disconnected phases."""
+    ``lambda2_unit`` the same for uniform weights B/|E| (unit weights at the default budget; when
+    they are optimal too, within 1e-9, they are the weights reported). ``dropped`` counts the
+    disconnected phases."""
 
     network: Network
     weights: tuple[float, ...]
@@ -63,11 +66,11 @@ class WeightDesign:
     def to_json(self) -> dict[str, Any]:
         return {
             "budget": self.budget,
-            "weights": {f"{u}-{v}": w for (u, v), w in zip(self.network.edge_labels(), self.weights, strict=True)},
+            "weights": {pair_text(u, v): w for (u, v), w in zip(self.network.edge_labels(), self.weights, strict=True)},
             "phases": len(self.phases),
             "dropped_disconnected_phases": self.dropped,
             "lambda2_min": self.lambda2,
-            "lambda2_min_unit_weights": self.lambda2_unit,
+            "lambda2_min_uniform_weights": self.lambda2_unit,
             "solver_value": self.solver_value,
             "status": self.status,
         }
@@ -128,7 +131,9 @@ def optimal_weights(net: Network, phases: Sequence[Sequence[int]], budget: float
         lap = proj @ cp.diag(w[list(p)]) @ proj.T
         cons.append((lap + lap.T) / 2 - s * np.eye(n - 1) >> 0)
     prob = cp.Problem(cp.Maximize(s), cons)
-    prob.solve(solver=cp.CLARABEL)
+    with warnings.catch_warnings():  # an inaccurate solution is reported in the status, not as a warning
+        warnings.simplefilter("ignore")
+        prob.solve(solver=cp.CLARABEL, tol_gap_abs=1e-10, tol_gap_rel=1e-10, tol_feas=1e-10, max_iter=500)
     if prob.status not in ("optimal", "optimal_inaccurate") or w.value is None:
         raise RuntimeError(f"the weights SDP ended with status {prob.status!r}")
     # interior-point solutions are accurate to about 1e-8: weights that small are zeros, and the
@@ -143,13 +148,17 @@ def optimal_weights(net: Network, phases: Sequence[Sequence[int]], budget: float
             for p in connected
         )
 
+    value = worst(weights.tolist())
+    uniform = worst(None) * b / net.m  # every weight b/|E|: the paper's unit weights, scaled
+    if uniform >= value - 1e-9 * max(1.0, abs(value)):  # uniform weights are optimal too: report them
+        weights, value = np.full(net.m, b / net.m), uniform
     return WeightDesign(
         network=net,
         weights=tuple(float(x) for x in weights),
         budget=b,
         phases=tuple(connected),
-        lambda2=worst(weights.tolist()),
-        lambda2_unit=worst(None) * b / net.m,  # unit weights scaled to the same budget
+        lambda2=value,
+        lambda2_unit=uniform,
         solver_value=float(s.value),
         dropped=dropped,
         status=str(prob.status),

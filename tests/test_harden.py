@@ -285,7 +285,7 @@ def test_cli_matrix_protect(tmp_path, capsys):
     out = tmp_path / "m.png"
     assert main(["matrix", "paper-fig1", "--protect", "1-2,1-4", "--no-cache", "--plot", str(out)]) == 0
     text = capsys.readouterr().out
-    assert "protected (unjammable) links: 1-2 1-4" in text and out.stat().st_size > 0
+    assert "protected (unjammable) links: 1-2, 1-4" in text and out.stat().st_size > 0
     assert main(["matrix", "paper-fig1", "--protect", "1-2", "--format", "json", "--no-cache"]) == 0
     doc = json.loads(capsys.readouterr().out)
     assert doc["protected"] == [[1, 2]] and doc["max_attack"] == 4 and doc["complete"]
@@ -350,6 +350,17 @@ def test_sdp_optimum_matches_eigenvalues_and_a_grid_search():
                 ),
             )
     assert grid - 1e-6 <= design.lambda2 <= grid + 0.05  # the SDP is at least the grid's best, and close
+
+
+def test_sdp_reports_uniform_weights_when_they_are_optimal():
+    """On an edge-transitive graph the uniform weights are optimal (the objective is concave and
+    invariant, so averaging an optimum over the group keeps it optimal); they are reported exactly."""
+    from resgame_milp.weights import optimal_weights
+
+    for spec in ("complete:4", "cycle:5", "petersen"):
+        net = load_graph(spec)
+        d = optimal_weights(net, [], budget=2.0 * net.m)
+        assert d.weights == (2.0,) * net.m and d.lambda2 == pytest.approx(d.lambda2_unit)
 
 
 def test_sdp_on_random_phases_beats_unit_weights():

@@ -80,7 +80,9 @@ def summary(mat: LambdaHatMatrix) -> str:
     trunc = "" if mat.is_complete else f", rows m^A = 0..{mat.max_attack} only (truncated)"
     lines = [f"graph {net.name}: n = {net.n}, |E| = {net.m}, λ = {lam}, method = {mat.method}, {state}{trunc}"]
     if mat.protected:  # the attacker's edges are the others: rows stop at |E| − |P|
-        shown = " ".join(f"{u}-{v}" for u, v in net.edge_labels(mat.protected))
+        from ..graphs import pair_text
+
+        shown = ", ".join(pair_text(u, v) for u, v in net.edge_labels(mat.protected))
         lines.append(f"protected (unjammable) links: {shown}; attacks of at most |E| - |P| = {mat.attackable} links")
     col = [int(v) if s == OPTIMAL else None for v, s in zip(mat.lower[:, 0], mat.status[:, 0], strict=True)]
     cuts = []
