@@ -841,13 +841,19 @@ def cmd_harden(args: argparse.Namespace) -> int:
             solver=args.solver,
         )
 
-    def get_protected(g: Any, chosen: tuple[int, ...], rem: float | None) -> Any:
+    def get_protected(g: Any, chosen: tuple[int, ...], rem: float | None, parent: Any) -> Any:
         from .harden import ENUMERATE_MAX_EDGES
         from .matrix import protected_lambda_hat_matrix
 
         method = args.method if args.method != "auto" else ("enumerate" if g.m <= ENUMERATE_MAX_EDGES else "milp")
         return protected_lambda_hat_matrix(
-            g, chosen, method=method, time_limit=rem, use_cache=not args.no_cache, cache_dir=args.cache_dir
+            g,
+            chosen,
+            method=method,
+            time_limit=rem,
+            use_cache=not args.no_cache,
+            cache_dir=args.cache_dir,
+            base=parent,
         )
 
     res = harden(

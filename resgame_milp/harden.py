@@ -319,7 +319,7 @@ def harden(
     objective: str = "profile",
     candidates: Sequence[Pair] | None = None,
     get_matrix: Callable[[Network], LambdaHatMatrix] | None = None,
-    get_protected: Callable[[Network, tuple[int, ...], float | None], LambdaHatMatrix] | None = None,
+    get_protected: Callable[[Network, tuple[int, ...], float | None, LambdaHatMatrix], LambdaHatMatrix] | None = None,
     scenario: Any = None,
     x0_seed: int = 0,
     time_limit: float | None = None,
@@ -328,7 +328,7 @@ def harden(
     """Search the K-subsets of the candidates exactly (module docstring).
 
     ``get_matrix`` computes λ̂ of a graph (default: :func:`~resgame_milp.matrix.lambda_hat_matrix`,
-    cached) and ``get_protected(net, edge_indices, time_limit)`` λ̂ with protected edges (default:
+    cached) and ``get_protected(net, edge_indices, time_limit, base)`` λ̂ with protected edges (default:
     :func:`~resgame_milp.matrix.protected_lambda_hat_matrix`, cached, enumeration up to
     :data:`ENUMERATE_MAX_EDGES` edges); ``scenario`` (a :class:`~resgame_milp.scenarios.Scenario`) is needed for
     ``objective="consensus"``.
@@ -346,9 +346,11 @@ def harden(
     deadline = None if time_limit is None else time.time() + time_limit
     get = get_matrix if get_matrix is not None else (lambda g: lambda_hat_matrix(g))
 
-    def default_protected(g: Network, chosen: tuple[int, ...], rem: float | None) -> LambdaHatMatrix:
+    def default_protected(
+        g: Network, chosen: tuple[int, ...], rem: float | None, parent: LambdaHatMatrix
+    ) -> LambdaHatMatrix:
         method = "enumerate" if g.m <= ENUMERATE_MAX_EDGES else "milp"
-        return protected_lambda_hat_matrix(g, chosen, method=method, time_limit=rem)
+        return protected_lambda_hat_matrix(g, chosen, method=method, time_limit=rem, base=parent)
 
     get_prot = get_protected if get_protected is not None else default_protected
     items = candidate_items(net, mode, candidates)
@@ -392,7 +394,7 @@ def harden(
         rem = remaining()
         if mode == "protect":
             chosen = tuple(net.edges.index(items[i]) for i in s)
-            return get_prot(net, chosen, rem)
+            return get_prot(net, chosen, rem, base)  # the protected engine reuses G's staircases
         net2 = as_network([*net.edge_labels(), *labels(s)], name=f"{net.name}+{len(s)}")
         return get(net2)
 

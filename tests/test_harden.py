@@ -73,6 +73,24 @@ def test_protected_milp_equals_enumeration_on_random_graphs():
     assert seen == {"tree", "other"}
 
 
+def test_protected_milp_reusing_the_parent_staircases_equals_enumeration():
+    """The parent's α_t(τ) as lower bounds and its witnesses (or their images under Aut(G)) that
+    avoid P as answers (docs/theory.md, "Hardening bounds", H1)."""
+    reused = 0
+    for net, p in _random_cases(13, 50, 12):
+        base = enumerate_matrix(net)
+        got = protected_matrix(net, p, base=base)
+        validate_matrix(got, require_witnesses=True)
+        assert np.array_equal(got.values, enumerate_matrix(net, protected=p).values), (net.edges, p)
+        reused += sum(level["reused"] for level in got.stats["levels"])
+    for spec in ("petersen", "complete:5", "hypercube:3"):
+        net = load_graph(spec)
+        got = protected_matrix(net, (1, 4), base=enumerate_matrix(net, max_edges=20))
+        assert np.array_equal(got.values, enumerate_matrix(net, protected=(1, 4), max_edges=20).values)
+        reused += sum(level["reused"] for level in got.stats["levels"])
+    assert reused > 0  # the shortcut was taken, so it was tested
+
+
 def test_protected_milp_row_generation_for_column0(monkeypatch):
     """Level 0 without the contracted-graph DP (what wide graphs use) against enumeration."""
     import resgame_milp.matrix.milp.protected as prot

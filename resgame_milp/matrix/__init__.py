@@ -130,12 +130,14 @@ def protected_lambda_hat_matrix(
     *,
     use_cache: bool = True,
     cache_dir: str | Path | None = None,
+    base: LambdaHatMatrix | None = None,
 ) -> LambdaHatMatrix:
     """λ̂_G when the edges ``protected`` (node-label pairs or edge indices) cannot be attacked
     (docs/theory.md, "Protected edges"): rows m^A = 0..|E| − |P|, witnesses whose attacks avoid P.
     Enumeration up to :data:`AUTO_ENUMERATE_MAX_EDGES` edges (``method="auto"``), else the protected
     MILP engine (:mod:`.milp.protected`). Exact results are cached under the graph's key and the
-    protected set (an interrupted ``harden`` resumes without recomputing them).
+    protected set (an interrupted ``harden`` resumes without recomputing them). ``base``, the exact
+    unprotected matrix when the caller has it, lets the MILP engine reuse its staircases.
 
     >>> m = protected_lambda_hat_matrix("cycle:4", [(0, 1)])
     >>> m.max_attack, [int(x) for x in m.values[:, 0]]  # one jammed edge of C4 leaves a path
@@ -177,7 +179,7 @@ def protected_lambda_hat_matrix(
     else:
         from .milp.protected import protected_matrix
 
-        res = protected_matrix(net, idx, time_limit=time_limit)
+        res = protected_matrix(net, idx, time_limit=time_limit, base=base)
     if use_cache and res.is_exact:
         _cache.save(cdir, net, {"matrix": res.to_json()}, kind=kind)
     return res

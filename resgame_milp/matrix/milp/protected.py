@@ -78,11 +78,41 @@ def column0_contracted(eg: EdgeGraph, shield: np.ndarray, state: dict[str, Any])
     return True
 
 
+def parent_staircase(base: LambdaHatMatrix, t: int) -> list[tuple[int, tuple[int, ...] | None]]:
+    """(α_t(τ), a witness attack) for τ = 1, 2, ... of the unprotected graph, read off its exact
+    matrix (F6): D_t(a) = max{d : v(a, d) ≤ t}, α_t(τ) = min{a : D_t(a) ≥ τ − 1}, and the witness
+    attack of entry (α_t(τ), τ − 1), whose value is ≤ t, forces at least τ restorations."""
+    v = base.values
+    rows = v.shape[0]
+    out: list[tuple[int, tuple[int, ...] | None]] = []
+    tau = 1
+    for a in range(rows):
+        ok = np.flatnonzero(v[a, : a + 1] <= t)
+        d_t = int(ok.max()) if ok.size else -1
+        while d_t >= tau - 1:
+            w = base.witness(a, tau - 1)
+            out.append((a, None if w is None else tuple(w[0])))
+            tau += 1
+    return out
+
+
 def solve_protected_level(
-    eg: EdgeGraph, t: int, shield: np.ndarray, state: dict[str, Any], deadline: float | None
+    eg: EdgeGraph,
+    t: int,
+    shield: np.ndarray,
+    state: dict[str, Any],
+    deadline: float | None,
+    parent: list[tuple[int, tuple[int, ...] | None]] | None = None,
+    perms: np.ndarray | None = None,
 ) -> None:
     """Level t with the edges in ``shield`` unattackable (mutates ``state``, the format of
-    :func:`.levels.new_level_state`; "pending" keeps a proven lower bound when time runs out)."""
+    :func:`.levels.new_level_state`; "pending" keeps a proven lower bound when time runs out).
+
+    ``parent`` is the unprotected graph's staircase (:func:`parent_staircase`): α_t^P(τ) ≥ α_t(τ)
+    (fewer attacks to choose from), with equality when the parent's witness avoids P (it is still
+    an attack; docs/theory.md, "Hardening bounds", H1), so such targets need no solve, and the others
+    start from that lower bound. ``perms`` (automorphisms of G as edge permutations) lets the
+    parent's witness be replaced by an image that avoids P."""
     k = t + 1
     stats = state["stats"]
     t0 = time.perf_counter()
@@ -101,6 +131,31 @@ def solve_protected_level(
         while len(state["alpha"]) < tau_max:
             tau = len(state["alpha"]) + 1
             lb = max(tau, state["alpha"][-1] + 1 if state["alpha"] else 0)  # ρ_t(A) ≤ |A|; α strictly increasing
+            if parent is not None and tau <= len(parent):
+                size, att0 = parent[tau - 1]
+                lb = max(lb, size)
+                if att0 is not None and perms is not None and len(att0) == lb:
+                    # an automorphism maps an optimal attack to an optimal attack: take an image
+                    # that avoids P, if there is one
+                    images = perms[:, list(att0)]
+                    clear = np.flatnonzero(~shield[images].any(axis=1))
+                    att0 = tuple(int(e) for e in images[clear[0]]) if clear.size else None
+                if att0 is not None and not shield[list(att0)].any() and len(att0) == lb:
+                    amask = np.zeros(eg.m, dtype=bool)
+                    amask[list(att0)] = True
+                    status, rho, rmask, _ = exact_restore(eg, amask, k, state["cuts"], deadline, stats)
+                    if status != OPTIMAL:
+                        state["pending"] = {"tau": tau, "lower": lb}
+                        return
+                    if rho >= tau:  # the parent's attack is allowed and meets the lower bound
+                        state["alpha"], state["attack"], state["restore"] = (
+                            [*state["alpha"], lb],
+                            [*state["attack"], sorted(att0)],
+                            [*state["restore"], np.flatnonzero(rmask).tolist()],
+                        )
+                        state["pending"] = None
+                        stats["reused"] = stats.get("reused", 0) + 1
+                        continue
             master.set_targets(tau, lb)
             while True:
                 rem = _remaining(deadline)
@@ -141,7 +196,9 @@ def solve_protected_level(
         stats["seconds"] = stats.get("seconds", 0.0) + time.perf_counter() - t0
 
 
-def protected_matrix(net: Network, protected: tuple[int, ...], time_limit: float | None = None) -> LambdaHatMatrix:
+def protected_matrix(
+    net: Network, protected: tuple[int, ...], time_limit: float | None = None, base: LambdaHatMatrix | None = None
+) -> LambdaHatMatrix:
     """Exact λ̂_G with the edges ``protected`` unattackable, rows m^A = 0..|E| − |P|, witnesses
     for every exact entry (their attacks avoid P); bounds and status "time_limit" otherwise."""
     from . import _staircases, _values, _witnesses
@@ -155,9 +212,16 @@ def protected_matrix(net: Network, protected: tuple[int, ...], time_limit: float
     shield[list(protected)] = True
     top = int(m - shield.sum())
     states = []
+    use_base = base is not None and base.is_exact and base.network.edges == net.edges and not base.protected
+    perms = None
+    if use_base and lam > 1:
+        from .symmetry import edge_automorphisms
+
+        perms = edge_automorphisms(net)
     for t in range(lam):
         st = new_level_state(t)
-        solve_protected_level(eg, t, shield, st, deadline)
+        parent = parent_staircase(base, t) if use_base and t > 0 else None  # level 0: the DP is faster
+        solve_protected_level(eg, t, shield, st, deadline, parent, perms)
         states.append(st)
     d_lo, d_hi, src = _staircases(states, m, lam)
     rows = top + 1
@@ -171,7 +235,15 @@ def protected_matrix(net: Network, protected: tuple[int, ...], time_limit: float
     stats = {
         "seconds": time.perf_counter() - t0,
         "lambda": lam,
-        "levels": [{"alpha": list(st["alpha"]), "done": st["done"], "master": st["stats"]["master"]} for st in states],
+        "levels": [
+            {
+                "alpha": list(st["alpha"]),
+                "done": st["done"],
+                "master": st["stats"]["master"],
+                "reused": st["stats"].get("reused", 0),
+            }
+            for st in states
+        ],
         "protected": len(set(protected)),
     }
     return LambdaHatMatrix(
