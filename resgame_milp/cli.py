@@ -125,34 +125,21 @@ def _matrix_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument(
         "--max-attack",
-        type=_nonnegative_int("--max-attack"),
+        type=_int_at_least("--max-attack", 0),
         default=None,
         metavar="K",
         help="compute the rows m^A = 0..K only (a truncated matrix)",
     )
 
 
-def _positive_int(name: str):
+def _int_at_least(name: str, lowest: int):  # argparse type factory naming the option in its message
     def conv(text: str) -> int:
         try:
             v = int(text)
         except ValueError:
             raise argparse.ArgumentTypeError(f"{name} must be an integer, got {text!r}") from None
-        if v < 1:
-            raise argparse.ArgumentTypeError(f"{name} must be >= 1, got {v}")
-        return v
-
-    return conv
-
-
-def _nonnegative_int(name: str):
-    def conv(text: str) -> int:
-        try:
-            v = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be an integer, got {text!r}") from None
-        if v < 0:
-            raise argparse.ArgumentTypeError(f"{name} must be >= 0, got {v}")
+        if v < lowest:
+            raise argparse.ArgumentTypeError(f"{name} must be >= {lowest}, got {v}")
         return v
 
     return conv
@@ -287,8 +274,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("harden", help="which K links to protect or add so that the attacker gains least (exact search)")
     p.add_argument("graph", help="named graph or graph file")
     how = p.add_mutually_exclusive_group(required=True)
-    how.add_argument("--protect", type=_positive_int("--protect"), metavar="K", help="protect K links (unjammable)")
-    how.add_argument("--add", type=_positive_int("--add"), metavar="K", help="add K new links")
+    how.add_argument("--protect", type=_int_at_least("--protect", 1), metavar="K", help="protect K links (unjammable)")
+    how.add_argument("--add", type=_int_at_least("--add", 1), metavar="K", help="add K new links")
     p.add_argument(
         "--candidates",
         default=None,

@@ -233,6 +233,41 @@ def _witnesses(
     return build.table()
 
 
+def assemble(
+    net: Network,
+    states: list[dict],
+    lam: int,
+    rows: int,
+    deadline: float | None,
+    avoid: set[int] | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, WitnessTable, dict[str, Any], int]:
+    """Entries of rows 0..rows−1 from the level states: proven bounds, status and witnesses
+    (shared by :func:`milp_matrix` and the protected engine, whose attacks avoid ``avoid``).
+
+    Witness extraction stops :data:`WITNESS_GRACE` seconds after ``deadline``; the exact entries
+    of the rows it did not reach keep lower == upper but get status "time_limit" (an entry is only
+    presented as exact with a witness). Returns (lower, upper, status, table, witness stats, the
+    number of entries so downgraded)."""
+    d_lo, d_hi, src = _staircases(states, net.m, lam)
+    below = np.tril(np.ones((rows, rows), dtype=bool))  # d ≤ a: the game's entries
+    # every λ̂ lies in [−(n−1), λ]: an unfinished staircase can give looser bounds
+    lower = np.where(below, np.maximum(_values(d_hi, rows, lam), 1 - net.n), 0)
+    upper = np.where(below, np.minimum(_values(d_lo, rows, lam), lam), 0)
+    status = np.where(lower == upper, OPTIMAL, "time_limit").astype(object)
+    status[~below] = ""
+    exact = status == OPTIMAL
+    wstats: dict[str, Any] = {"augment": 0}
+    stop_at = None if deadline is None else deadline + WITNESS_GRACE
+    table = _witnesses(net, states, d_lo, src, lower, exact, lam, wstats, avoid=avoid, stop_at=stop_at)
+    skipped = 0
+    if wstats["rows"] < rows:  # out of time: the values of the later rows are proven, their witnesses not extracted
+        late = exact.copy()
+        late[: wstats["rows"]] = False
+        skipped = int(late.sum())
+        status[late] = "time_limit"
+    return lower, upper, status, table, wstats, skipped
+
+
 def milp_matrix(
     net: Network,
     time_limit: float | None = None,
@@ -326,24 +361,8 @@ def milp_matrix(
             pool.shutdown(wait=finished)
         if client is not None:
             client.close()
-    d_lo, d_hi, src = _staircases(states, m, lam)
     rows = limit + 1
-    below = np.tril(np.ones((rows, rows), dtype=bool))  # d ≤ a: the game's entries
-    # every λ̂ lies in [−(n−1), λ]: an unfinished staircase can give looser bounds
-    lower = np.where(below, np.maximum(_values(d_hi, rows, lam), 1 - net.n), 0)
-    upper = np.where(below, np.minimum(_values(d_lo, rows, lam), lam), 0)
-    status = np.where(lower == upper, OPTIMAL, "time_limit").astype(object)
-    status[~below] = ""
-    exact = status == OPTIMAL
-    wstats: dict[str, Any] = {"augment": 0}
-    stop_at = None if deadline is None else deadline + WITNESS_GRACE
-    table = _witnesses(net, states, d_lo, src, lower, exact, lam, wstats, stop_at=stop_at)
-    skipped = 0
-    if wstats["rows"] < rows:  # out of time: the values of the later rows are proven, their witnesses not extracted
-        late = exact.copy()
-        late[: wstats["rows"]] = False
-        skipped = int(late.sum())
-        status[late] = "time_limit"
+    lower, upper, status, table, wstats, skipped = assemble(net, states, lam, rows, deadline)
     stats = {
         "seconds": time.perf_counter() - t0,
         "lambda": lam,

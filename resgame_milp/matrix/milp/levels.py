@@ -328,8 +328,15 @@ def column0_dp_into(eg: EdgeGraph, state: dict[str, Any], options: EngineOptions
     if found is None:
         state["stats"]["column0"] = "dp-too-wide"
         return False
+    fill_column0(eg, state, found[1], "dp")
+    return True
+
+
+def fill_column0(eg: EdgeGraph, state: dict[str, Any], cuts: list[np.ndarray], how: str) -> None:
+    """Level 0 from the minimum k-way cuts (edge masks) for k = 2, 3, ...: α_0(k − 1) = |cut|, the
+    cut as the attack and a spanning forest's attacked edges as the restorations."""
     alpha, attack, restore = [], [], []
-    for cut in found[1]:
+    for cut in cuts:
         tree = eg.min_spanning_tree(cut.astype(float))
         alpha.append(int(cut.sum()))
         attack.append(np.flatnonzero(cut).tolist())
@@ -338,8 +345,7 @@ def column0_dp_into(eg: EdgeGraph, state: dict[str, Any], options: EngineOptions
     # (a partly filled level would send the resume down the MILP path without its partition)
     state["alpha"], state["attack"], state["restore"] = alpha, attack, restore
     state["done"] = True
-    state["stats"]["column0"] = "dp"
-    return True
+    state["stats"]["column0"] = how
 
 
 def _solve_column0(

@@ -30,7 +30,7 @@ from ...graphs import Network
 from ..result import OPTIMAL, LambdaHatMatrix
 from .graphops import EdgeGraph
 from .highs import INFEASIBLE, CoverMaster
-from .levels import exact_restore, minimalise, new_level_state
+from .levels import exact_restore, fill_column0, minimalise, new_level_state
 
 
 def _remaining(deadline: float | None) -> float | None:
@@ -64,17 +64,12 @@ def column0_contracted(eg: EdgeGraph, shield: np.ndarray, state: dict[str, Any])
     found = column0_by_dp(EdgeGraph(multi))
     if found is None:
         return False
-    alpha, attack, restore = [], [], []
-    for cut in found[1]:
+    cuts = []
+    for cut in found[1]:  # back from G/P's edges to G's
         amask = np.zeros(eg.m, dtype=bool)
         amask[[keep[i] for i in np.flatnonzero(cut)]] = True
-        tree = eg.min_spanning_tree(amask.astype(float))
-        alpha.append(int(amask.sum()))
-        attack.append(np.flatnonzero(amask).tolist())
-        restore.append(np.flatnonzero(tree & amask).tolist())
-    state["alpha"], state["attack"], state["restore"] = alpha, attack, restore
-    state["done"] = True
-    state["stats"]["column0"] = "dp-contracted"
+        cuts.append(amask)
+    fill_column0(eg, state, cuts, "dp-contracted")
     return True
 
 
@@ -201,7 +196,7 @@ def protected_matrix(
 ) -> LambdaHatMatrix:
     """Exact λ̂_G with the edges ``protected`` unattackable, rows m^A = 0..|E| − |P|, witnesses
     for every exact entry (their attacks avoid P); bounds and status "time_limit" otherwise."""
-    from . import _staircases, _values, _witnesses
+    from . import assemble
 
     t0 = time.perf_counter()
     deadline = None if time_limit is None else time.time() + time_limit
@@ -223,15 +218,7 @@ def protected_matrix(
         parent = parent_staircase(base, t) if use_base and t > 0 else None  # level 0: the DP is faster
         solve_protected_level(eg, t, shield, st, deadline, parent, perms)
         states.append(st)
-    d_lo, d_hi, src = _staircases(states, m, lam)
-    rows = top + 1
-    below = np.tril(np.ones((rows, rows), dtype=bool))
-    lower = np.where(below, np.maximum(_values(d_hi, rows, lam), 1 - net.n), 0)
-    upper = np.where(below, np.minimum(_values(d_lo, rows, lam), lam), 0)
-    status = np.where(lower == upper, OPTIMAL, "time_limit").astype(object)
-    status[~below] = ""
-    exact = status == OPTIMAL
-    table = _witnesses(net, states, d_lo, src, lower, exact, lam, {"augment": 0}, avoid=set(protected))
+    lower, upper, status, table, _, skipped = assemble(net, states, lam, top + 1, deadline, avoid=set(protected))
     stats = {
         "seconds": time.perf_counter() - t0,
         "lambda": lam,
@@ -245,6 +232,7 @@ def protected_matrix(
             for st in states
         ],
         "protected": len(set(protected)),
+        "exact_without_witness": skipped,
     }
     return LambdaHatMatrix(
         network=net,
