@@ -365,7 +365,10 @@ def harden(
         )
     base = get(net)
     if not base.is_exact:
-        raise InputError(f"λ̂_G of {net.name} is not exact; harden needs the exact matrix (rerun without --time-limit)")
+        raise InputError(
+            f"λ̂_G of {net.name} itself was not finished within the time limit, and every bound of the search "
+            "needs it: rerun with more time (its finished levels are cached and resumed)"
+        )
     x0: list[float] | None = None
     x0_rule = None
     if scenario is not None:
