@@ -346,7 +346,10 @@ def cmd_matrix(args: argparse.Namespace) -> int:
 
         if args.max_attack is not None:
             raise InputError("--protect gives the whole matrix (rows up to |E| - |P|); it does not take --max-attack")
-        chosen = edge_indices(net, parse_pairs(args.protect, "--protect"), "--protect")
+        pairs = parse_pairs(args.protect, "--protect")
+        if not pairs:
+            raise InputError("--protect needs at least one link u-v (or leave it out)")
+        chosen = edge_indices(net, pairs, "--protect")
         res = protected_lambda_hat_matrix(
             net,
             chosen,

@@ -313,6 +313,7 @@ def test_cli_matrix_protect(tmp_path, capsys):
         (["--protect", "1-9"], "node '9' is not in graph"),
         (["--protect", "2-4"], "2-4 is not an edge"),
         (["--protect", "1-2", "--max-attack", "2"], "does not take --max-attack"),
+        (["--protect", " "], "needs at least one link"),
     ]:
         assert _exit(["matrix", "paper-fig1", *argv, "--no-cache"]) == 2
         assert msg in capsys.readouterr().err
