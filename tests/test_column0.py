@@ -63,10 +63,16 @@ def test_wide_graph_falls_back():
     assert column0_by_dp(EdgeGraph(load_graph("hypercube:5"))) is None
 
 
-def _brute_beta(net) -> list[int]:
+def _brute_beta(net, connected: bool = False) -> list[int]:
+    """min |δ(S)| over |S| = s, over all node sets (or the connected ones)."""
+    import networkx as nx
+
+    g = net.to_networkx()
     best = [10**9] * (net.n + 1)
     for mask in range(1 << net.n):
         s = bin(mask).count("1")
+        if connected and s and not nx.is_connected(g.subgraph([v for v in range(net.n) if (mask >> v) & 1])):
+            continue
         cut = sum(((mask >> a) & 1) != ((mask >> b) & 1) for a, b in net.edges)
         best[s] = min(best[s], cut)
     return best
@@ -140,3 +146,27 @@ def test_hypercube5_column0_meets_harpers_bound():
     harper = [80 - int(best[k, 32]) for k in range(2, 33)]
     st = solve_level(load_graph("hypercube:5"), 0, new_level_state(0))
     assert st["alpha"] == harper
+
+
+def test_nontrivial_min_cut_against_all_node_sets():
+    """docs/theory.md, "Lower bounds for column 0": the cut test against every S with
+    2 ≤ |S| ≤ n − 2, and the boundary bounds it raises against the exact β(s)."""
+    from resgame_milp.connectivity import edge_connectivity
+    from resgame_milp.matrix.milp.kcut_bounds import nontrivial_min_cut
+
+    decided = {True: 0, False: 0}
+    for i, net in enumerate(small_networks(300, 77, max_nodes=8, max_edges=14)):
+        eg = EdgeGraph(net)
+        lam = edge_connectivity(net.n, net.edges)
+        got = nontrivial_min_cut(eg, lam, seed=i)
+        beta = _brute_beta(net)
+        if got is not None:
+            truth = any(beta[s] == lam for s in range(2, net.n - 1))
+            assert got == truth, (net.edges, lam)
+            decided[got] += 1
+        conn, anyset = boundary_profile(eg, lam)
+        beta_conn = _brute_beta(net, connected=True)
+        assert all(anyset[s] <= beta[s] for s in range(1, net.n))
+        assert all(conn[s] <= beta_conn[s] for s in range(1, net.n))
+    assert decided[True] > 20 and decided[False] > 20  # both answers were exercised
+    assert nontrivial_min_cut(EdgeGraph(load_graph("grid:40x40")), 2) is False  # only the corners

@@ -72,8 +72,84 @@ def _boundary(nbr: list[int], deg: list[int], mask: int) -> int:
 MAX_SPECTRAL_NODES = 2000
 
 
+#: Most pairs of edges :func:`nontrivial_min_cut` checks before it answers "unknown".
+MAX_CUT_PAIRS = 20_000
+
+
+def nontrivial_min_cut(eg: EdgeGraph, lam: int, seed: int = 0) -> bool | None:
+    """Whether some λ-edge cut δ(S) has 2 ≤ |S| ≤ n − 2 (docs/theory.md, "Lower bounds for
+    column 0"); None when that is not decided (λ > 2, or too many candidate pairs).
+
+    λ = 1: a bridge whose sides both have two or more nodes. λ = 2: two edges e, f form a cut of a
+    2-edge-connected graph iff they lie on exactly the same cycles; with random 64-bit labels on
+    the non-tree edges of a spanning tree and each tree edge labelled by the XOR of the labels of
+    the non-tree edges that cross its fundamental cut, every cut pair has equal labels, so the
+    pairs within each label class are all the candidates (a chance collision is removed by
+    checking the pair itself; a cut is never missed)."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import breadth_first_order, connected_components
+
+    n, m = eg.n, eg.m
+    if lam > 2 or n < 4:
+        return None if lam > 2 else False
+
+    def sides(removed: list[int]) -> np.ndarray:
+        keep = np.ones(m, dtype=bool)
+        keep[removed] = False
+        adj = coo_matrix((np.ones(int(keep.sum())), (eg.u[keep], eg.v[keep])), shape=(n, n))
+        _, lab = connected_components(adj, directed=False)
+        return np.bincount(lab)
+
+    adj = coo_matrix((np.ones(m), (eg.u, eg.v)), shape=(n, n)).tocsr()
+    order, parent = breadth_first_order(adj + adj.T, 0, directed=False, return_predecessors=True)
+    child_of: dict[int, int] = {}  # tree edge -> the node below it
+    for e, (a, b) in enumerate(zip(eg.u.tolist(), eg.v.tolist(), strict=True)):
+        if parent[b] == a:
+            child_of[e] = b
+        elif parent[a] == b:
+            child_of[e] = a
+    in_tree = np.zeros(m, dtype=bool)
+    in_tree[list(child_of)] = True
+    rng = np.random.default_rng(seed)
+    label = np.zeros(m, dtype=np.uint64)
+    x = np.zeros(n, dtype=np.uint64)
+    for e in np.flatnonzero(~in_tree):
+        r = np.uint64(rng.integers(1, 2**63, dtype=np.int64))
+        label[e] = r
+        x[eg.u[e]] ^= r
+        x[eg.v[e]] ^= r
+    sub = x.copy()  # XOR over each subtree, children before parents
+    size = np.ones(n, dtype=np.int64)
+    for v in order[::-1]:
+        p = parent[v]
+        if p >= 0:
+            sub[p] ^= sub[v]
+            size[p] += size[v]
+    for e, c in child_of.items():
+        label[e] = sub[c]
+    if lam == 1:  # bridges: tree edges that no non-tree edge crosses; subtree sizes give the sides
+        return any(label[e] == 0 and 2 <= size[c] <= n - 2 for e, c in child_of.items())
+    classes: dict[int, list[int]] = {}
+    for e in range(m):
+        classes.setdefault(int(label[e]), []).append(e)
+    pairs = 0
+    for members in classes.values():
+        for i, e in enumerate(members):
+            for f in members[i + 1 :]:
+                pairs += 1
+                if pairs > MAX_CUT_PAIRS:
+                    return None
+                parts = sides([e, f])
+                if len(parts) == 2 and parts.min() >= 2:
+                    return True
+    return False
+
+
 def boundary_profile(eg: EdgeGraph, lam: int, max_size: int = 7) -> tuple[np.ndarray, np.ndarray]:
-    """(β_conn, β_any): lower bounds on |δ(S)| for connected S and any S, by |S| = 0..n."""
+    """(β_conn, β_any): lower bounds on |δ(S)| for connected S and any S, by |S| = 0..n.
+
+    When no λ-cut has two or more nodes on each side (:func:`nontrivial_min_cut`), every S with
+    2 ≤ |S| ≤ n − 2 has |δ(S)| ≥ λ + 1."""
     n = eg.n
     layers = connected_sets(eg, max_size)
     s0 = max(layers)
@@ -99,9 +175,10 @@ def boundary_profile(eg: EdgeGraph, lam: int, max_size: int = 7) -> tuple[np.nda
         np.add.at(lap, (eg.v, eg.u), -1)
         lap[np.diag_indices(n)] = -lap.sum(axis=1)
         mu2 = float(eigh(lap, eigvals_only=True, subset_by_index=[1, 1])[0])
+    floor = lam + 1 if nontrivial_min_cut(eg, lam) is False else lam
     for size in range(1, n):
         spectral = math.ceil(mu2 * size * (n - size) / n - 1e-9)
-        bound = max(lam, spectral)
+        bound = max(lam if size in (1, n - 1) else floor, spectral)
         if n - size <= s0:
             bound = max(bound, anyset[n - size])
         if size <= s0:
