@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+import random
 
 import networkx as nx
 import numpy as np
@@ -12,7 +13,7 @@ from resgame_milp.connectivity import components, edge_connectivity, lambda_hat
 from resgame_milp.graphs import as_network, load_graph
 from resgame_milp.matrix.enumeration import enumerate_matrix
 from resgame_milp.thresholds import attack_threshold
-from tests.conftest import small_networks
+from tests.conftest import random_connected_graph, small_networks
 
 NETS = small_networks(99, 30, max_nodes=6, max_edges=9)
 
@@ -130,3 +131,51 @@ def test_lambda_hat_monotone_under_adding_edges():
             for e in f:
                 assert lambda_hat(net.n, _kept(net, set(f) - {e})) >= base
     assert as_network([(0, 1)]).m == 1
+
+
+def _alpha_through(net, forced: int | None, tau: int) -> int | None:
+    """min |B| with c(H − B) ≥ τ + 1 (and edge ``forced`` in B), by brute force; None if none."""
+    from resgame_milp.connectivity import components
+
+    for size in range(0, net.m + 1):
+        for b in itertools.combinations(range(net.m), size):
+            if forced is not None and forced not in b:
+                continue
+            c, _ = components(net.n, [e for i, e in enumerate(net.edges) if i not in set(b)])
+            if c >= tau + 1:
+                return size
+    return None
+
+
+def test_degree2_chain_needs_more_than_the_reduced_column0():
+    """docs/theory.md, "Degree-2 chains": replacing edge e = uw of H by a path with L inner nodes
+    gives α^G(τ) = min(α^H(τ), min over 1 ≤ x ≤ min(L, τ) of x + α^H_{∋e}(τ − x)), with α^H_{∋e}(σ)
+    the fewest edges containing e that leave σ + 1 components; and chains of the same length in the
+    same graph H can give different columns (pinned below), so no rule from H's column 0 alone exists."""
+    rng = random.Random(17)
+    checked = 0
+    while checked < 25:
+        h = as_network(random_connected_graph(rng, max_nodes=5, max_edges=7))
+        e = rng.randrange(h.m)
+        length = rng.randint(1, 3)
+        u, w = h.edges[e]
+        path = [u, *range(h.n, h.n + length), w]
+        g = as_network([x for i, x in enumerate(h.edges) if i != e] + list(zip(path, path[1:], strict=False)))
+        if g.m > 12:
+            continue
+        col = enumerate_matrix(g).values[:, 0]
+        for tau in range(1, g.n):
+            want = min(a for a in range(g.m + 1) if col[a] <= -tau)  # fewest edges leaving τ + 1 parts
+            options = [_alpha_through(h, None, tau)]
+            for x in range(1, min(length, tau) + 1):
+                through = _alpha_through(h, e, tau - x)
+                options.append(None if through is None else x + through)
+            assert want == min(v for v in options if v is not None), (h.edges, e, length, tau)
+        checked += 1
+    # the same H (a triangle with a pendant edge), chains of one inner node on different edges
+    h = as_network([(0, 3), (1, 2), (1, 3), (2, 3)])
+    bridge = as_network([(1, 2), (1, 3), (2, 3), (0, 4), (4, 3)])
+    cycle = as_network([(0, 3), (1, 3), (2, 3), (1, 4), (4, 2)])
+    assert enumerate_matrix(bridge).values[:, 0].tolist() == [1, -1, -2, -2, -3, -4]
+    assert enumerate_matrix(cycle).values[:, 0].tolist() == [1, -1, -1, -2, -3, -4]
+    assert h.m == 4 and bridge.m == cycle.m == 5
