@@ -787,21 +787,22 @@ def _player_summary(scen: Any) -> dict[str, float]:
     return player_parameters(scen.attacker, scen.defender)
 
 
-def _profile_cols(v: Any, cols: int = 2, most: int = 12) -> str:
-    """The first columns of the λ̂ profile, each cut after ``most`` entries."""
+def _profile_cols(columns: list[list[int]], cols: int = 2, most: int = 12) -> str:
+    """The first columns of a λ̂ profile (:func:`~resgame_milp.harden.profile_columns`), each cut
+    after ``most`` entries."""
 
-    def col(d: int) -> str:
-        vals = [str(int(x)) for x in v[d:, d]]
-        return " ".join(vals[:most]) + (" …" if len(vals) > most else "")
+    def col(vals: list[int]) -> str:
+        return " ".join(map(str, vals[:most])) + (" …" if len(vals) > most else "")
 
-    return "; ".join(f"m^D={d}: {col(d)}" for d in range(min(cols, v.shape[0])))
+    return "; ".join(f"m^D={d}: {col(c)}" for d, c in enumerate(columns[:cols]))
 
 
 def cmd_harden(args: argparse.Namespace) -> int:
+    import functools
     import time
 
     from .graphs import _read_edge_list, load_graph, pair_text
-    from .harden import harden
+    from .harden import harden, profile_columns, protected_for_search
     from .matrix import lambda_hat_matrix
     from .scenarios import load_scenario
 
@@ -831,21 +832,9 @@ def cmd_harden(args: argparse.Namespace) -> int:
             solver=args.solver,
         )
 
-    def get_protected(g: Any, chosen: tuple[int, ...], rem: float | None, parent: Any) -> Any:
-        from .harden import ENUMERATE_MAX_EDGES
-        from .matrix import protected_lambda_hat_matrix
-
-        method = args.method if args.method != "auto" else ("enumerate" if g.m <= ENUMERATE_MAX_EDGES else "milp")
-        return protected_lambda_hat_matrix(
-            g,
-            chosen,
-            method=method,
-            time_limit=rem,
-            use_cache=not args.no_cache,
-            cache_dir=args.cache_dir,
-            base=parent,
-        )
-
+    get_protected = functools.partial(
+        protected_for_search, method=args.method, use_cache=not args.no_cache, cache_dir=args.cache_dir
+    )
     res = harden(
         net,
         mode,
@@ -886,26 +875,26 @@ def cmd_harden(args: argparse.Namespace) -> int:
         )
     rows = [("before", res.baseline)] + ([("after", res.best)] if res.best is not None else [])
     for name, ch in rows:
-        v = ch.matrix.values
-        line = f"  {name:6s} λ = {int(v[0, 0])}   {_profile_cols(v)}"
+        line = f"  {name:6s} λ = {int(ch.matrix.values[0, 0])}   {_profile_cols(profile_columns(ch.profile))}"
         if ch.consensus_time is not None or scen is not None:
             line += f"   T* = {_fmt_short(ch.consensus_time)}"
         print(line)
     if res.upper is not None:
-        from .harden import profile_columns
-
-        rows = res.best.matrix.rows if res.best is not None else (net.m - k + 1 if mode == "protect" else net.m + k + 1)
-        cols = profile_columns(res.upper, rows)
-        shown = "; ".join(
-            f"m^D={d}: " + " ".join(map(str, c[:12])) + (" …" if len(c) > 12 else "") for d, c in enumerate(cols[:2])
-        )
-        print(f"  bound  (no choice is lexicographically above it)   {shown}")
+        bound = profile_columns(res.upper)
+        print(f"  bound  (no choice is lexicographically above it)   {_profile_cols(bound)}")
         if res.best is not None:
-            first = next((i for i, (x, y) in enumerate(zip(res.best.profile, res.upper, strict=True)) if x != y), None)
+            cols = zip(profile_columns(res.best.profile), bound, strict=True)
+            first = next(
+                (
+                    (d + i, d)
+                    for d, (mine, top) in enumerate(cols)
+                    for i, (x, y) in enumerate(zip(mine, top, strict=True))
+                    if x != y
+                ),
+                None,
+            )
             if first is not None:
-                d = next(d for d in range(rows) if sum(rows - j for j in range(d + 1)) > first)
-                a = d + first - sum(rows - j for j in range(d))
-                print(f"  the best found meets the bound up to entry (m^A, m^D) = ({a}, {d}), where it is lower")
+                print(f"  the best found meets the bound up to entry (m^A, m^D) = {first}, where it is lower")
     if res.objective == "consensus" and not res.optimal:
         print("the consensus objective has no proven bound (T* is not monotone in the graph)")
     if res.x0_rule is not None:

@@ -55,8 +55,10 @@ ENUMERATE_MAX_EDGES = 14
 Pair = tuple[Any, Any]
 
 
-def profile_columns(profile: Sequence[int], rows: int) -> list[list[int]]:
-    """The inverse of :func:`profile_of`: column d (m^A = d..rows−1) for d = 0..rows−1."""
+def profile_columns(profile: Sequence[int]) -> list[list[int]]:
+    """The inverse of :func:`profile_of`: column d (m^A = d..rows−1) for d = 0..rows−1, with
+    rows(rows + 1)/2 = len(profile)."""
+    rows = (math.isqrt(8 * len(profile) + 1) - 1) // 2
     out, i = [], 0
     for d in range(rows):
         out.append(list(profile[i : i + rows - d]))
@@ -152,27 +154,15 @@ class HardenResult:
         }
 
 
-def _vertex_generators(net: Network) -> list[np.ndarray]:
-    from .matrix.milp.symmetry import nauty_generators, vertex_automorphism_generators
-
-    gens = nauty_generators(net)
-    return gens if gens is not None else vertex_automorphism_generators(net)
-
-
 def _classes(subsets: list[tuple[int, ...]], items: list[tuple[int, int]], gens: list[np.ndarray]) -> list[list[int]]:
     """Subsets (of item indices) joined when a generator maps one onto the other: each class lies in
     one orbit of Aut(G), so all its members have the same matrix (a generator whose image leaves the
     candidate list joins nothing, which only makes the classes finer, never wrong)."""
+    from .matrix.milp.graphops import UnionFind
+
     where = {s: i for i, s in enumerate(subsets)}
     item_of = {p: i for i, p in enumerate(items)}
-    parent = list(range(len(subsets)))
-
-    def find(x: int) -> int:
-        while parent[x] != x:
-            parent[x] = parent[parent[x]]
-            x = parent[x]
-        return x
-
+    uf = UnionFind(len(subsets))
     maps = []
     for g in gens:
         img = []
@@ -187,70 +177,104 @@ def _classes(subsets: list[tuple[int, ...]], items: list[tuple[int, int]], gens:
                 continue
             j = where.get(t)
             if j is not None:
-                ri, rj = find(i), find(j)
-                if ri != rj:
-                    parent[max(ri, rj)] = min(ri, rj)
+                uf.union(i, j)
     out: dict[int, list[int]] = {}
     for i in range(len(subsets)):
-        out.setdefault(find(i), []).append(i)
+        out.setdefault(uf.find(i), []).append(i)
     return list(out.values())
 
 
-def _protect_upper(base: LambdaHatMatrix, chosen: set[int], k: int) -> np.ndarray:
-    """Entrywise bound on λ̂_G with ``chosen`` protected (docs/theory.md, "Hardening bounds"):
-    v_P(a, d) = v(a, d) when the base witness attack of (a, d) avoids P (it is still an attack),
-    and v_P(a, d) ≤ v(a, min(a, d + K)) always (P's edges act as K free restorations)."""
-    v = base.values
-    rows = base.network.m - k + 1
-    out = np.zeros((rows, rows), dtype=np.int64)
-    for a in range(rows):
-        for d in range(a + 1):
-            w = base.witness(a, d)
-            if w is not None and not chosen.intersection(w[0]):
-                out[a, d] = v[a, d]
-            else:
-                out[a, d] = v[a, min(a, d + k)]
-    return out
+class _ProtectBounds:
+    """Entrywise bounds on λ̂_G with a protected set P, |P| = K (docs/theory.md, "Hardening
+    bounds"): v_P(a, d) ≤ v(a, min(a, d + K)) always (H2, P's edges act as K free restorations), and
+    v_P(a, d) = v(a, d) when the base witness attack of (a, d) avoids P (H1, it is still an attack).
+    The witness attacks are read once, as bitmasks, for every P the search bounds."""
 
+    def __init__(self, base: LambdaHatMatrix, k: int):
+        self.coarse = _coarse_upper(base, "protect", k)
+        rows = self.coarse.shape[0]
+        self.values = base.values[:rows, :rows]
+        self.entries: list[tuple[int, int, int]] = []  # (a, d, attack bitmask)
+        for a in range(rows):
+            for d in range(a + 1):
+                w = base.witness(a, d)
+                if w is not None:
+                    self.entries.append((a, d, sum(1 << e for e in w[0])))
 
-def _add_upper(base: LambdaHatMatrix, net2: Network, added: list[tuple[int, int]], k: int) -> np.ndarray:
-    """Entrywise bound on λ̂ of G + X (docs/theory.md, "Hardening bounds"): everything ≤ λ(G + X).
-    Column 0 is exact when the frontier DP applies to G + X (minimum k-way cuts, F2); otherwise it
-    is λ(G + X) − a below λ(G + X) (F1) and at most −1 from there, attacking X too gives
-    v_{G+X}(a, 0) ≤ v_G(a − K, 0), and a base witness whose components X does not join still
-    leaves them."""
-    from .connectivity import components, edge_connectivity
-
-    v = base.values
-    net = base.network
-    lam2 = edge_connectivity(net2.n, net2.edges)
-    rows = net2.m + 1
-    out = np.full((rows, rows), lam2, dtype=np.int64)
-    out[np.triu_indices(rows, 1)] = 0
-    from .matrix.milp.column0_dp import column0_by_dp
-    from .matrix.milp.graphops import EdgeGraph
-
-    found = column0_by_dp(EdgeGraph(net2))  # column 0 exactly when G + X has a narrow vertex order
-    if found is not None:
-        kmax = np.asarray(found[0])
-        out[:, 0] = np.where(kmax[:rows] >= 2, 1 - kmax[:rows], lam2 - np.arange(rows))
+    def upper(self, chosen: set[int]) -> np.ndarray:
+        mask = sum(1 << e for e in chosen)
+        out = self.coarse.copy()
+        for a, d, att in self.entries:
+            if not att & mask:
+                out[a, d] = self.values[a, d]
         return out
-    for a in range(rows):
-        if a < lam2:
-            out[a, 0] = lam2 - a
-            continue
-        bound = -1
-        if a >= k:
-            bound = min(bound, int(v[a - k, 0]))
-        if a <= net.m and v[a, 0] < 0:
-            w = base.witness(a, 0)
+
+
+def _protect_upper(base: LambdaHatMatrix, chosen: set[int], k: int) -> np.ndarray:
+    """:class:`_ProtectBounds` for one protected set."""
+    return _ProtectBounds(base, k).upper(chosen)
+
+
+class _AddBounds:
+    """Entrywise bounds on λ̂ of G + X, |X| = K (docs/theory.md, "Hardening bounds"): everything
+    ≤ λ(G + X). Column 0 is exact when the frontier DP applies to G + X (minimum k-way cuts, F2);
+    otherwise it is λ(G + X) − a below λ(G + X) (F1) and at most −1 from there, attacking X too
+    gives v_{G+X}(a, 0) ≤ v_G(a − K, 0), and a base witness whose components X does not join still
+    leaves them. The components of G minus each column-0 witness are found once per search."""
+
+    def __init__(self, base: LambdaHatMatrix, k: int):
+        self.base = base
+        self.k = k
+        self._labels: dict[int, np.ndarray | None] = {}
+
+    def _components_after(self, a: int) -> np.ndarray | None:
+        """Component labels of G minus the witness attack of (a, 0), or None without a witness."""
+        from .connectivity import components
+
+        if a not in self._labels:
+            net = self.base.network
+            w = self.base.witness(a, 0)
+            lab = None
             if w is not None:
                 gone = set(w[0])
                 _, lab = components(net.n, [e for i, e in enumerate(net.edges) if i not in gone])
-                if all(lab[x] == lab[y] for x, y in added):
+            self._labels[a] = lab
+        return self._labels[a]
+
+    def upper(self, net2: Network, added: list[tuple[int, int]]) -> np.ndarray:
+        from .connectivity import edge_connectivity
+        from .matrix.milp.column0_dp import column0_by_dp
+        from .matrix.milp.graphops import EdgeGraph
+
+        v = self.base.values
+        m, k = self.base.network.m, self.k
+        lam2 = edge_connectivity(net2.n, net2.edges)
+        rows = net2.m + 1
+        out = np.full((rows, rows), lam2, dtype=np.int64)
+        out[np.triu_indices(rows, 1)] = 0
+        found = column0_by_dp(EdgeGraph(net2))  # column 0 exactly when G + X has a narrow vertex order
+        if found is not None:
+            kmax = np.asarray(found[0])
+            out[:, 0] = np.where(kmax[:rows] >= 2, 1 - kmax[:rows], lam2 - np.arange(rows))
+            return out
+        for a in range(rows):
+            if a < lam2:
+                out[a, 0] = lam2 - a
+                continue
+            bound = -1
+            if a >= k:
+                bound = min(bound, int(v[a - k, 0]))
+            if a <= m and v[a, 0] < 0:
+                lab = self._components_after(a)
+                if lab is not None and all(lab[x] == lab[y] for x, y in added):
                     bound = min(bound, int(v[a, 0]))
-        out[a, 0] = bound
-    return out
+            out[a, 0] = bound
+        return out
+
+
+def _add_upper(base: LambdaHatMatrix, net2: Network, added: list[tuple[int, int]], k: int) -> np.ndarray:
+    """:class:`_AddBounds` for one added set."""
+    return _AddBounds(base, k).upper(net2, added)
 
 
 def _coarse_upper(base: LambdaHatMatrix, mode: str, k: int) -> np.ndarray:
@@ -311,6 +335,26 @@ def candidate_items(net: Network, mode: str, candidates: Sequence[Pair] | None) 
     return sorted(out)
 
 
+def protected_for_search(
+    g: Network,
+    chosen: tuple[int, ...],
+    rem: float | None,
+    parent: LambdaHatMatrix,
+    method: str = "auto",
+    use_cache: bool = True,
+    cache_dir: Any = None,
+) -> LambdaHatMatrix:
+    """λ̂ of ``g`` with ``chosen`` protected, as the search evaluates it: enumeration up to
+    :data:`ENUMERATE_MAX_EDGES` edges ("auto"), and the protected MILP reusing ``parent``'s staircases."""
+    from .matrix import protected_lambda_hat_matrix
+
+    if method == "auto":
+        method = "enumerate" if g.m <= ENUMERATE_MAX_EDGES else "milp"
+    return protected_lambda_hat_matrix(
+        g, chosen, method=method, time_limit=rem, use_cache=use_cache, cache_dir=cache_dir, base=parent
+    )
+
+
 def harden(
     net: Network,
     mode: str,
@@ -329,15 +373,14 @@ def harden(
 
     ``get_matrix`` computes λ̂ of a graph (default: :func:`~resgame_milp.matrix.lambda_hat_matrix`,
     cached) and ``get_protected(net, edge_indices, time_limit, base)`` λ̂ with protected edges (default:
-    :func:`~resgame_milp.matrix.protected_lambda_hat_matrix`, cached, enumeration up to
-    :data:`ENUMERATE_MAX_EDGES` edges); ``scenario`` (a :class:`~resgame_milp.scenarios.Scenario`) is needed for
+    :func:`protected_for_search`); ``scenario`` (a :class:`~resgame_milp.scenarios.Scenario`) is needed for
     ``objective="consensus"``.
     """
     from tqdm import tqdm
 
     from .compare import initial_state
     from .graphs import load_graph
-    from .matrix import lambda_hat_matrix, protected_lambda_hat_matrix
+    from .matrix import lambda_hat_matrix
 
     _check(mode, k, objective)
     if objective == "consensus" and scenario is None:
@@ -345,14 +388,7 @@ def harden(
     t0 = time.perf_counter()
     deadline = None if time_limit is None else time.time() + time_limit
     get = get_matrix if get_matrix is not None else (lambda g: lambda_hat_matrix(g))
-
-    def default_protected(
-        g: Network, chosen: tuple[int, ...], rem: float | None, parent: LambdaHatMatrix
-    ) -> LambdaHatMatrix:
-        method = "enumerate" if g.m <= ENUMERATE_MAX_EDGES else "milp"
-        return protected_lambda_hat_matrix(g, chosen, method=method, time_limit=rem, base=parent)
-
-    get_prot = get_protected if get_protected is not None else default_protected
+    get_prot = get_protected if get_protected is not None else protected_for_search
     items = candidate_items(net, mode, candidates)
     if k > len(items):
         why = " (the graph is complete)" if mode == "add" and candidates is None and not items else ""
@@ -393,16 +429,18 @@ def harden(
     def labels(s: tuple[int, ...]) -> tuple[Pair, ...]:
         return tuple((net.labels[items[i][0]], net.labels[items[i][1]]) for i in s)
 
-    def evaluate(s: tuple[int, ...]) -> LambdaHatMatrix:
-        rem = remaining()
-        if mode == "protect":
-            chosen = tuple(net.edges.index(items[i]) for i in s)
-            return get_prot(net, chosen, rem, base)  # the protected engine reuses G's staircases
-        net2 = as_network([*net.edge_labels(), *labels(s)], name=f"{net.name}+{len(s)}")
-        return get(net2)
+    edge_index = {e: i for i, e in enumerate(net.edges)}
+
+    def protected_edges(s: tuple[int, ...]) -> tuple[int, ...]:
+        return tuple(edge_index[items[i]] for i in s)
 
     def net_plus(s: tuple[int, ...]) -> Network:
         return as_network([*net.edge_labels(), *labels(s)], name=f"{net.name}+{len(s)}")
+
+    def evaluate(s: tuple[int, ...]) -> LambdaHatMatrix:
+        if mode == "protect":  # the protected engine reuses G's staircases
+            return get_prot(net, protected_edges(s), remaining(), base)
+        return get(net_plus(s))
 
     t_base, free_base = consensus(base)
     baseline = Choice((), base, t_base, free_base)
@@ -415,11 +453,14 @@ def harden(
     open_uppers: list[tuple[int, ...]] = []
     cut = False
     if objective == "profile":
-        gens = _vertex_generators(net)
+        from .matrix.milp.symmetry import vertex_generators
+
+        gens = vertex_generators(net)
         classes = _classes(subsets, items, gens)
         stats["automorphism_generators"] = len(gens)
         bounded = []
         coarse = profile_of(_coarse_upper(base, mode, k))  # valid for every choice, costs nothing
+        bounds = _ProtectBounds(base, k) if mode == "protect" else _AddBounds(base, k)
         # under a time limit the per-class bounds get half of it, so that some choices are evaluated
         rem0 = remaining()
         bound_until = None if rem0 is None else time.time() + rem0 / 2
@@ -430,10 +471,10 @@ def harden(
                 if bound_until is not None and time.time() >= bound_until:  # the rest keep the coarse bound
                     bounded.append((coarse, s, False))
                     continue
-                if mode == "protect":
-                    ub = _protect_upper(base, {net.edges.index(items[i]) for i in s}, k)
+                if isinstance(bounds, _ProtectBounds):
+                    ub = bounds.upper(set(protected_edges(s)))
                 else:
-                    ub = _add_upper(base, net_plus(s), [items[i] for i in s], k)
+                    ub = bounds.upper(net_plus(s), [items[i] for i in s])
                 bounded.append((profile_of(ub), s, True))
                 bar.update(1)
         finally:

@@ -87,17 +87,19 @@ def nontrivial_min_cut(eg: EdgeGraph, lam: int, seed: int = 0) -> bool | None:
     pairs within each label class are all the candidates (a chance collision is removed by
     checking the pair itself; a cut is never missed)."""
     from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import breadth_first_order, connected_components
+    from scipy.sparse.csgraph import breadth_first_order
+
+    from ...connectivity import components
 
     n, m = eg.n, eg.m
     if lam > 2 or n < 4:
         return None if lam > 2 else False
+    ends = np.stack([eg.u, eg.v], axis=1)
 
     def sides(removed: list[int]) -> np.ndarray:
         keep = np.ones(m, dtype=bool)
         keep[removed] = False
-        adj = coo_matrix((np.ones(int(keep.sum())), (eg.u[keep], eg.v[keep])), shape=(n, n))
-        _, lab = connected_components(adj, directed=False)
+        _, lab = components(n, ends[keep])
         return np.bincount(lab)
 
     adj = coo_matrix((np.ones(m), (eg.u, eg.v)), shape=(n, n)).tocsr()

@@ -30,11 +30,7 @@ from ...graphs import Network
 from ..result import OPTIMAL, LambdaHatMatrix
 from .graphops import EdgeGraph
 from .highs import INFEASIBLE, CoverMaster
-from .levels import exact_restore, fill_column0, minimalise, new_level_state
-
-
-def _remaining(deadline: float | None) -> float | None:
-    return None if deadline is None else deadline - time.time()
+from .levels import _remaining, exact_restore, fill_column0, minimalise, new_level_state
 
 
 def column0_contracted(eg: EdgeGraph, shield: np.ndarray, state: dict[str, Any]) -> bool:
@@ -73,10 +69,26 @@ def column0_contracted(eg: EdgeGraph, shield: np.ndarray, state: dict[str, Any])
     return True
 
 
+#: parent_staircase of recent base matrices: a hardening search asks for the same base's
+#: staircases once per candidate (the base is kept here so that its id is not reused).
+_PARENT_CACHE: dict[tuple[int, int], tuple[LambdaHatMatrix, list[tuple[int, tuple[int, ...] | None]]]] = {}
+
+
 def parent_staircase(base: LambdaHatMatrix, t: int) -> list[tuple[int, tuple[int, ...] | None]]:
     """(α_t(τ), a witness attack) for τ = 1, 2, ... of the unprotected graph, read off its exact
     matrix (F6): D_t(a) = max{d : v(a, d) ≤ t}, α_t(τ) = min{a : D_t(a) ≥ τ − 1}, and the witness
     attack of entry (α_t(τ), τ − 1), whose value is ≤ t, forces at least τ restorations."""
+    hit = _PARENT_CACHE.get((id(base), t))
+    if hit is not None and hit[0] is base:
+        return hit[1]
+    if len(_PARENT_CACHE) >= 64:
+        _PARENT_CACHE.pop(next(iter(_PARENT_CACHE)))
+    out = _parent_staircase(base, t)
+    _PARENT_CACHE[(id(base), t)] = (base, out)
+    return out
+
+
+def _parent_staircase(base: LambdaHatMatrix, t: int) -> list[tuple[int, tuple[int, ...] | None]]:
     v = base.values
     rows = v.shape[0]
     out: list[tuple[int, tuple[int, ...] | None]] = []

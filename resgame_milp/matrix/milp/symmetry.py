@@ -216,6 +216,17 @@ def _renumber(keys: list[Any]) -> list[int]:
 
 
 @functools.lru_cache(maxsize=8)
+def vertex_generators(net: Network, method: str = "auto", seconds: float = SEARCH_SECONDS) -> list[np.ndarray]:
+    """Generators of Aut(G) as vertex permutations: nauty ("auto" when pynauty is installed, or
+    "nauty") or our time-bounded search ("search", and "auto" without pynauty)."""
+    found = nauty_generators(net) if method in ("auto", "nauty") else None
+    if found is None and method == "nauty":
+        from ...errors import InputError
+
+        raise InputError("automorphisms 'nauty' needs pynauty (pip install pynauty)")
+    return found if found is not None else vertex_automorphism_generators(net, seconds)
+
+
 def edge_automorphisms(
     net: Network, max_group: int = MAX_GROUP, seconds: float = SEARCH_SECONDS, method: str = "auto"
 ) -> np.ndarray:
@@ -229,13 +240,8 @@ def edge_automorphisms(
     """
     index = {e: i for i, e in enumerate(net.edges)}
     ident = tuple(range(net.m))
-    found = nauty_generators(net) if method in ("auto", "nauty") else None
-    if found is None and method == "nauty":
-        from ...errors import InputError
-
-        raise InputError("automorphisms 'nauty' needs pynauty (pip install pynauty)")
     gens = []
-    for p in found if found is not None else vertex_automorphism_generators(net, seconds):
+    for p in vertex_generators(net, method, seconds):
         gens.append(np.asarray([index[(min(p[a], p[b]), max(p[a], p[b]))] for a, b in net.edges]))
     group = _closure(gens, max_group) if gens else {ident}
     rest = sorted(group - {ident})
