@@ -172,7 +172,10 @@ def test_degree2_chain_needs_more_than_the_reduced_column0():
                 options.append(None if through is None else x + through)
             assert want == min(v for v in options if v is not None), (h.edges, e, length, tau)
         checked += 1
-    # the same H (a triangle with a pendant edge), chains of one inner node on different edges
+    # the same H (a triangle with a pendant edge), chains of one inner node on different edges.
+    # The columns follow from the definition by hand: on the pendant chain 0-4-3 two cuts already
+    # leave 3 parts (0, 4, the triangle), so λ̂(2, 0) = −2; on the 4-cycle 3-1-4-2 two cuts leave
+    # only 2 parts however they are placed, so λ̂(2, 0) = −1; every further cut adds one part.
     h = as_network([(0, 3), (1, 2), (1, 3), (2, 3)])
     bridge = as_network([(1, 2), (1, 3), (2, 3), (0, 4), (4, 3)])
     cycle = as_network([(0, 3), (1, 3), (2, 3), (1, 4), (4, 2)])
