@@ -170,3 +170,190 @@ def test_nontrivial_min_cut_against_all_node_sets():
         assert all(conn[s] <= beta_conn[s] for s in range(1, net.n))
     assert decided[True] > 20 and decided[False] > 20  # both answers were exercised
     assert nontrivial_min_cut(EdgeGraph(load_graph("grid:40x40")), 2) is False  # only the corners
+
+
+def _random_graphs(seed: int, count: int) -> list:
+    """Connected graphs of 6..40 nodes of several kinds: G(n, m), trees, cycles, complete graphs,
+    two blocks joined by a bridge, and cycles with long chords (chains of degree-2 nodes)."""
+    import random
+
+    import networkx as nx
+
+    from resgame_milp.graphs import as_network
+
+    r = random.Random(seed)
+    out = []
+    for i in range(count):
+        kind = i % 6
+        n = r.randint(6, 40)
+        if kind == 0:
+            g = nx.gnm_random_graph(n, r.randint(n, 3 * n), seed=r.randint(0, 10**6))
+            g = g.subgraph(max(nx.connected_components(g), key=len)).copy()
+        elif kind == 1:
+            g = nx.random_labeled_tree(n, seed=r.randint(0, 10**6))
+        elif kind == 2:
+            g = nx.cycle_graph(n)
+        elif kind == 3:
+            g = nx.complete_graph(r.randint(3, 9))
+        elif kind == 4:
+            a = nx.gnm_random_graph(n // 2, n, seed=r.randint(0, 10**6))
+            b = nx.gnm_random_graph(n - n // 2, n, seed=r.randint(0, 10**6))
+            g = nx.disjoint_union(a.subgraph(max(nx.connected_components(a), key=len)),
+                                  b.subgraph(max(nx.connected_components(b), key=len)))  # fmt: skip
+            comps = list(nx.connected_components(g))
+            g.add_edge(min(comps[0]), min(comps[1]))
+        else:
+            g = nx.cycle_graph(n)
+            for _ in range(r.randint(1, max(1, n // 6))):
+                g.add_edge(*r.sample(range(n), 2))
+        if g.number_of_nodes() >= 2:
+            out.append(as_network(g, name=f"kind{kind}-{i}"))
+    return out
+
+
+def test_bidirectional_paths_count_disjoint_paths_and_give_a_minimum_cut():
+    """EdgeGraph._paths (the bidirectional augmenting-path search) against networkx's local edge
+    connectivity on random alive masks: it finds min(k, λ_H(s, t)) paths, and when it finds
+    fewer than k its side holds s and not t and is crossed by exactly that many alive edges."""
+    import random
+
+    import networkx as nx
+
+    r = random.Random(5)
+    for net in _random_graphs(11, 60):
+        eg = EdgeGraph(net)
+        for _ in range(6):
+            alive = [r.random() < 0.85 for _ in range(net.m)]
+            s, t = r.sample(range(net.n), 2)
+            k = r.randint(1, 5)
+            h = nx.Graph()
+            h.add_nodes_from(range(net.n))
+            h.add_edges_from(e for e, keep in zip(net.edges, alive, strict=True) if keep)
+            truth = nx.edge_connectivity(h, s, t) if nx.has_path(h, s, t) else 0
+            got, side = eg._paths(alive, s, t, k)
+            assert got == min(k, truth), (net.edges, s, t, k)
+            if got < k:
+                assert side is not None and side[s] and not side[t]
+                crossing = sum(keep and side[a] != side[b] for (a, b), keep in zip(net.edges, alive, strict=True))
+                assert crossing == got
+            else:
+                assert side is None
+
+
+def test_part_min_cut_is_the_edge_connectivity():
+    import networkx as nx
+
+    from resgame_milp.matrix.milp.kcut_bounds import part_min_cut
+
+    for net in _random_graphs(12, 60):
+        value, side = part_min_cut(net.n, list(net.edges))
+        assert value == nx.edge_connectivity(net.to_networkx()), net.edges
+        assert 0 < side.sum() < net.n
+        assert sum(side[a] != side[b] for a, b in net.edges) == value
+
+
+def test_multistart_splits_are_valid_upper_bounds():
+    """Every labelling it returns has at least k parts that are really cut apart, and its cut
+    value is never below the true λ_k (enumeration)."""
+    from resgame_milp.matrix.milp.kcut_bounds import multistart_splits
+
+    for net in NETS:
+        eg = EdgeGraph(net)
+        truth = min_kcuts_from_enumeration(net)
+        got = multistart_splits(eg, int(truth[0]), net.n)
+        for k, labels in got.items():
+            cut = labels[eg.u] != labels[eg.v]
+            assert eg.components(~cut)[0] >= k
+            assert int(cut.sum()) >= truth[k - 2]
+
+
+def test_chain_graphs_column0_exact_without_the_partition_milp():
+    """A 2-edge-connected graph has λ_k ≥ k (the k parts' boundaries sum to 2|F| and each is at
+    least 2), and cutting k edges of a chain of ≥ k edges reaches it, so a cycle with chords
+    and one long chain has λ_k = k for small k. With the partition MILP disabled
+    (kcut_max_pairs = 0) and the frontier DP off, the engine must still prove it, from the
+    greedy runs that start inside the chain (kcut_bounds.multistart_splits; without them the
+    greedy from the first cut it finds stops at λ_2 or λ_3 here, measured)."""
+    import random
+
+    import networkx as nx
+
+    from resgame_milp.graphs import as_network
+
+    opts = EngineOptions(use_dp=False, kcut_max_pairs=0)
+    for seed in range(6):
+        r = random.Random(seed)
+        n = 120
+        g = nx.cycle_graph(n)
+        chain = set(range(50, 60))  # nodes 50..59 keep degree 2: a chain of 11 edges, away from node 0
+        while g.number_of_edges() < n + 60:
+            a, b = r.sample([v for v in range(n) if v not in chain], 2)
+            g.add_edge(a, b)
+        net = as_network(g, name=f"chain-{seed}")
+        assert nx.edge_connectivity(g) == 2
+        st = solve_level(net, 0, new_level_state(0), options=opts, limit=5)
+        assert st["alpha"][:4] == [2, 3, 4, 5], (seed, st["alpha"], st.get("pending"))
+        eg = EdgeGraph(net)
+        for k, att in zip(range(2, 6), st["attack"], strict=False):
+            cut = np.zeros(net.m, dtype=bool)
+            cut[att] = True
+            assert eg.components(~cut)[0] >= k
+
+
+def test_restoration_heuristic_and_split_reverse_delete_are_the_old_certificate():
+    """The shortcuts in levels.py give exactly what the full heuristic gave: the attacked edges
+    kept by certificate_heuristic (restoration_heuristic), the same certificate when its
+    reverse-delete is split into an attacked and an unattacked pass, and no change from a second
+    minimalising pass over a reverse-delete result."""
+    import random
+
+    import networkx as nx
+
+    from resgame_milp.matrix.milp.levels import certificate_heuristic, minimalise, restoration_heuristic
+
+    r = random.Random(9)
+    for net in _random_graphs(13, 48):
+        eg = EdgeGraph(net)
+        lam = nx.edge_connectivity(net.to_networkx())
+        for _ in range(4):
+            attacked = np.array([r.random() < 0.3 for _ in range(net.m)], dtype=bool)
+            for k in range(1, lam + 1):
+                full = certificate_heuristic(eg, attacked, k)
+                keep = restoration_heuristic(eg, attacked, k)
+                assert np.array_equal(keep, full & attacked)
+                if k > 1:
+                    split = eg.reverse_delete(~attacked | keep, k, np.flatnonzero(~attacked))
+                    assert np.array_equal(split, full)
+                assert np.array_equal(minimalise(eg, full, k, attacked), full)
+                assert eg.is_k_connected(full, k)
+
+
+def test_deficient_cuts_of_a_subgraph_checks_only_the_removed_edges():
+    """deficient_cuts on H = G minus a few edges (G k-edge-connected: the shortcut of docs/theory.md,
+    "Checking a subgraph of a k-connected graph") is empty iff λ(H) ≥ k (networkx), and every set
+    it returns is crossed by fewer than k edges of H."""
+    import random
+
+    import networkx as nx
+
+    r = random.Random(21)
+    nets = [n for n in _random_graphs(14, 60) if n.n >= 4]
+    checked = {True: 0, False: 0}
+    for net in nets:
+        eg = EdgeGraph(net)
+        lam = nx.edge_connectivity(net.to_networkx())
+        for _ in range(5):
+            mask = np.ones(net.m, dtype=bool)
+            mask[r.sample(range(net.m), min(net.m, r.randint(1, 4)))] = False
+            for k in range(2, lam + 1):
+                h = nx.Graph()
+                h.add_nodes_from(range(net.n))
+                h.add_edges_from(e for e, keep in zip(net.edges, mask, strict=True) if keep)
+                truth = nx.is_connected(h) and nx.edge_connectivity(h) >= k
+                cuts = eg.deficient_cuts(mask, k)
+                assert (not cuts) == truth, (net.edges, mask, k)
+                checked[truth] += 1
+                for side in cuts:
+                    assert 0 < side.sum() < net.n
+                    assert int(np.sum(eg.crossing(side) & mask)) < k
+    assert min(checked.values()) > 20  # both answers exercised

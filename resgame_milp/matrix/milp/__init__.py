@@ -31,12 +31,12 @@ from ..result import OPTIMAL, LambdaHatMatrix
 from ..witnesses import WitnessBuilder, WitnessTable
 from .graphops import EdgeGraph
 from .levels import (
-    certificate_heuristic,
     check_level_state,
     column0_dp_into,
     consistent_prefix,
     exact_restore,
     new_level_state,
+    restoration_heuristic,
     seed_level,
     solve_level,
 )
@@ -198,7 +198,7 @@ def _witnesses(
     cuts: dict[int, list[list[int]]] = {t: list(states[t - 1]["cuts"]) for t in range(1, lam + 1)}
     stats["rows"] = rows
     for a in range(rows):
-        if stop_at is not None and a % 8 == 0 and time.time() > stop_at:
+        if stop_at is not None and time.time() > stop_at:
             stats["rows"] = a
             break
         # entries sharing a witness: the whole column-0 band (v < 0: one attack, one list of
@@ -225,7 +225,7 @@ def _witnesses(
                 rest = eg.merging_edges(amask, att)
             else:
                 k = min(v, lam)
-                rest = np.flatnonzero(certificate_heuristic(eg, amask, k) & amask).tolist()
+                rest = np.flatnonzero(restoration_heuristic(eg, amask, k)).tolist()
                 if len(rest) > min(ds):
                     _, _, rmask, _ = exact_restore(eg, amask, k, cuts[k], None, stats)
                     rest = np.flatnonzero(rmask).tolist()

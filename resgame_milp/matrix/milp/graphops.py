@@ -58,32 +58,66 @@ class EdgeGraph:
 
     # -- path searches ---------------------------------------------------------------
     def _paths(self, alive: list[bool], s: int, t: int, k: int) -> tuple[int, list[bool] | None]:
-        """Up to k edge-disjoint s–t paths in the alive subgraph; the s-side if fewer."""
+        """Up to k edge-disjoint s–t paths in the alive subgraph; an s-side of a minimum s–t cut
+        if fewer.
+
+        Each augmenting path is found by a bidirectional BFS in the residual graph (unit
+        capacities both ways): the two searches grow the smaller frontier a whole layer at a time
+        and stop when they meet, so on a large sparse graph a path of length L explores two balls
+        of radius about L/2 instead of one of radius L (profiled: the single BFS was 85–95 % of a
+        truncated run on 3,000-edge graphs). When either search runs out, no augmenting path is
+        left: the forward search's set, or the complement of the backward search's set, is the
+        source side of a minimum cut (Ford–Fulkerson), and either serves as the deficient set."""
         flow = [0] * self.m
         adj = self.adj
         n = self.n
+        ends = self._ends
         for found in range(k):
-            prev_e = [-2] * n
-            prev_e[s] = -1
-            queue = [s]
-            hit = False
-            for x in queue:
-                for y, e, d in adj[x]:
-                    if prev_e[y] != -2 or not alive[e] or d * flow[e] >= 1:
-                        continue
-                    prev_e[y] = e
-                    if y == t:
-                        hit = True
-                        break
-                    queue.append(y)
-                if hit:
-                    break
-            if not hit:
-                return found, [p != -2 for p in prev_e]
-            y = t
-            ends = self._ends
-            while y != s:
-                e = prev_e[y]
+            # prev_f[x]: edge into x on the forward tree (-1 at s); next_b[x]: edge out of x on
+            # the backward tree (-1 at t); -2 = not reached
+            prev_f = [-2] * n
+            next_b = [-2] * n
+            prev_f[s] = -1
+            next_b[t] = -1
+            front, back = [s], [t]
+            meet = -1
+            while front and back and meet < 0:
+                if len(front) <= len(back):
+                    layer: list[int] = []
+                    for x in front:
+                        for y, e, d in adj[x]:
+                            if prev_f[y] != -2 or not alive[e] or d * flow[e] >= 1:
+                                continue
+                            prev_f[y] = e
+                            if next_b[y] != -2:
+                                meet = y
+                                break
+                            layer.append(y)
+                        if meet >= 0:
+                            break
+                    front = layer
+                else:
+                    layer = []
+                    for y in back:
+                        for x, e, d in adj[y]:
+                            # residual capacity x -> y: the edge seen from x has direction -d
+                            if next_b[x] != -2 or not alive[e] or -d * flow[e] >= 1:
+                                continue
+                            next_b[x] = e
+                            if prev_f[x] != -2:
+                                meet = x
+                                break
+                            layer.append(x)
+                        if meet >= 0:
+                            break
+                    back = layer
+            if meet < 0:
+                if not front:
+                    return found, [p != -2 for p in prev_f]
+                return found, [b == -2 for b in next_b]
+            y = meet
+            while y != s:  # s -> meet along the forward tree
+                e = prev_f[y]
                 a, b = ends[e]
                 if b == y:
                     flow[e] += 1
@@ -91,6 +125,16 @@ class EdgeGraph:
                 else:
                     flow[e] -= 1
                     y = b
+            x = meet
+            while x != t:  # meet -> t along the backward tree
+                e = next_b[x]
+                a, b = ends[e]
+                if a == x:
+                    flow[e] += 1
+                    x = b
+                else:
+                    flow[e] -= 1
+                    x = a
         return k, None
 
     def components(self, mask: np.ndarray) -> tuple[int, np.ndarray]:
@@ -117,6 +161,31 @@ class EdgeGraph:
         alive = mask.tolist()
         cuts: list[np.ndarray] = []
         seen: set[bytes] = set()
+        removed = np.flatnonzero(~mask)
+        if removed.size < self.n - 1 and k <= self.edge_connectivity():
+            # G itself is k-edge-connected, so a set S with |δ_H(S)| < k ≤ |δ_G(S)| is crossed by
+            # an edge of G missing from H: only the ends of the removed edges need k paths
+            # (docs/theory.md, "Checking a subgraph of a k-connected graph"), and pairs already
+            # known to be k-connected are skipped (λ_H(a, c) ≥ min(λ_H(a, b), λ_H(b, c))).
+            joined = UnionFind(self.n)
+            for e in removed.tolist():
+                a, b = self._ends[e]
+                if joined.find(a) == joined.find(b):
+                    continue
+                got, side = self._paths(alive, a, b, k)
+                if side is None:
+                    joined.union(a, b)
+                    continue
+                arr = np.array(side, dtype=bool)
+                if not arr[0]:
+                    arr = ~arr
+                key = arr.tobytes()
+                if key not in seen:
+                    seen.add(key)
+                    cuts.append(arr)
+                    if limit is not None and len(cuts) >= limit:
+                        break
+            return cuts
         for t in range(1, self.n):
             got, side = self._paths(alive, 0, t, k)
             if side is not None:

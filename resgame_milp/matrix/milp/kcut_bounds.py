@@ -315,8 +315,10 @@ def best_split(eg: EdgeGraph, labels: np.ndarray, cache: dict[bytes, tuple[int, 
     """The cheapest way to split one part of the partition ``labels`` in two: (cost, new labels).
 
     Each part's induced subgraph gets an exact :class:`BoundaryDP`; cost is β_part(s)
-    minimised over 1 ≤ s < |part| (edges inside the part that the split cuts). None when no
-    part can be split this way (all singletons, or every part too wide).
+    minimised over 1 ≤ s < |part| (edges inside the part that the split cuts), which is the
+    part's edge connectivity (a part is connected). A part too wide for the DP gets the same
+    minimum from :func:`part_min_cut`. None when no part can be split (all singletons, or
+    every part too large for both).
     """
     best: tuple[int, np.ndarray] | None = None
     for p in np.unique(labels):
@@ -332,8 +334,9 @@ def best_split(eg: EdgeGraph, labels: np.ndarray, cache: dict[bytes, tuple[int, 
                 if a in local and b in local
             ]
             dp = BoundaryDP(nodes.size, sub)
-            if dp.beta is None:
-                cache[key] = None
+            if dp.beta is None:  # too wide for the DP: the same minimum as a minimum cut
+                got = part_min_cut(nodes.size, sub)
+                cache[key] = None if got is None else (got[0], nodes[got[1]])
             else:
                 s = int(np.argmin(dp.beta[1 : nodes.size])) + 1
                 cache[key] = (int(dp.beta[s]), nodes[dp.witness(s)])
@@ -343,3 +346,93 @@ def best_split(eg: EdgeGraph, labels: np.ndarray, cache: dict[bytes, tuple[int, 
             split[got[1]] = labels.max() + 1
             best = (got[0], split)
     return best
+
+
+#: Largest part (nodes) whose minimum cut :func:`part_min_cut` finds by max-flows.
+MAX_MINCUT_NODES = 20_000
+
+
+def part_min_cut(n: int, edges: list[tuple[int, int]]) -> tuple[int, np.ndarray] | None:
+    """(λ(H), S) for a connected graph H = (range(n), edges) with n ≥ 2: its edge connectivity and
+    a node mask S with |δ(S)| = λ(H); None when n > :data:`MAX_MINCUT_NODES`.
+
+    A bridge settles it at 1 (one DFS, :func:`networkx.bridges`). Otherwise λ(H) = min over
+    v ≠ 0 of the maximum 0–v flow (every cut separates node 0 from some v), one compiled
+    max-flow each, stopping at 2, the least value a bridgeless graph can have."""
+    import networkx as nx
+    from scipy.sparse.csgraph import maximum_flow
+
+    from ...connectivity import _adjacency, _cut_side, components
+
+    if n > MAX_MINCUT_NODES:
+        return None
+    h = nx.Graph()
+    h.add_nodes_from(range(n))
+    h.add_edges_from(edges)
+    for a, b in nx.bridges(h):
+        rest = [e for e in edges if {e[0], e[1]} != {a, b}]
+        _, lab = components(n, rest)
+        return 1, lab == lab[a]
+    adj = _adjacency(n, edges)
+    best: tuple[int, np.ndarray] | None = None
+    for v in range(1, n):
+        res = maximum_flow(adj, 0, v)
+        if best is None or res.flow_value < best[0]:
+            best = (int(res.flow_value), _cut_side(adj, res.flow, 0))
+            if best[0] <= 2:
+                break
+    return best
+
+
+#: Starting cuts tried by :func:`multistart_splits`.
+MAX_STARTS = 32
+
+
+def multistart_splits(eg: EdgeGraph, lam: int, kmax: int, max_starts: int = MAX_STARTS) -> dict[int, np.ndarray]:
+    """Upper bounds on λ_k for k = 2..kmax: the cheapest node labelling with at least k parts
+    found by one-node splits from several starting cuts, as {k: labels}.
+
+    The greedy of :func:`_solve_column0 <.levels._solve_column0>` continues from *one* optimal
+    (k−1)-way cut, and which one decides where it can go: on a graph with long chains of
+    degree-2 nodes, λ_k = λ_{k−1} + 1 is reached by cutting further into the chain that the
+    first cut entered, and not from a cut elsewhere. The starts here are single nodes of degree
+    λ (each a minimum cut), one from an end of each run of adjacent degree-λ nodes, longest runs
+    first; each run is followed greedily (split off the node with the fewest edges into its part).
+    Every labelling returned is checked by the caller through its cut value, so this is only a
+    source of candidates, never of a claimed optimum."""
+    n = eg.n
+    deg = np.bincount(np.r_[eg.u, eg.v], minlength=n)
+    low = deg == lam
+    if not low.any() or kmax < 2:
+        return {}
+    both = low[eg.u] & low[eg.v]
+    _, run = eg.components(both)
+    runs = np.unique(run[low])
+    size = np.bincount(run, minlength=n)
+    runs = runs[np.argsort(-size[runs], kind="stable")][:max_starts]
+    low_nbrs = np.bincount(eg.u[both], minlength=n) + np.bincount(eg.v[both], minlength=n)
+    best: dict[int, tuple[int, np.ndarray]] = {}
+    big = np.iinfo(np.int64).max
+    for r in runs.tolist():
+        members = np.flatnonzero(run == r)
+        v = int(members[np.argmin(low_nbrs[members])])
+        labels = np.zeros(n, dtype=np.int64)
+        labels[v] = 1
+        cost = int(deg[v])
+        k = 2
+        while True:
+            if k not in best or cost < best[k][0]:
+                best[k] = (cost, labels.copy())
+            if k >= kmax:
+                break
+            same = labels[eg.u] == labels[eg.v]
+            inside = np.bincount(eg.u[same], minlength=n) + np.bincount(eg.v[same], minlength=n)
+            part = np.bincount(labels, minlength=n)[labels]
+            inside = np.where(part >= 2, inside, big)
+            w = int(np.argmin(inside))
+            if inside[w] == big:
+                break
+            cost += int(inside[w])
+            labels[w] = k
+            k += 1
+    return {k: lab for k, (_, lab) in best.items()}

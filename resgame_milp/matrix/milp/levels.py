@@ -141,6 +141,19 @@ def certificate_heuristic(eg: EdgeGraph, attacked: np.ndarray, k: int, weight: n
     return eg.reverse_delete(np.ones(eg.m, dtype=bool), k, order)
 
 
+def restoration_heuristic(eg: EdgeGraph, attacked: np.ndarray, k: int) -> np.ndarray:
+    """The attacked edges that :func:`certificate_heuristic` (unit weights on the attack) keeps:
+    an upper bound on ρ_{k−1}(attacked) as a restoration mask.
+
+    That heuristic reverse-deletes the attacked edges first, so which of them it keeps is decided
+    before any unattacked edge is tried: running reverse-delete over the attacked edges alone
+    gives the same mask with |A| path searches instead of |E| (tests/test_column0.py checks the
+    identity)."""
+    if k == 1:
+        return eg.min_spanning_tree(attacked.astype(float)) & attacked
+    return eg.reverse_delete(np.ones(eg.m, dtype=bool), k, np.flatnonzero(attacked)) & attacked
+
+
 def minimalise(eg: EdgeGraph, s: np.ndarray, k: int, attacked: np.ndarray) -> np.ndarray:
     """Drop edges from certificate S (attacked ones first) while it stays k-edge-connected."""
     if k == 1:
@@ -365,7 +378,7 @@ def _solve_column0(
     partition"; when it meets the lower bound λ_k ≥ λ_{k−1} + 1 no MILP is needed. Otherwise
     the partition MILP (:func:`~.highs.solve_kcut`) decides, started from that partition.
     """
-    from .kcut_bounds import BoundaryDP, best_split, boundary_profile, kcut_lower_bounds
+    from .kcut_bounds import BoundaryDP, best_split, boundary_profile, kcut_lower_bounds, multistart_splits
     from .reductions import peel_leaves
 
     stats = state["stats"]
@@ -388,6 +401,7 @@ def _solve_column0(
         conn, np.bincount(np.r_[eg.u, eg.v], minlength=net.n), None if limit is None else limit + 2
     )
     split_cache: dict[bytes, Any] = {}
+    starts: dict[int, np.ndarray] | None = None
     while not state["done"]:
         tau = len(state["alpha"]) + 1
         k = tau + 1
@@ -426,6 +440,14 @@ def _solve_column0(
                     ub = state["alpha"][-1] + better[0]
                     labels, cut_value = better[1], ub
                     split = better[1]
+            if ub > lb:  # greedy runs from other starting cuts (chains of degree-λ nodes)
+                if starts is None:
+                    starts = multistart_splits(eg, eg.edge_connectivity(), net.n if limit is None else limit + 1)
+                if k in starts:
+                    other = starts[k]
+                    value = int(np.sum(other[eg.u] != other[eg.v]))
+                    if value < ub:
+                        ub, labels, cut_value, split = value, other, value, other
             if ub > lb:
                 rem = _remaining(deadline)
                 if rem is not None and rem <= 0:
@@ -611,7 +633,7 @@ def _separate_point(ctx: _Target, y: np.ndarray, exact: bool) -> bool | None:
         return True
     s = certificate_heuristic(ctx.eg, y > 0.5, ctx.k, weight=y + 1e-9 * np.arange(ctx.eg.m)[::-1])
     if float(y[s].sum()) < ctx.tau - EPS:
-        ctx.add_cert(minimalise(ctx.eg, s, ctx.k, y > 0.5))
+        ctx.add_cert(s)  # reverse-delete over every edge: already a minimal certificate
         return True
     if not exact:
         return False
@@ -669,16 +691,20 @@ def _check_attack(ctx: _Target, attacked: np.ndarray, extra: bool = False) -> np
     if ctx.add_images(attacked.astype(float)):
         return None
     ctx.stats["separations"] += 1
-    s = certificate_heuristic(ctx.eg, attacked, ctx.k)
-    if int(np.sum(s & attacked)) < ctx.tau:
-        ctx.add_cert(minimalise(ctx.eg, s, ctx.k, attacked))
+    keep = restoration_heuristic(ctx.eg, attacked, ctx.k)
+    if int(keep.sum()) < ctx.tau:
+        # the row: the rest of certificate_heuristic's reverse-delete (unattacked edges), which
+        # leaves a minimal certificate, so no second minimalising pass is needed
+        if ctx.k == 1:
+            s = ctx.eg.min_spanning_tree(attacked.astype(float))
+        else:
+            s = ctx.eg.reverse_delete(~attacked | keep, ctx.k, np.flatnonzero(~attacked))
+        ctx.add_cert(s)
         if extra:  # (add_cert skips certificates already pooled)
             rng = np.random.default_rng(len(ctx.state["pool"]))
             for _ in range(ctx.options.extra_certs):
                 weight = attacked + 0.5 * rng.random(ctx.eg.m)
-                more = minimalise(
-                    ctx.eg, certificate_heuristic(ctx.eg, attacked, ctx.k, weight=weight), ctx.k, attacked
-                )
+                more = certificate_heuristic(ctx.eg, attacked, ctx.k, weight=weight)  # minimal already
                 if int(np.sum(more & attacked)) < ctx.tau:
                     ctx.add_cert(more)
         return None

@@ -1,0 +1,160 @@
+"""Truncated matrices (rows m^A ≤ K) of large sparse networks, against an earlier engine in the same run.
+
+The families are the sparse shapes of real networks, about 3,000 links each, generated here with
+fixed seeds (networkx):
+
+* ``cycle+chords``: a 2,000-node cycle with 1,000 random chords (λ = 2, long degree-2 chains);
+* ``watts-strogatz``: connected small world, 1,500 nodes, 4 neighbours, p = 0.1 (λ = 2);
+* ``barabasi-albert``: preferential attachment, 1,500 nodes, 2 links per node (λ = 2, hubs);
+* ``hexagonal``: the 30×30 hexagonal lattice (λ = 2, degree 2 on the rim);
+* ``gnm-giant``: the giant component of G(2400, 3200) (λ = 1, leaves and chains);
+* ``tree+chords``: a random tree on 2,000 nodes plus 1,000 chords (λ = 1);
+* ``delaunay-mst+``: a Euclidean minimum spanning tree of 1,500 random points plus the 700
+  shortest other Delaunay edges (a power-grid-like planar graph, λ = 1);
+* ``grid:40x40`` and ``random-regular:3:600:1``, named graphs.
+
+Each case runs in a fresh process (time and peak resident memory of that process), once with this
+checkout and once with the baseline: ``--baseline REV`` checks that git revision out into a
+temporary worktree and runs it from there (default: 4100c3c, the engine before the chain
+runs, the bidirectional path search and the removed-edge connectivity check). The ratio is
+baseline seconds / current seconds; a run that stops at the time limit counts at the limit and its
+bounded entries are reported. Usage::
+
+    python benchmarks/bench_large.py [--k 4] [--time-limit 120] [--baseline REV | --no-baseline]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+#: Run inside the child: the CLI's JSON document, plus the child's own peak memory.
+CHILD = r"""
+import contextlib, io, json, resource, sys, time
+sys.path.insert(0, sys.argv[1])
+from resgame_milp.cli import main
+out = io.StringIO()
+t = time.perf_counter()
+with contextlib.redirect_stdout(out):
+    code = main(sys.argv[2:])
+wall = time.perf_counter() - t
+doc = json.loads(out.getvalue())
+status = [s for row in doc["status"] for s in row if s]
+print(json.dumps({"code": code, "seconds": wall, "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+                  "open": sum(s != "optimal" for s in status), "m": len(doc["edges"])}))
+"""
+
+
+def make_graphs(folder: Path) -> dict[str, str]:
+    import networkx as nx
+    import numpy as np
+    from scipy.spatial import Delaunay
+
+    def write(name: str, g: nx.Graph) -> str:
+        g = nx.convert_node_labels_to_integers(g)
+        path = folder / f"{name}.txt"
+        path.write_text("".join(f"{u} {v}\n" for u, v in g.edges()))
+        return str(path)
+
+    rng = np.random.default_rng(7)
+    out: dict[str, str] = {}
+    g = nx.cycle_graph(2000)
+    while g.number_of_edges() < 3000:
+        a, b = (int(x) for x in rng.choice(2000, 2, replace=False))
+        g.add_edge(a, b)
+    out["cycle+chords"] = write("cycle_chords", g)
+    out["watts-strogatz"] = write("ws", nx.connected_watts_strogatz_graph(1500, 4, 0.1, seed=5))
+    out["barabasi-albert"] = write("ba", nx.barabasi_albert_graph(1500, 2, seed=1))
+    out["hexagonal"] = write("hex", nx.hexagonal_lattice_graph(30, 30))
+    g = nx.gnm_random_graph(2400, 3200, seed=7)
+    out["gnm-giant"] = write("gnm", g.subgraph(max(nx.connected_components(g), key=len)).copy())
+    t = nx.Graph(nx.random_labeled_tree(2000, seed=3))
+    while t.number_of_edges() < 3000:
+        a, b = (int(x) for x in rng.choice(2000, 2, replace=False))
+        t.add_edge(a, b)
+    out["tree+chords"] = write("tree_chords", t)
+    pts = np.random.default_rng(1).random((1500, 2))
+    d = nx.Graph()
+    for simplex in Delaunay(pts).simplices:
+        for i in range(3):
+            a, b = int(simplex[i]), int(simplex[(i + 1) % 3])
+            d.add_edge(a, b, length=float(np.linalg.norm(pts[a] - pts[b])))
+    tree = nx.minimum_spanning_tree(d, weight="length")
+    extra = sorted((w, a, b) for a, b, w in d.edges(data="length") if not tree.has_edge(a, b))
+    tree.add_edges_from((a, b) for _, a, b in extra[:700])
+    out["delaunay-mst+"] = write("delaunay", tree)
+    out["grid:40x40"] = "grid:40x40"
+    out["random-regular:3:600:1"] = "random-regular:3:600:1"
+    return out
+
+
+def run(code_root: Path, graph: str, k: int, limit: float) -> dict:
+    args = [graph, "--max-attack", str(k), "--no-cache", "--quiet", "--time-limit", str(limit), "--format", "json"]
+    env = dict(os.environ, PYTHONPATH=str(code_root))
+    proc = subprocess.run(
+        [sys.executable, "-c", CHILD, str(code_root), "matrix", *args],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=limit * 3 + 120,
+    )
+    if proc.returncode != 0:
+        return {"error": proc.stderr.strip().splitlines()[-1] if proc.stderr.strip() else "failed"}
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--k", type=int, default=4)
+    ap.add_argument("--time-limit", type=float, default=120.0)
+    ap.add_argument("--baseline", default="4100c3c")
+    ap.add_argument("--no-baseline", action="store_true")
+    ap.add_argument("--only", nargs="*", help="run these families only")
+    a = ap.parse_args()
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        graphs = make_graphs(folder)
+        if a.only:
+            graphs = {name: g for name, g in graphs.items() if name in a.only}
+        base_root = None
+        if not a.no_baseline:
+            base_root = folder / "baseline"
+            subprocess.run(
+                ["git", "-C", str(ROOT), "worktree", "add", "--detach", str(base_root), a.baseline],
+                check=True,
+                capture_output=True,
+            )
+        try:
+            print(f"K = {a.k}, time limit {a.time_limit:g} s, baseline {a.baseline if base_root else '-'}")
+            print(
+                f"{'graph':24} {'M':>5} {'now s':>8} {'MB':>6} {'open':>5} {'base s':>8} {'MB':>6} {'open':>5} {'ratio':>6}"
+            )
+            for name, graph in graphs.items():
+                now = run(ROOT, graph, a.k, a.time_limit)
+                base = run(base_root, graph, a.k, a.time_limit) if base_root else None
+                if "error" in now:
+                    print(f"{name:24} error: {now['error']}")
+                    continue
+                line = f"{name:24} {now['m']:>5} {now['seconds']:>8.2f} {now['peak_mb']:>6.0f} {now['open']:>5}"
+                if base and "error" not in base:
+                    ratio = base["seconds"] / now["seconds"]
+                    line += f" {base['seconds']:>8.2f} {base['peak_mb']:>6.0f} {base['open']:>5} {ratio:>6.1f}"
+                elif base:
+                    line += f" error: {base['error']}"
+                print(line, flush=True)
+        finally:
+            if base_root is not None:
+                subprocess.run(
+                    ["git", "-C", str(ROOT), "worktree", "remove", "--force", str(base_root)], capture_output=True
+                )
+
+
+if __name__ == "__main__":
+    main()
