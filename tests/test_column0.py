@@ -357,3 +357,105 @@ def test_deficient_cuts_of_a_subgraph_checks_only_the_removed_edges():
                     assert 0 < side.sum() < net.n
                     assert int(np.sum(eg.crossing(side) & mask)) < k
     assert min(checked.values()) > 20  # both answers exercised
+
+
+def _multi_reference(conn: np.ndarray, pmax: int) -> np.ndarray:
+    """The plain O(pmax · n²) min-plus recursion the fast one replaces."""
+    n = len(conn) - 1
+    multi = np.full((pmax + 1, n + 1), np.inf)
+    multi[0, 0] = 0
+    for p in range(1, pmax + 1):
+        for total in range(2 * p, n + 1):
+            s = np.arange(2, total - 2 * (p - 1) + 1)
+            multi[p, total] = np.min(multi[p - 1, total - s] + conn[s])
+    return multi
+
+
+def test_multi_part_bounds_equal_the_plain_recursion():
+    """kcut_bounds._multi_part_bounds (special sizes plus a constant middle through prefix
+    minima) against the direct recursion, on random profiles with and without a constant middle
+    and on the profiles of real graphs."""
+    from resgame_milp.matrix.milp.kcut_bounds import _multi_part_bounds
+
+    rng = np.random.default_rng(3)
+    cases = []
+    for _ in range(60):
+        n = int(rng.integers(2, 60))
+        conn = rng.integers(1, 9, size=n + 1).astype(float)
+        if rng.random() < 0.6:  # exact near the ends, a constant floor in between
+            edge = int(rng.integers(0, max(1, n // 3)))
+            conn[edge + 1 : n - edge] = rng.integers(1, 5)
+        conn[n] = 0
+        cases.append(conn)
+    for spec in ("grid:5x6", "petersen", "hypercube:4", "cycle:30"):
+        eg = EdgeGraph(load_graph(spec))
+        cases.append(boundary_profile(eg, eg.edge_connectivity())[0])
+    for conn in cases:
+        n = len(conn) - 1
+        for pmax in {1, 3, n // 2}:
+            if pmax >= 1:
+                assert np.array_equal(_multi_part_bounds(conn, pmax), _multi_reference(conn, pmax)), conn
+
+
+def test_local_edge_connectivity_methods_equal_networkx():
+    """The two ways λ(G) is found on large graphs (graphops.LOCAL_LAMBDA_NODES): path searches
+    along a spanning tree's edges, and the cut labels when the minimum degree is 3, against
+    networkx on random graphs (bridges, 2-edge cuts and 3-connected ones all occur)."""
+    import random
+
+    import networkx as nx
+
+    from resgame_milp.graphs import as_network
+    from resgame_milp.matrix.milp.kcut_bounds import lambda_at_most_three
+
+    r = random.Random(17)
+    nets = _random_graphs(15, 48)
+    for i in range(30):  # minimum degree 3: random 3-regular graphs, some joined by 1 or 2 edges
+        a = nx.random_regular_graph(3, 2 * r.randint(2, 10), seed=i)
+        b = nx.random_regular_graph(3, 2 * r.randint(2, 10), seed=100 + i)
+        g = nx.disjoint_union(a, b)
+        for _ in range(i % 4):
+            g.add_edge(r.randrange(a.number_of_nodes()), a.number_of_nodes() + r.randrange(b.number_of_nodes()))
+        if nx.is_connected(g):
+            nets.append(as_network(g, name=f"cubic-pair-{i}"))
+    seen = set()
+    for net in nets:
+        g = net.to_networkx()
+        truth = nx.edge_connectivity(g)
+        eg = EdgeGraph(net)
+        degree = min(d for _, d in g.degree())
+        assert eg._lambda_by_tree_edges(degree) == truth, net.edges
+        if degree <= 3:
+            assert lambda_at_most_three(eg, degree) == truth, net.edges
+            if degree == 3:
+                seen.add(truth)
+    assert seen == {1, 2, 3}
+
+
+@pytest.mark.parametrize("limit", [0, 1, 2, 4])
+def test_truncated_frontier_dp_is_a_prefix_of_the_full_one(limit):
+    """column0_by_dp(eg, limit) keeps budgets ≤ limit + 1: the same kmax there, and the same
+    witnesses for every k whose minimum cut has at most ``limit`` edges, and no others."""
+    for net in NETS[:25]:
+        eg = EdgeGraph(net)
+        full_kmax, full_cuts = column0_by_dp(eg)
+        kmax, cuts = column0_by_dp(eg, limit)
+        top = min(net.m, limit + 1)
+        assert kmax.tolist() == full_kmax[: top + 1].tolist()
+        want = [c for c in full_cuts if int(c.sum()) <= limit]
+        assert len(cuts) == len(want)
+        assert all(np.array_equal(a, b) for a, b in zip(cuts, want, strict=True))
+
+
+def test_truncated_dp_level_resumes_with_a_larger_limit(tmp_path):
+    """A matrix truncated at K = 1 caches a column 0 paused by the DP; K = 3 from that cache
+    reruns the DP and its rows equal enumeration."""
+    from resgame_milp.matrix.milp import milp_matrix
+
+    for net in NETS[25:33]:
+        full = enumerate_matrix(net)
+        milp_matrix(net, max_attack=1, cache_dir=tmp_path)
+        mat = milp_matrix(net, max_attack=3, cache_dir=tmp_path)
+        kk = min(3, net.m)
+        assert mat.rows_exact
+        assert np.array_equal(mat.values_up_to(kk), full.values[: kk + 1, : kk + 1]), net.edges

@@ -323,7 +323,7 @@ def milp_matrix(
         # every other level (α_t ≤ α_0). When the DP does not apply and workers are available,
         # column 0 runs beside the other levels instead of holding them up.
         parallel = jobs > 1 or scheduler is not None
-        column0_dp_into(eg_full, states[0], opts)
+        column0_dp_into(eg_full, states[0], opts, limit)
         if not states[0]["done"] and not parallel:
             run_inline(0)
         if states[0]["done"]:
@@ -339,6 +339,12 @@ def milp_matrix(
             pool, client = executor(jobs, None)
         if pool is None:
             for t in todo:
+                if deadline is not None and time.time() > deadline:
+                    # not started: no setup (automorphisms, rows) past the deadline; what a level
+                    # already has (column 0 from the DP, seeded targets) is still cached
+                    if cdir is not None and states[t]["alpha"]:
+                        _cache.save(Path(cdir), net, {"level": consistent_prefix(states[t])}, kind=f"level{t}")
+                    continue
                 run_inline(t)
                 if states[t]["done"]:
                     bar.update(1)

@@ -108,9 +108,11 @@ def _canon(lab: tuple[int, ...]) -> tuple[int, ...]:
     return tuple(seen.setdefault(x, len(seen)) for x in lab)
 
 
-def column0_by_dp(eg: EdgeGraph) -> tuple[np.ndarray, list[np.ndarray]] | None:
+def column0_by_dp(eg: EdgeGraph, limit: int | None = None) -> tuple[np.ndarray, list[np.ndarray]] | None:
     """(kmax, witnesses): kmax[a] = most components after deleting exactly a edges, and for
-    every k = 2..n an edge mask of a minimum k-way cut. None if the graph is too wide."""
+    every k = 2..n an edge mask of a minimum k-way cut. With ``limit``, kmax covers the budgets
+    a ≤ limit + 1 only and the witnesses the k whose minimum cut has at most ``limit`` edges (a
+    truncated matrix needs no other). None if the graph is too wide."""
     m = eg.m
     from .kcut_bounds import MAX_BOUNDARY_WIDTH
 
@@ -125,8 +127,11 @@ def column0_by_dp(eg: EdgeGraph) -> tuple[np.ndarray, list[np.ndarray]] | None:
     for e, (a, b) in enumerate(zip(eg.u.tolist(), eg.v.tolist(), strict=True)):
         nbrs[a].append((b, e))
         nbrs[b].append((a, e))
+    # budgets 0..top: a truncated run needs no budget above limit + 1 (whether λ_k > limit),
+    # which keeps the tables (states × budgets) small on long path-like graphs
+    top = m if limit is None else max(0, min(m, limit + 1))
     labels: list[tuple[int, ...]] = [()]
-    values = np.full((1, m + 1), -1, dtype=np.int16)
+    values = np.full((1, top + 1), -1, dtype=np.int16)
     values[0, 0] = 0
     frontier: list[int] = []
     layers: list[tuple[np.ndarray, list[tuple[np.ndarray, int, np.ndarray, int]]]] = []
@@ -158,7 +163,7 @@ def column0_by_dp(eg: EdgeGraph) -> tuple[np.ndarray, list[np.ndarray]] | None:
                 tgt_keep[s] = j
             if len(new_labels) > MAX_STATES:
                 return None
-            new_values = np.full((len(new_labels), m + 1), -1, dtype=np.int16)
+            new_values = np.full((len(new_labels), top + 1), -1, dtype=np.int16)
             shifted = np.full_like(values, -1)
             shifted[:, 1:] = values[:, :-1]
             np.maximum.at(new_values, tgt_cut, shifted)
@@ -185,7 +190,7 @@ def column0_by_dp(eg: EdgeGraph) -> tuple[np.ndarray, list[np.ndarray]] | None:
                     j = index[key] = len(new_labels)
                     new_labels.append(key)
                 tgt[s] = j
-            new_values = np.full((len(new_labels), m + 1), -1, dtype=np.int16)
+            new_values = np.full((len(new_labels), top + 1), -1, dtype=np.int16)
             src = np.where(values >= 0, values + gain[:, None], -1).astype(np.int16)
             np.maximum.at(new_values, tgt, src)
             layers.append((values, [(tgt, 0, gain, -1)]))
@@ -194,28 +199,48 @@ def column0_by_dp(eg: EdgeGraph) -> tuple[np.ndarray, list[np.ndarray]] | None:
             labels, values = new_labels, new_values
     assert labels == [()]
     kmax = values[0].astype(np.int64)
+    # each layer's sources grouped by target state, built once for all the backtracks
+    inverse = [
+        (prev, [(_sources_by_target(tgt), cost, gain.tolist(), edge) for tgt, cost, gain, edge in choices])
+        for prev, choices in layers
+    ]
     witnesses = []
     for k in range(2, eg.n + 1):
-        budget = int(np.flatnonzero(kmax >= k)[0])
-        witnesses.append(_backtrack(layers, budget, int(kmax[budget]), m))
+        reach = np.flatnonzero(kmax >= k)
+        if reach.size == 0 or (limit is not None and reach[0] > limit):
+            break  # (truncated: kmax covers budgets ≤ limit + 1 only)
+        budget = int(reach[0])
+        witnesses.append(_backtrack(inverse, budget, int(kmax[budget]), m))
     return kmax, witnesses
 
 
+def _sources_by_target(tgt: np.ndarray) -> dict[int, list[int]]:
+    out: dict[int, list[int]] = {}
+    for s, j in enumerate(tgt.tolist()):
+        out.setdefault(j, []).append(s)
+    return out
+
+
 def _backtrack(layers, budget: int, value: int, m: int) -> np.ndarray:
+    """The cut edges of one optimal path back through the layers: at each layer the first
+    source state (in index order) that reaches the current state with the current value."""
     cut = np.zeros(m, dtype=bool)
     cur, b, val = 0, budget, value
     for prev_values, choices in reversed(layers):
-        for tgt, cost, gain, edge in choices:
+        for sources, cost, gain, edge in choices:
             if b - cost < 0:
                 continue
-            cand = np.flatnonzero(
-                (tgt == cur) & (prev_values[:, b - cost] >= 0) & (prev_values[:, b - cost] + gain >= val)
-            )
-            if cand.size:
-                s = int(cand[0])
-                val = int(prev_values[s, b - cost])
+            col = b - cost
+            found = -1
+            for s in sources.get(cur, ()):
+                pv = int(prev_values[s, col])
+                if pv >= 0 and pv + gain[s] >= val:
+                    found = s
+                    break
+            if found >= 0:
+                val = int(prev_values[found, col])
                 b -= cost
-                cur = s
+                cur = found
                 if edge >= 0:
                     cut[edge] = True
                 break

@@ -15,6 +15,7 @@ optimal partition: λ_k ≤ λ_{k−1} + (edges between the set and the rest of 
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 
@@ -76,32 +77,17 @@ MAX_SPECTRAL_NODES = 2000
 MAX_CUT_PAIRS = 20_000
 
 
-def nontrivial_min_cut(eg: EdgeGraph, lam: int, seed: int = 0) -> bool | None:
-    """Whether some λ-edge cut δ(S) has 2 ≤ |S| ≤ n − 2 (docs/theory.md, "Lower bounds for
-    column 0"); None when that is not decided (λ > 2, or too many candidate pairs).
+def cut_labels(eg: EdgeGraph, seed: int = 0) -> tuple[np.ndarray, dict[int, int], np.ndarray]:
+    """Random cut-space labels of the edges: (label, tree edge -> node below it, subtree sizes).
 
-    λ = 1: a bridge whose sides both have two or more nodes. λ = 2: two edges e, f form a cut of a
-    2-edge-connected graph iff they lie on exactly the same cycles; with random 64-bit labels on
-    the non-tree edges of a spanning tree and each tree edge labelled by the XOR of the labels of
-    the non-tree edges that cross its fundamental cut, every cut pair has equal labels, so the
-    pairs within each label class are all the candidates (a chance collision is removed by
-    checking the pair itself; a cut is never missed)."""
+    A BFS spanning tree from node 0; each non-tree edge gets a random 64-bit label, each tree
+    edge the XOR of the labels of the non-tree edges crossing its fundamental cut. The labels
+    of the edges of any cut XOR to 0: a bridge has label 0, and two edges of a 2-edge cut (of a
+    bridgeless graph) have equal labels (docs/theory.md, "Lower bounds for column 0")."""
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import breadth_first_order
 
-    from ...connectivity import components
-
     n, m = eg.n, eg.m
-    if lam > 2 or n < 4:
-        return None if lam > 2 else False
-    ends = np.stack([eg.u, eg.v], axis=1)
-
-    def sides(removed: list[int]) -> np.ndarray:
-        keep = np.ones(m, dtype=bool)
-        keep[removed] = False
-        _, lab = components(n, ends[keep])
-        return np.bincount(lab)
-
     adj = coo_matrix((np.ones(m), (eg.u, eg.v)), shape=(n, n)).tocsr()
     order, parent = breadth_first_order(adj + adj.T, 0, directed=False, return_predecessors=True)
     child_of: dict[int, int] = {}  # tree edge -> the node below it
@@ -129,6 +115,64 @@ def nontrivial_min_cut(eg: EdgeGraph, lam: int, seed: int = 0) -> bool | None:
             size[p] += size[v]
     for e, c in child_of.items():
         label[e] = sub[c]
+    return label, child_of, size
+
+
+def lambda_at_most_three(eg: EdgeGraph, min_degree: int = 3) -> int:
+    """λ(G) of a connected graph whose minimum degree is 2 or 3, from the cut labels: 1 if some
+    edge has label 0 and is a bridge, else the minimum degree if it is 2, else 2 if two edges
+    with equal labels form a cut, else 3.
+    Each candidate is checked by removing it, so a chance label collision is never believed;
+    a real bridge or 2-cut always has such labels, so none is missed."""
+    from ...connectivity import components
+
+    ends = np.stack([eg.u, eg.v], axis=1)
+
+    def splits(removed: list[int]) -> bool:
+        keep = np.ones(eg.m, dtype=bool)
+        keep[removed] = False
+        return components(eg.n, ends[keep])[0] > 1
+
+    label, _, _ = cut_labels(eg)
+    if any(splits([int(e)]) for e in np.flatnonzero(label == 0)):
+        return 1
+    if min_degree <= 2:
+        return min_degree
+    classes: dict[int, list[int]] = {}
+    for e, lab in enumerate(label.tolist()):
+        classes.setdefault(lab, []).append(e)
+    for members in classes.values():  # a class of real 2-cuts answers at its first pair
+        for i, e in enumerate(members):
+            for f in members[i + 1 :]:
+                if splits([e, f]):
+                    return 2
+    return 3
+
+
+def nontrivial_min_cut(eg: EdgeGraph, lam: int, seed: int = 0) -> bool | None:
+    """Whether some λ-edge cut δ(S) has 2 ≤ |S| ≤ n − 2 (docs/theory.md, "Lower bounds for
+    column 0"); None when that is not decided (λ > 2, or too many candidate pairs).
+
+    λ = 1: a bridge whose sides both have two or more nodes. λ = 2: two edges e, f form a cut of a
+    2-edge-connected graph iff they lie on exactly the same cycles; with random 64-bit labels on
+    the non-tree edges of a spanning tree and each tree edge labelled by the XOR of the labels of
+    the non-tree edges that cross its fundamental cut, every cut pair has equal labels, so the
+    pairs within each label class are all the candidates (a chance collision is removed by
+    checking the pair itself; a cut is never missed)."""
+    from ...connectivity import components
+
+    n, m = eg.n, eg.m
+    if lam > 2 or n < 4:
+        return None if lam > 2 else False
+    ends = np.stack([eg.u, eg.v], axis=1)
+
+    def sides(removed: list[int]) -> np.ndarray:
+        keep = np.ones(m, dtype=bool)
+        keep[removed] = False
+        _, lab = components(n, ends[keep])
+        return np.bincount(lab)
+
+    label, child_of, size = cut_labels(eg, seed)
     if lam == 1:  # bridges: tree edges that no non-tree edge crosses; subtree sizes give the sides
         return any(label[e] == 0 and 2 <= size[c] <= n - 2 for e, c in child_of.items())
     classes: dict[int, list[int]] = {}
@@ -199,20 +243,13 @@ def kcut_lower_bounds(conn: np.ndarray, degrees: np.ndarray, kmax: int | None = 
     Singleton parts are counted exactly: j of them have boundaries summing to at least the
     j smallest degrees. Parts of two or more nodes use ``conn``. With ``kmax`` only
     k ≤ kmax are computed (the rest are left 0, a valid but useless bound): the DP over p
-    parts of two or more nodes then stops at p = kmax, which keeps it O(kmax·n²) instead of
-    O(n³) for a truncated matrix.
+    parts of two or more nodes then stops at p = kmax (:func:`_multi_part_bounds`).
     """
     n = len(conn) - 1
     kmax = n if kmax is None else max(1, min(n, kmax))
     big = np.inf
     small = np.concatenate([[0], np.cumsum(np.sort(degrees))])  # small[j] = j smallest degrees
-    # multi[p][total]: p parts of size >= 2 covering `total` nodes
-    multi = np.full((n + 1, n + 1), big)
-    multi[0, 0] = 0
-    for p in range(1, min(n // 2, kmax) + 1):
-        for total in range(2 * p, n + 1):
-            s = np.arange(2, total - 2 * (p - 1) + 1)
-            multi[p, total] = np.min(multi[p - 1, total - s] + conn[s])
+    multi = _multi_part_bounds(np.asarray(conn, dtype=float), min(n // 2, kmax))
     out = np.zeros(n + 1)
     for k in range(2, kmax + 1):
         best = big
@@ -230,8 +267,51 @@ def kcut_lower_bounds(conn: np.ndarray, degrees: np.ndarray, kmax: int | None = 
     return out.astype(np.int64)
 
 
+def _multi_part_bounds(conn: np.ndarray, pmax: int) -> np.ndarray:
+    """multi[p, total] = min Σ conn[s_i] over p part sizes s_i ≥ 2 summing to ``total``, p ≤ pmax.
+
+    A min-plus recursion over p. Part sizes are split into a middle interval [a, b] around n/2
+    where ``conn`` is constant (c) and the rest ("special" sizes, near 2 and near n on large
+    graphs, where the bounds are exact set enumerations). A special size is one shifted vector
+    operation; the middle is c plus the minimum of multi[p − 1] over a window, and because
+    b = n − (few) that window is a prefix for all but a few totals (prefix minima). So a
+    truncated matrix on a 40,000-node graph costs O(pmax · n · specials), not O(pmax · n²)
+    time and an n × n array (which is 12.8 GB at n = 40,000)."""
+    n = len(conn) - 1
+    multi = np.full((pmax + 1, n + 1), np.inf)
+    multi[0, 0] = 0.0
+    if n < 2 or pmax < 1:
+        return multi
+    c = conn[max(2, n // 2)]
+    a = b = max(2, n // 2)
+    while a - 1 >= 2 and conn[a - 1] == c:
+        a -= 1
+    while b + 1 <= n and conn[b + 1] == c:
+        b += 1
+    special = [x for x in range(2, n + 1) if x < a or x > b]
+    for p in range(1, pmax + 1):
+        prev = multi[p - 1]
+        cur = np.full(n + 1, np.inf)
+        for x in special:  # cur[total] = prev[total − x] + conn[x]
+            np.minimum(cur[x:], prev[: n + 1 - x] + conn[x], out=cur[x:])
+        # the middle sizes: c + min(prev[total − b .. total − a])
+        mid = np.full(n + 1, np.inf)
+        pref = np.minimum.accumulate(prev)
+        tops = np.arange(a, n + 1)
+        mid[a:] = pref[tops - a]  # window lower end total − b ≤ 0 for total ≤ b
+        for total in range(b + 1, n + 1):  # the few totals whose window does not start at 0
+            mid[total] = prev[total - b : total - a + 1].min()
+        np.minimum(cur, mid + c, out=cur)
+        multi[p] = cur
+    return multi
+
+
 #: Widest vertex-ordering frontier for the exact boundary profile (2^width states).
 MAX_BOUNDARY_WIDTH = 16
+#: Largest DP for the exact boundary profile, in table cells summed over the nodes
+#: (n · 2^width · (n + 1)); cycle:40000 (6.4·10⁹) took 68 s, so above 5·10⁸ (a few seconds)
+#: the profile keeps its other bounds.
+MAX_BOUNDARY_CELLS = 5e8
 
 
 class BoundaryDP:
@@ -254,7 +334,7 @@ class BoundaryDP:
             nbrs[a].append(b)
             nbrs[b].append(a)
         order, width = node_order(n, edges, give_up_above=max_width)
-        if width > max_width:
+        if width > max_width or n * (n + 1) * 2.0**width > MAX_BOUNDARY_CELLS:
             return
         pos = {v: i for i, v in enumerate(order)}
         big = np.int32(1 << 24)
@@ -311,7 +391,12 @@ class BoundaryDP:
         return inside
 
 
-def best_split(eg: EdgeGraph, labels: np.ndarray, cache: dict[bytes, tuple[int, np.ndarray] | None]):
+def best_split(
+    eg: EdgeGraph,
+    labels: np.ndarray,
+    cache: dict[bytes, tuple[int, np.ndarray] | None],
+    deadline: float | None = None,
+):
     """The cheapest way to split one part of the partition ``labels`` in two: (cost, new labels).
 
     Each part's induced subgraph gets an exact :class:`BoundaryDP`; cost is β_part(s)
@@ -335,7 +420,9 @@ def best_split(eg: EdgeGraph, labels: np.ndarray, cache: dict[bytes, tuple[int, 
             ]
             dp = BoundaryDP(nodes.size, sub)
             if dp.beta is None:  # too wide for the DP: the same minimum as a minimum cut
-                got = part_min_cut(nodes.size, sub)
+                got = part_min_cut(nodes.size, sub, deadline)
+                if got is None and deadline is not None and time.time() > deadline:
+                    continue  # not known, not cached: a later run with more time may find it
                 cache[key] = None if got is None else (got[0], nodes[got[1]])
             else:
                 s = int(np.argmin(dp.beta[1 : nodes.size])) + 1
@@ -352,9 +439,10 @@ def best_split(eg: EdgeGraph, labels: np.ndarray, cache: dict[bytes, tuple[int, 
 MAX_MINCUT_NODES = 20_000
 
 
-def part_min_cut(n: int, edges: list[tuple[int, int]]) -> tuple[int, np.ndarray] | None:
+def part_min_cut(n: int, edges: list[tuple[int, int]], deadline: float | None = None) -> tuple[int, np.ndarray] | None:
     """(λ(H), S) for a connected graph H = (range(n), edges) with n ≥ 2: its edge connectivity and
-    a node mask S with |δ(S)| = λ(H); None when n > :data:`MAX_MINCUT_NODES`.
+    a node mask S with |δ(S)| = λ(H); None when n > :data:`MAX_MINCUT_NODES` or when the
+    deadline (a time.time() value) passes first.
 
     A bridge settles it at 1 (one DFS, :func:`networkx.bridges`). Otherwise λ(H) = min over
     v ≠ 0 of the maximum 0–v flow (every cut separates node 0 from some v), one compiled
@@ -376,6 +464,8 @@ def part_min_cut(n: int, edges: list[tuple[int, int]]) -> tuple[int, np.ndarray]
     adj = _adjacency(n, edges)
     best: tuple[int, np.ndarray] | None = None
     for v in range(1, n):
+        if deadline is not None and v % 64 == 0 and time.time() > deadline:
+            return None
         res = maximum_flow(adj, 0, v)
         if best is None or res.flow_value < best[0]:
             best = (int(res.flow_value), _cut_side(adj, res.flow, 0))
@@ -388,7 +478,13 @@ def part_min_cut(n: int, edges: list[tuple[int, int]]) -> tuple[int, np.ndarray]
 MAX_STARTS = 32
 
 
-def multistart_splits(eg: EdgeGraph, lam: int, kmax: int, max_starts: int = MAX_STARTS) -> dict[int, np.ndarray]:
+#: Most parts a greedy run of :func:`multistart_splits` goes to (chains help the first few k).
+MAX_START_PARTS = 64
+
+
+def multistart_splits(
+    eg: EdgeGraph, lam: int, kmax: int, max_starts: int = MAX_STARTS, deadline: float | None = None
+) -> dict[int, np.ndarray]:
     """Upper bounds on λ_k for k = 2..kmax: the cheapest node labelling with at least k parts
     found by one-node splits from several starting cuts, as {k: labels}.
 
@@ -399,8 +495,10 @@ def multistart_splits(eg: EdgeGraph, lam: int, kmax: int, max_starts: int = MAX_
     λ (each a minimum cut), one from an end of each run of adjacent degree-λ nodes, longest runs
     first; each run is followed greedily (split off the node with the fewest edges into its part).
     Every labelling returned is checked by the caller through its cut value, so this is only a
-    source of candidates, never of a claimed optimum."""
+    source of candidates, never of a claimed optimum. Runs stop at :data:`MAX_START_PARTS` parts
+    and at the deadline (what was found by then is returned)."""
     n = eg.n
+    kmax = min(kmax, MAX_START_PARTS)
     deg = np.bincount(np.r_[eg.u, eg.v], minlength=n)
     low = deg == lam
     if not low.any() or kmax < 2:
@@ -414,6 +512,8 @@ def multistart_splits(eg: EdgeGraph, lam: int, kmax: int, max_starts: int = MAX_
     best: dict[int, tuple[int, np.ndarray]] = {}
     big = np.iinfo(np.int64).max
     for r in runs.tolist():
+        if deadline is not None and time.time() > deadline:
+            break
         members = np.flatnonzero(run == r)
         v = int(members[np.argmin(low_nbrs[members])])
         labels = np.zeros(n, dtype=np.int64)

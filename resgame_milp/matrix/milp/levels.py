@@ -119,8 +119,7 @@ def seed_level(eg: EdgeGraph, lam: int, state: dict[str, Any]) -> None:
     t = state["t"]
     if state["alpha"] or t == 0:
         return
-    side = eg.deficient_cuts(np.ones(eg.m, dtype=bool), lam + 1, limit=1)[0]
-    cut = np.flatnonzero(eg.crossing(side)).tolist()
+    cut = np.flatnonzero(eg.crossing(eg.min_cut_side(lam))).tolist()
     attack = sorted(cut[: lam - t])
     state["alpha"].append(lam - t)
     state["attack"].append(attack)
@@ -272,6 +271,9 @@ def solve_level(
     passes (mutates ``state``). A level stopped by ``limit`` keeps the proven lower bound > limit
     of its next target as "pending", which makes every row m^A ≤ limit exact (docs/theory.md,
     "Bounds under a time limit") and lets a later run with a larger limit resume from it."""
+    rem = _remaining(deadline)
+    if rem is not None and rem <= 0:  # out of time before the setup (automorphisms, rows) even starts
+        return state
     eg = EdgeGraph(net)
     m = net.m
     limit = m if limit is None else min(limit, m)
@@ -279,9 +281,6 @@ def solve_level(
     stats = state["stats"]
     t0 = time.perf_counter()
     lam = None
-    rem = _remaining(deadline)
-    if rem is not None and rem <= 0:  # out of time before the setup (automorphisms, rows) even starts
-        return state
     if not state["cuts"] and k > 1:
         state["cuts"] = [[v] for v in range(net.n)]
     if t == 0 and options.column0 == "partition":
@@ -294,7 +293,7 @@ def solve_level(
     master.add([np.asarray(s, dtype=np.int32) for s in state["pool"]])
     perms = (
         edge_automorphisms(net, method=options.automorphisms)
-        if options.symmetry
+        if options.symmetry and net.n <= options.symmetry_max_nodes
         else np.arange(m, dtype=np.int32)[None, :]
     )
     stats["automorphisms"] = len(perms)
@@ -329,19 +328,37 @@ def solve_level(
     return state
 
 
-def column0_dp_into(eg: EdgeGraph, state: dict[str, Any], options: EngineOptions = DEFAULT) -> bool:
-    """Fill level 0 from the frontier DP when it applies (and was not tried before)."""
+def column0_dp_into(
+    eg: EdgeGraph, state: dict[str, Any], options: EngineOptions = DEFAULT, limit: int | None = None
+) -> bool:
+    """Fill level 0 from the frontier DP when it applies (and was not tried before). With
+    ``limit`` only the cuts of at most ``limit`` edges get witnesses; the level then pauses with
+    the DP's exact next value as its pending lower bound (returns False: not done)."""
     from .column0_dp import column0_by_dp
 
+    if state["stats"].get("column0") == "dp (truncated)" and not state["done"]:
+        pend = state.get("pending") or {}
+        if limit is not None and int(pend.get("lower", 0)) > limit:
+            return False  # what this limit needs is there
+        state["alpha"], state["attack"], state["restore"] = [], [], []  # a larger limit: run the DP again
+        state["stats"]["column0"] = None
     if state["alpha"] or not options.use_dp or state["stats"].get("column0") == "dp-too-wide":
         return state["done"]
     if options.reduce and eg.m and np.bincount(np.r_[eg.u, eg.v], minlength=eg.n).min() == 1:
         return False  # pendant vertices: the level solves the 2-core instead (reductions.py)
-    found = column0_by_dp(eg)
+    found = column0_by_dp(eg, limit)
     if found is None:
         state["stats"]["column0"] = "dp-too-wide"
         return False
-    fill_column0(eg, state, found[1], "dp")
+    kmax, cuts = found
+    fill_column0(eg, state, cuts, "dp")
+    if len(cuts) < eg.n - 1:  # truncated: λ_k for the next k is exact but above the limit
+        k = len(cuts) + 2
+        reach = np.flatnonzero(kmax >= k)  # kmax covers budgets ≤ limit + 1
+        state["done"] = False
+        state["pending"] = {"tau": k - 1, "lower": int(reach[0]) if reach.size else len(kmax)}
+        state["stats"]["column0"] = "dp (truncated)"
+        return False
     return True
 
 
@@ -387,7 +404,7 @@ def _solve_column0(
         if peel.peeled:
             _column0_by_peeling(net, eg, state, peel, deadline, on_progress, kcut_factory, options, limit)
             return
-    if column0_dp_into(eg, state, options):
+    if column0_dp_into(eg, state, options, limit) or state["stats"].get("column0") == "dp (truncated)":
         if on_progress is not None:
             on_progress(state)
         return
@@ -435,14 +452,16 @@ def _solve_column0(
             ub = state["alpha"][-1] + int(inside[v])
             labels, cut_value = split, ub
             if ub > lb:  # the exact cheapest split of one part (boundary DP per part)
-                better = best_split(eg, prev, split_cache)
+                better = best_split(eg, prev, split_cache, deadline)
                 if better is not None and state["alpha"][-1] + better[0] < ub:
                     ub = state["alpha"][-1] + better[0]
                     labels, cut_value = better[1], ub
                     split = better[1]
             if ub > lb:  # greedy runs from other starting cuts (chains of degree-λ nodes)
                 if starts is None:
-                    starts = multistart_splits(eg, eg.edge_connectivity(), net.n if limit is None else limit + 1)
+                    starts = multistart_splits(
+                        eg, eg.edge_connectivity(), net.n if limit is None else limit + 1, deadline=deadline
+                    )
                 if k in starts:
                     other = starts[k]
                     value = int(np.sum(other[eg.u] != other[eg.v]))

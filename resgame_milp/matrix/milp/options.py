@@ -31,6 +31,10 @@ class EngineOptions:
     more_minimal: bool = True
     #: Use graph automorphisms to add the images of pooled certificates (symmetry.py).
     symmetry: bool = True
+    #: No automorphisms above this many nodes: pynauty hands nauty a dense adjacency, so the
+    #: call grows as n² (cycle:5000 1.5 s, cycle:10000 9.7 s, cycle:40000 over 45 s, and it
+    #: cannot be interrupted at a deadline), and closing the group costs |group| · M more.
+    symmetry_max_nodes: int = 3000
     #: How automorphisms are found: "auto" (nauty through pynauty when it is installed, else our
     #: search), "nauty" or "search" (symmetry.py; a 0.3 s budget).
     automorphisms: str = "auto"
