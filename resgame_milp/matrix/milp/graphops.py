@@ -76,6 +76,31 @@ class EdgeGraph:
         adj = self.adj
         n = self.n
         ends = self._ends
+
+        def grow(layer: list[int], mine: list[int], other: list[int], sign: int) -> tuple[list[int], int]:
+            """One BFS layer of one side: mine[y] = the tree edge that reached y. The forward side
+            (sign 1) moves x -> y where the residual capacity allows; the backward side (sign -1)
+            looks for x with capacity x -> y. Returns the next layer and a meeting node or -1."""
+            nxt: list[int] = []
+            for x in layer:
+                for y, e, d in adj[x]:
+                    if mine[y] != -2 or not alive[e] or sign * d * flow[e] >= 1:
+                        continue
+                    mine[y] = e
+                    if other[y] != -2:
+                        return nxt, y
+                    nxt.append(y)
+            return nxt, -1
+
+        def push(node: int, stop: int, tree: list[int], sign: int) -> None:
+            """One unit of flow along a tree path between node and stop, toward t: into node on the
+            forward tree (sign 1), out of node on the backward tree (sign -1)."""
+            while node != stop:
+                e = tree[node]
+                a, b = ends[e]
+                flow[e] += 1 if (node == b) == (sign == 1) else -1
+                node = a if node == b else b
+
         for found in range(k):
             # prev_f[x]: edge into x on the forward tree (-1 at s); next_b[x]: edge out of x on
             # the backward tree (-1 at t); -2 = not reached
@@ -87,58 +112,15 @@ class EdgeGraph:
             meet = -1
             while front and back and meet < 0:
                 if len(front) <= len(back):
-                    layer: list[int] = []
-                    for x in front:
-                        for y, e, d in adj[x]:
-                            if prev_f[y] != -2 or not alive[e] or d * flow[e] >= 1:
-                                continue
-                            prev_f[y] = e
-                            if next_b[y] != -2:
-                                meet = y
-                                break
-                            layer.append(y)
-                        if meet >= 0:
-                            break
-                    front = layer
+                    front, meet = grow(front, prev_f, next_b, 1)
                 else:
-                    layer = []
-                    for y in back:
-                        for x, e, d in adj[y]:
-                            # residual capacity x -> y: the edge seen from x has direction -d
-                            if next_b[x] != -2 or not alive[e] or -d * flow[e] >= 1:
-                                continue
-                            next_b[x] = e
-                            if prev_f[x] != -2:
-                                meet = x
-                                break
-                            layer.append(x)
-                        if meet >= 0:
-                            break
-                    back = layer
+                    back, meet = grow(back, next_b, prev_f, -1)
             if meet < 0:
                 if not front:
                     return found, [p != -2 for p in prev_f]
                 return found, [b == -2 for b in next_b]
-            y = meet
-            while y != s:  # s -> meet along the forward tree
-                e = prev_f[y]
-                a, b = ends[e]
-                if b == y:
-                    flow[e] += 1
-                    y = a
-                else:
-                    flow[e] -= 1
-                    y = b
-            x = meet
-            while x != t:  # meet -> t along the backward tree
-                e = next_b[x]
-                a, b = ends[e]
-                if a == x:
-                    flow[e] += 1
-                    x = b
-                else:
-                    flow[e] -= 1
-                    x = a
+            push(meet, s, prev_f, 1)
+            push(meet, t, next_b, -1)
         return k, None
 
     def components(self, mask: np.ndarray) -> tuple[int, np.ndarray]:
