@@ -147,6 +147,18 @@ class EdgeGraph:
         alive = mask.tolist()
         cuts: list[np.ndarray] = []
         seen: set[bytes] = set()
+
+        def add(side: list[bool], flip: bool = False) -> bool:
+            """Keep a new deficient side (as the set holding node 0); True when ``limit`` is reached."""
+            arr = np.array(side, dtype=bool)
+            if flip and not arr[0]:
+                arr = ~arr
+            key = arr.tobytes()
+            if key not in seen:
+                seen.add(key)
+                cuts.append(arr)
+            return limit is not None and len(cuts) >= limit
+
         removed = np.flatnonzero(~mask)
         if removed.size < self.n - 1 and k <= self.edge_connectivity():
             # G itself is k-edge-connected, so a set S with |δ_H(S)| < k ≤ |δ_G(S)| is crossed by
@@ -161,27 +173,13 @@ class EdgeGraph:
                 got, side = self._paths(alive, a, b, k)
                 if side is None:
                     joined.union(a, b)
-                    continue
-                arr = np.array(side, dtype=bool)
-                if not arr[0]:
-                    arr = ~arr
-                key = arr.tobytes()
-                if key not in seen:
-                    seen.add(key)
-                    cuts.append(arr)
-                    if limit is not None and len(cuts) >= limit:
-                        break
+                elif add(side, flip=True):
+                    break
             return cuts
         for t in range(1, self.n):
             got, side = self._paths(alive, 0, t, k)
-            if side is not None:
-                arr = np.array(side, dtype=bool)
-                key = arr.tobytes()
-                if key not in seen:
-                    seen.add(key)
-                    cuts.append(arr)
-                    if limit is not None and len(cuts) >= limit:
-                        break
+            if side is not None and add(side):
+                break
         return cuts
 
     def edge_connectivity(self) -> int:
