@@ -196,6 +196,11 @@ class EdgeGraph:
             # a vertex of degree 1 settles it (G is connected): no n − 1 max-flows on a leafy graph
             if self.n >= 2 and degree.min() == 1:
                 k = 1
+            elif self.n > LOCAL_LAMBDA_NODES and degree.min() <= 3:
+                # a bridge or a 2-edge cut, found through the cut labels, decides it
+                from .kcut_bounds import lambda_at_most_three
+
+                k = lambda_at_most_three(self, int(degree.min()))
             elif self.n > LOCAL_LAMBDA_NODES:
                 k = self._lambda_by_tree_edges(int(degree.min()))
             else:
@@ -212,15 +217,12 @@ class EdgeGraph:
         Every minimum cut δ(S) is crossed by some tree edge ab (the tree connects S to its
         complement), so λ(a, b) ≤ λ(G), and λ(a, b) ≥ λ(G) for any pair. The ends of an edge are
         joined by short paths in a sparse graph, so the bidirectional search finds up to
-        ``best`` of them by exploring small balls: on 22,500 nodes this replaced 97 s of n − 1
-        compiled max-flows (each paying for a 45,000-edge sparse matrix) by seconds."""
+        ``min_degree`` of them by exploring small balls (grid:150x150: 9.9 s against 97 s of
+        n − 1 compiled max-flows, each paying for a 45,000-edge sparse matrix; the engine takes
+        the cut labels there instead, as for every minimum degree ≤ 3)."""
         from scipy.sparse import coo_matrix
         from scipy.sparse.csgraph import breadth_first_order
 
-        if min_degree <= 3:  # a bridge or a 2-edge cut, found through the cut labels, decides it
-            from .kcut_bounds import lambda_at_most_three
-
-            return lambda_at_most_three(self, min_degree)
         adj = coo_matrix((np.ones(self.m), (self.u, self.v)), shape=(self.n, self.n)).tocsr()
         _, parent = breadth_first_order(adj + adj.T, 0, directed=False, return_predecessors=True)
         alive = [True] * self.m

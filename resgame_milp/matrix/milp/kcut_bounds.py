@@ -118,35 +118,40 @@ def cut_labels(eg: EdgeGraph, seed: int = 0) -> tuple[np.ndarray, dict[int, int]
     return label, child_of, size
 
 
+def _part_sizes_without(eg: EdgeGraph, removed: list[int]) -> np.ndarray:
+    """Sizes of the components of G minus the edges ``removed`` (one entry per component)."""
+    from ...connectivity import components
+
+    keep = np.ones(eg.m, dtype=bool)
+    keep[removed] = False
+    _, lab = components(eg.n, np.stack([eg.u, eg.v], axis=1)[keep])
+    return np.bincount(lab)
+
+
+def _equal_label_pairs(label: np.ndarray):
+    """Every pair of edges (e, f), e < f, with equal labels: the candidate 2-edge cuts."""
+    classes: dict[int, list[int]] = {}
+    for e, lab in enumerate(label.tolist()):
+        classes.setdefault(lab, []).append(e)
+    for members in classes.values():
+        for i, e in enumerate(members):
+            for f in members[i + 1 :]:
+                yield e, f
+
+
 def lambda_at_most_three(eg: EdgeGraph, min_degree: int = 3) -> int:
     """λ(G) of a connected graph whose minimum degree is 2 or 3, from the cut labels: 1 if some
     edge has label 0 and is a bridge, else the minimum degree if it is 2, else 2 if two edges
     with equal labels form a cut, else 3.
     Each candidate is checked by removing it, so a chance label collision is never believed;
     a real bridge or 2-cut always has such labels, so none is missed."""
-    from ...connectivity import components
-
-    ends = np.stack([eg.u, eg.v], axis=1)
-
-    def splits(removed: list[int]) -> bool:
-        keep = np.ones(eg.m, dtype=bool)
-        keep[removed] = False
-        return components(eg.n, ends[keep])[0] > 1
-
     label, _, _ = cut_labels(eg)
-    if any(splits([int(e)]) for e in np.flatnonzero(label == 0)):
+    if any(len(_part_sizes_without(eg, [int(e)])) > 1 for e in np.flatnonzero(label == 0)):
         return 1
     if min_degree <= 2:
         return min_degree
-    classes: dict[int, list[int]] = {}
-    for e, lab in enumerate(label.tolist()):
-        classes.setdefault(lab, []).append(e)
-    for members in classes.values():  # a class of real 2-cuts answers at its first pair
-        for i, e in enumerate(members):
-            for f in members[i + 1 :]:
-                if splits([e, f]):
-                    return 2
-    return 3
+    # a class of real 2-cuts answers at its first pair
+    return 2 if any(len(_part_sizes_without(eg, [e, f])) > 1 for e, f in _equal_label_pairs(label)) else 3
 
 
 def nontrivial_min_cut(eg: EdgeGraph, lam: int, seed: int = 0) -> bool | None:
@@ -159,35 +164,18 @@ def nontrivial_min_cut(eg: EdgeGraph, lam: int, seed: int = 0) -> bool | None:
     the non-tree edges that cross its fundamental cut, every cut pair has equal labels, so the
     pairs within each label class are all the candidates (a chance collision is removed by
     checking the pair itself; a cut is never missed)."""
-    from ...connectivity import components
-
-    n, m = eg.n, eg.m
+    n = eg.n
     if lam > 2 or n < 4:
         return None if lam > 2 else False
-    ends = np.stack([eg.u, eg.v], axis=1)
-
-    def sides(removed: list[int]) -> np.ndarray:
-        keep = np.ones(m, dtype=bool)
-        keep[removed] = False
-        _, lab = components(n, ends[keep])
-        return np.bincount(lab)
-
     label, child_of, size = cut_labels(eg, seed)
     if lam == 1:  # bridges: tree edges that no non-tree edge crosses; subtree sizes give the sides
         return any(label[e] == 0 and 2 <= size[c] <= n - 2 for e, c in child_of.items())
-    classes: dict[int, list[int]] = {}
-    for e in range(m):
-        classes.setdefault(int(label[e]), []).append(e)
-    pairs = 0
-    for members in classes.values():
-        for i, e in enumerate(members):
-            for f in members[i + 1 :]:
-                pairs += 1
-                if pairs > MAX_CUT_PAIRS:
-                    return None
-                parts = sides([e, f])
-                if len(parts) == 2 and parts.min() >= 2:
-                    return True
+    for pairs, (e, f) in enumerate(_equal_label_pairs(label), start=1):
+        if pairs > MAX_CUT_PAIRS:
+            return None
+        parts = _part_sizes_without(eg, [e, f])
+        if len(parts) == 2 and parts.min() >= 2:
+            return True
     return False
 
 
@@ -474,6 +462,18 @@ def part_min_cut(n: int, edges: list[tuple[int, int]], deadline: float | None = 
     return best
 
 
+def cheapest_node_split(eg: EdgeGraph, labels: np.ndarray) -> tuple[int, int] | None:
+    """(v, c): the node whose split from its part (of two or more nodes) cuts the fewest edges,
+    c of them, for the node labelling ``labels``; None when every part is a single node."""
+    same = labels[eg.u] == labels[eg.v]
+    inside = np.bincount(eg.u[same], minlength=eg.n) + np.bincount(eg.v[same], minlength=eg.n)
+    part_size = np.bincount(labels, minlength=eg.n)[labels]
+    big = np.iinfo(np.int64).max
+    inside = np.where(part_size >= 2, inside, big)  # a singleton cannot split
+    v = int(np.argmin(inside))
+    return None if inside[v] == big else (v, int(inside[v]))
+
+
 #: Starting cuts tried by :func:`multistart_splits`.
 MAX_STARTS = 32
 
@@ -510,7 +510,6 @@ def multistart_splits(
     runs = runs[np.argsort(-size[runs], kind="stable")][:max_starts]
     low_nbrs = np.bincount(eg.u[both], minlength=n) + np.bincount(eg.v[both], minlength=n)
     best: dict[int, tuple[int, np.ndarray]] = {}
-    big = np.iinfo(np.int64).max
     for r in runs.tolist():
         if deadline is not None and time.time() > deadline:
             break
@@ -525,14 +524,11 @@ def multistart_splits(
                 best[k] = (cost, labels.copy())
             if k >= kmax:
                 break
-            same = labels[eg.u] == labels[eg.v]
-            inside = np.bincount(eg.u[same], minlength=n) + np.bincount(eg.v[same], minlength=n)
-            part = np.bincount(labels, minlength=n)[labels]
-            inside = np.where(part >= 2, inside, big)
-            w = int(np.argmin(inside))
-            if inside[w] == big:
+            step = cheapest_node_split(eg, labels)
+            if step is None:
                 break
-            cost += int(inside[w])
+            w, extra = step
+            cost += extra
             labels[w] = k
             k += 1
     return {k: lab for k, (_, lab) in best.items()}

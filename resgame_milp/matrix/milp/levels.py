@@ -395,7 +395,14 @@ def _solve_column0(
     partition"; when it meets the lower bound λ_k ≥ λ_{k−1} + 1 no MILP is needed. Otherwise
     the partition MILP (:func:`~.highs.solve_kcut`) decides, started from that partition.
     """
-    from .kcut_bounds import BoundaryDP, best_split, boundary_profile, kcut_lower_bounds, multistart_splits
+    from .kcut_bounds import (
+        BoundaryDP,
+        best_split,
+        boundary_profile,
+        cheapest_node_split,
+        kcut_lower_bounds,
+        multistart_splits,
+    )
     from .reductions import peel_leaves
 
     stats = state["stats"]
@@ -442,14 +449,12 @@ def _solve_column0(
             if limit is not None and lb > limit:  # every α_0 ≤ limit is known
                 _pause(state, tau, lb)
                 return
-            same = prev[eg.u] == prev[eg.v]
-            inside = np.bincount(eg.u[same], minlength=net.n) + np.bincount(eg.v[same], minlength=net.n)
-            part_size = np.bincount(prev, minlength=net.n)[prev]
-            inside = np.where(part_size >= 2, inside, np.iinfo(np.int64).max)  # a singleton cannot split
-            v = int(np.argmin(inside))
+            step = cheapest_node_split(eg, prev)
+            assert step is not None, "k ≤ n, so some part of the (k − 1)-way cut has two nodes"
+            v, extra = step
             split = prev.copy()
             split[v] = -1
-            ub = state["alpha"][-1] + int(inside[v])
+            ub = state["alpha"][-1] + extra
             labels, cut_value = split, ub
             if ub > lb:  # the exact cheapest split of one part (boundary DP per part)
                 better = best_split(eg, prev, split_cache, deadline)
@@ -715,7 +720,7 @@ def _check_attack(ctx: _Target, attacked: np.ndarray, extra: bool = False) -> np
         # the row: the rest of certificate_heuristic's reverse-delete (unattacked edges), which
         # leaves a minimal certificate, so no second minimalising pass is needed
         if ctx.k == 1:
-            s = ctx.eg.min_spanning_tree(attacked.astype(float))
+            s = certificate_heuristic(ctx.eg, attacked, 1)
         else:
             s = ctx.eg.reverse_delete(~attacked | keep, ctx.k, np.flatnonzero(~attacked))
         ctx.add_cert(s)
