@@ -18,9 +18,14 @@ checkout and once with the baseline: ``--baseline REV`` checks that git revision
 temporary worktree and runs it from there (default: 4100c3c, the engine before the chain
 runs, the bidirectional path search and the removed-edge connectivity check). The ratio is
 baseline seconds / current seconds; a run that stops at the time limit counts at the limit and its
-bounded entries are reported. Usage::
+bounded entries are reported.
+
+``--deadlines`` runs the largest graphs the size guards accept instead (:data:`DEADLINE_CASES`,
+each with its own K), to see how far past ``--time-limit`` a run goes: the "over" column is the
+child's wall time (graph building and output included) minus the limit. Usage::
 
     python benchmarks/bench_large.py [--k 4] [--time-limit 120] [--baseline REV | --no-baseline]
+    python benchmarks/bench_large.py --deadlines --time-limit 10 --baseline f569784
 """
 
 from __future__ import annotations
@@ -50,6 +55,18 @@ status = [s for row in doc["status"] for s in row if s]
 print(json.dumps({"code": code, "seconds": wall, "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
                   "open": sum(s != "optimal" for s in status), "m": len(doc["edges"])}))
 """
+
+
+#: Named graphs near the size guards (graphs.MAX_NODES, MAX_EDGES), with the K each is asked for.
+DEADLINE_CASES = {
+    "random-regular:4:20000:1": 4,
+    "random-regular:3:30000:1": 4,
+    "random-regular:4:50000:1": 3,
+    "hypercube:13": 3,
+    "complete:447": 3,
+    "grid:150x150": 4,
+    "cycle:40000": 4,
+}
 
 
 def make_graphs(folder: Path) -> dict[str, str]:
@@ -117,10 +134,11 @@ def main() -> None:
     ap.add_argument("--baseline", default="4100c3c")
     ap.add_argument("--no-baseline", action="store_true")
     ap.add_argument("--only", nargs="*", help="run these families only")
+    ap.add_argument("--deadlines", action="store_true", help="the largest accepted graphs, overrun of the time limit")
     a = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
-        graphs = make_graphs(folder)
+        graphs = {g: g for g in DEADLINE_CASES} if a.deadlines else make_graphs(folder)
         if a.only:
             graphs = {name: g for name, g in graphs.items() if name in a.only}
         base_root = None
@@ -133,19 +151,26 @@ def main() -> None:
             )
         try:
             print(f"K = {a.k}, time limit {a.time_limit:g} s, baseline {a.baseline if base_root else '-'}")
+            over = " over" if a.deadlines else ""
             print(
-                f"{'graph':24} {'M':>5} {'now s':>8} {'MB':>6} {'open':>5} {'base s':>8} {'MB':>6} {'open':>5} {'ratio':>6}"
+                f"{'graph':24} {'K':>2} {'M':>6} {'now s':>8} {'MB':>6} {'open':>5}{over:>7} "
+                f"{'base s':>8} {'MB':>6} {'open':>5}{over:>7} {'ratio':>6}"
             )
+
+            def cells(r: dict) -> str:
+                text = f" {r['seconds']:>8.2f} {r['peak_mb']:>6.0f} {r['open']:>5}"
+                return text + (f" {r['seconds'] - a.time_limit:>+6.1f}" if a.deadlines else "")
+
             for name, graph in graphs.items():
-                now = run(ROOT, graph, a.k, a.time_limit)
-                base = run(base_root, graph, a.k, a.time_limit) if base_root else None
+                k = DEADLINE_CASES[graph] if a.deadlines else a.k
+                now = run(ROOT, graph, k, a.time_limit)
+                base = run(base_root, graph, k, a.time_limit) if base_root else None
                 if "error" in now:
                     print(f"{name:24} error: {now['error']}")
                     continue
-                line = f"{name:24} {now['m']:>5} {now['seconds']:>8.2f} {now['peak_mb']:>6.0f} {now['open']:>5}"
+                line = f"{name:24} {k:>2} {now['m']:>6}" + cells(now)
                 if base and "error" not in base:
-                    ratio = base["seconds"] / now["seconds"]
-                    line += f" {base['seconds']:>8.2f} {base['peak_mb']:>6.0f} {base['open']:>5} {ratio:>6.1f}"
+                    line += cells(base) + f" {base['seconds'] / now['seconds']:>6.1f}"
                 elif base:
                     line += f" error: {base['error']}"
                 print(line, flush=True)

@@ -398,9 +398,12 @@ def test_multi_part_bounds_equal_the_plain_recursion():
 
 
 def test_local_edge_connectivity_methods_equal_networkx():
-    """The two ways λ(G) is found on large graphs (graphops.LOCAL_LAMBDA_NODES): path searches
-    along a spanning tree's edges, and the cut labels when the minimum degree is 3, against
-    networkx on random graphs (bridges, 2-edge cuts and 3-connected ones all occur)."""
+    """The ways λ(G) is found: max-flows (small graphs) or path searches (large graphs, above
+    graphops.LOCAL_LAMBDA_NODES) between the paired nodes of a dominating set, and the cut labels
+    when the minimum degree is 3, against networkx on random graphs. Bridges, 2-edge cuts and 3-connected graphs all occur, and
+    so do graphs of minimum degree 4 or 5 with a smaller cut (two regular graphs joined by a few
+    edges, cliques joined by a few edges): the case where the dominating set must meet both sides
+    of the cut (docs/theory.md, "λ(G) of a large graph")."""
     import random
 
     import networkx as nx
@@ -418,18 +421,78 @@ def test_local_edge_connectivity_methods_equal_networkx():
             g.add_edge(r.randrange(a.number_of_nodes()), a.number_of_nodes() + r.randrange(b.number_of_nodes()))
         if nx.is_connected(g):
             nets.append(as_network(g, name=f"cubic-pair-{i}"))
-    seen = set()
+    for i in range(40):  # minimum degree 4 or 5 with cuts of 1..5 edges between two halves
+        deg = 4 + i % 2
+        if i % 3 == 0:
+            a, b = nx.complete_graph(deg + 1 + r.randint(0, 3)), nx.complete_graph(deg + 1 + r.randint(0, 3))
+        else:
+            a = nx.random_regular_graph(deg, 2 * r.randint(4, 12), seed=200 + i)
+            b = nx.random_regular_graph(deg, 2 * r.randint(4, 12), seed=300 + i)
+        g = nx.disjoint_union(a, b)
+        for _ in range(1 + i % 5):
+            g.add_edge(r.randrange(a.number_of_nodes()), a.number_of_nodes() + r.randrange(b.number_of_nodes()))
+        g = nx.relabel_nodes(g, dict(zip(g, r.sample(range(len(g)), len(g)), strict=True)))
+        nets.append(as_network(g, name=f"regular-pair-{i}"))
+    for i in range(20):  # dense graphs: δ ≥ (n − 1)/2 settles λ = δ without any flow
+        g = nx.gnp_random_graph(r.randint(8, 30), 0.75, seed=400 + i)
+        if nx.is_connected(g):
+            nets.append(as_network(g, name=f"dense-{i}"))
+    seen, seen_high = set(), set()
     for net in nets:
         g = net.to_networkx()
         truth = nx.edge_connectivity(g)
         eg = EdgeGraph(net)
         degree = min(d for _, d in g.degree())
-        assert eg._lambda_by_tree_edges(degree) == truth, net.edges
+        assert eg._lambda_by_dominating_pairs(degree) == truth, net.edges
+        assert eg._lambda_by_flows(degree) == truth, net.edges
+        assert EdgeGraph(net).edge_connectivity() == truth, net.edges
         if degree <= 3:
             assert lambda_at_most_three(eg, degree) == truth, net.edges
             if degree == 3:
                 seen.add(truth)
+        else:
+            seen_high.add((degree, truth))
+        # the pairs: a dominating set, joined into one tree, each pair at most three edges apart
+        dom, pairs = eg.dominating_pairs()
+        members = set(dom)
+        assert all(x in members or members & set(g[x]) for x in g)
+        assert {x for p in pairs for x in p} <= members
+        tree = nx.Graph(pairs)
+        tree.add_nodes_from(members)
+        assert nx.is_tree(tree)
+        assert all(nx.shortest_path_length(g, a, b) <= 3 for a, b in pairs)
     assert seen == {1, 2, 3}
+    assert {t for _, t in seen_high} >= {1, 2, 3, 4}
+
+
+def test_lambda_past_the_deadline_is_an_upper_bound(monkeypatch):
+    """λ by dominating pairs (path searches or max-flows) past its deadline raises
+    LambdaUnfinished with a proven upper bound, and the engine turns that into a matrix of proven
+    intervals (never an exact-looking value): checked against enumeration on the Petersen graph
+    (minimum degree 3 < (n − 1)/2, so λ needs max-flows)."""
+    import networkx as nx
+
+    from resgame_milp.graphs import as_network
+    from resgame_milp.matrix.enumeration import enumerate_matrix
+    from resgame_milp.matrix.milp import graphops, milp_matrix
+
+    monkeypatch.setattr(graphops, "LAMBDA_CHECK_EVERY", 1)  # check from the second pair on
+    net = as_network(nx.petersen_graph(), name="petersen")
+    eg = EdgeGraph(net)
+    assert len(eg.dominating_pairs()[1]) >= 2
+    for method in (eg._lambda_by_dominating_pairs, eg._lambda_by_flows):
+        with pytest.raises(graphops.LambdaUnfinished) as info:
+            method(3, deadline=0.0)
+        assert info.value.upper >= 3
+    truth = enumerate_matrix(net)
+    monkeypatch.setattr(graphops, "_LAMBDA", {})
+    res = milp_matrix(net, time_limit=0.0, max_attack=3)
+    assert not res.rows_exact
+    assert res.stats["lambda"] is None
+    for a in range(4):
+        for d in range(a + 1):
+            assert res.lower[a, d] <= truth.lower[a, d] <= res.upper[a, d], (a, d)
+            assert res.status[a, d] != "optimal"
 
 
 @pytest.mark.parametrize("limit", [0, 1, 2, 4])
@@ -459,3 +522,68 @@ def test_truncated_dp_level_resumes_with_a_larger_limit(tmp_path):
         kk = min(3, net.m)
         assert mat.rows_exact
         assert np.array_equal(mat.values_up_to(kk), full.values[: kk + 1, : kk + 1]), net.edges
+
+
+def test_cut_rows_from_adjacency_equal_the_edge_mask_rows():
+    """levels._cut_rows takes a small set's boundary from the adjacency lists; every row and
+    right-hand side equals the one built from the full edge mask δ(U), on random graphs with
+    random node sets of every size and random column sets."""
+    import random
+
+    from resgame_milp.matrix.milp.levels import _cut_rows
+
+    r = random.Random(5)
+    for net in _random_graphs(40, 30):
+        eg = EdgeGraph(net)
+        columns = np.array([r.random() < 0.4 for _ in range(net.m)], dtype=bool)
+        pos = -np.ones(net.m, dtype=np.int64)
+        pos[np.flatnonzero(columns)] = np.arange(int(columns.sum()))
+        cuts = [[v] for v in range(net.n)] + [
+            sorted(r.sample(range(net.n), r.randint(1, net.n - 1))) for _ in range(20)
+        ]
+        for k in (1, 2, 3):
+            rows, rhs = _cut_rows(eg, cuts, k, columns, pos)
+            want_rows, want_rhs = [], []
+            for nodes in cuts:
+                side = np.zeros(net.n, dtype=bool)
+                side[nodes] = True
+                cross = side[eg.u] != side[eg.v]
+                need = k - int(np.sum(cross & ~columns))
+                if need > 0:
+                    want_rows.append(pos[np.flatnonzero(cross & columns)].tolist())
+                    want_rhs.append(need)
+            assert [row.tolist() for row in rows] == want_rows
+            assert rhs == want_rhs
+
+
+def test_reverse_delete_past_its_stop_time_keeps_a_connected_superset():
+    """EdgeGraph.reverse_delete stops deleting past ``stop_at`` and returns a k-edge-connected
+    subgraph of its input (checked with networkx); without a stop time the result is minimal:
+    dropping any further edge breaks k-edge-connectivity."""
+    import random
+
+    import networkx as nx
+
+    r = random.Random(8)
+    stopped = 0
+    for net in _random_graphs(60, 36):
+        g = net.to_networkx()
+        lam = nx.edge_connectivity(g)
+        if lam < 2:
+            continue
+        k = r.randint(2, lam)
+        eg = EdgeGraph(net)
+        order = np.array(r.sample(range(net.m), net.m))
+        full = eg.reverse_delete(np.ones(net.m, dtype=bool), k, order)
+        eg.stop_at = 0.0
+        part = eg.reverse_delete(np.ones(net.m, dtype=bool), k, order)
+        for mask in (full, part):
+            h = nx.Graph([net.edges[e] for e in np.flatnonzero(mask)])
+            h.add_nodes_from(range(net.n))
+            assert nx.edge_connectivity(h) >= k
+        stopped += int(part.sum() > full.sum())
+        for e in np.flatnonzero(full):
+            h = nx.Graph([net.edges[f] for f in np.flatnonzero(full) if f != e])
+            h.add_nodes_from(range(net.n))
+            assert nx.edge_connectivity(h) < k
+    assert stopped > 0  # the stop time did cut some passes short

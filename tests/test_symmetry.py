@@ -77,6 +77,24 @@ def test_capped_group_is_still_automorphisms():
         assert (adj[np.ix_(p, p)] == adj).all()
 
 
+def test_group_is_capped_by_its_size_in_entries(monkeypatch):
+    """symmetry.MAX_GROUP_CELLS caps group elements × M (complete:447 held 18 GB uncapped): the
+    capped group is distinct automorphisms, the identity first and the rest in lexicographic order."""
+    import resgame_milp.matrix.milp.symmetry as sym
+
+    net = load_graph("hypercube:4")
+    monkeypatch.setattr(sym, "MAX_GROUP_CELLS", 20 * net.m)
+    perms = edge_automorphisms(net)
+    assert 1 < len(perms) <= 20
+    assert (perms[0] == np.arange(net.m)).all()
+    assert len({p.tobytes() for p in perms}) == len(perms)
+    rest = [tuple(p) for p in perms[1:].tolist()]
+    assert rest == sorted(rest)
+    adj = _edge_adjacency(net)
+    for p in perms:
+        assert (adj[np.ix_(p, p)] == adj).all()
+
+
 def test_orbit_images_are_certificates_and_violated():
     rng = np.random.default_rng(3)
     for spec in ["petersen", "hypercube:3", "grid:3x4", "cycle:8", "complete:5"]:

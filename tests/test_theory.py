@@ -12,6 +12,8 @@ import pytest
 from resgame_milp.connectivity import components, edge_connectivity, lambda_hat
 from resgame_milp.graphs import as_network, load_graph
 from resgame_milp.matrix.enumeration import enumerate_matrix
+from resgame_milp.matrix.milp.graphops import EdgeGraph
+from resgame_milp.matrix.milp.levels import new_level_state, seed_level
 from resgame_milp.thresholds import attack_threshold
 from tests.conftest import random_connected_graph, small_networks
 
@@ -91,6 +93,17 @@ def test_f6_staircases_and_alpha(net):
         assert all(x < y for x, y in zip(alpha, alpha[1:], strict=False))  # strictly increasing
         if t >= 1:
             assert alpha[0] == lam - t  # α_t(1) = λ − t (F1)
+            # the first t + 1 targets in closed form, as levels.seed_level seeds them, and its
+            # witnesses: the attack forces τ restorations, the restoration reaches λ ≥ t + 1
+            first = [lam - t + tau - 1 for tau in range(1, t + 2)]
+            assert alpha[: t + 1] == first
+            state = new_level_state(t)
+            seed_level(EdgeGraph(net), lam, state)
+            assert state["alpha"] == first
+            for tau, (att, rest) in enumerate(zip(state["attack"], state["restore"], strict=True), start=1):
+                assert rho[frozenset(att)] >= tau and len(rest) == tau and set(rest) <= set(att)
+                kept = [e for i, e in enumerate(net.edges) if i not in set(att) - set(rest)]
+                assert lambda_hat(net.n, kept) >= t + 1
             assert all(d_t[a] <= max(-1, a - lam + t) for a in range(m + 1))  # the time-limit bound
         stairs.append(d_t)
         alphas.append(alpha)

@@ -29,13 +29,14 @@ from ...graphs import Network
 from .. import cache as _cache
 from ..result import OPTIMAL, LambdaHatMatrix
 from ..witnesses import WitnessBuilder, WitnessTable
-from .graphops import EdgeGraph
+from .graphops import EdgeGraph, LambdaUnfinished
 from .levels import (
     check_level_state,
     column0_dp_into,
     consistent_prefix,
     exact_restore,
     new_level_state,
+    next_target_settled,
     restoration_heuristic,
     seed_level,
     solve_level,
@@ -95,12 +96,17 @@ def _run_level(
     return state
 
 
-def _staircases(states: list[dict], m: int, lam: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """D_lo, D_hi of shape (λ, M+1) from the (possibly partial) level states, and for each
-    (t, a) the level whose own staircase gives D_lo[t, a] (its attack witnesses that bound)."""
-    d_lo = np.full((lam, m + 1), -1, dtype=np.int64)
-    d_hi = np.full((lam, m + 1), -1, dtype=np.int64)
-    a = np.arange(m + 1)
+def _staircases(
+    states: list[dict], m: int, lam: int, cols: int | None = None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """D_lo, D_hi of shape (λ, cols) (default cols = M + 1: a = 0..M) from the (possibly partial)
+    level states, and for each (t, a) the level whose own staircase gives D_lo[t, a] (its attack
+    witnesses that bound). Every rule below acts on each column a alone, so a truncated matrix
+    needs only its rows' columns (complete:447, K = 3: 3 × 446 × 99,682 entries otherwise)."""
+    cols = m + 1 if cols is None else cols
+    d_lo = np.full((lam, cols), -1, dtype=np.int64)
+    d_hi = np.full((lam, cols), -1, dtype=np.int64)
+    a = np.arange(cols)
     for t, st in enumerate(states):
         alpha = st["alpha"]
         for tau, al in enumerate(alpha, start=1):
@@ -116,7 +122,7 @@ def _staircases(states: list[dict], m: int, lam: int) -> tuple[np.ndarray, np.nd
         hi = np.minimum(hi, np.minimum(a - 1, a - lam + t))
         d_hi[t] = np.maximum(hi, d_lo[t])
     # D_0 ≤ D_1 ≤ ... ≤ D_{λ-1} (docs/theory.md, F6: ρ_t ≤ ρ_{t+1})
-    src = np.tile(np.arange(lam)[:, None], (1, m + 1))
+    src = np.tile(np.arange(lam)[:, None], (1, cols))
     for t in range(1, lam):
         below = d_lo[t - 1] > d_lo[t]
         d_lo[t] = np.where(below, d_lo[t - 1], d_lo[t])
@@ -248,7 +254,7 @@ def assemble(
     of the rows it did not reach keep lower == upper but get status "time_limit" (an entry is only
     presented as exact with a witness). Returns (lower, upper, status, table, witness stats, the
     number of entries so downgraded)."""
-    d_lo, d_hi, src = _staircases(states, net.m, lam)
+    d_lo, d_hi, src = _staircases(states, net.m, lam, rows)
     below = np.tril(np.ones((rows, rows), dtype=bool))  # d ≤ a: the game's entries
     # every λ̂ lies in [−(n−1), λ]: an unfinished staircase can give looser bounds
     lower = np.where(below, np.maximum(_values(d_hi, rows, lam), 1 - net.n), 0)
@@ -292,9 +298,12 @@ def milp_matrix(
     t0 = time.perf_counter()
     deadline = None if time_limit is None else time.time() + time_limit
     eg_full = EdgeGraph(net)
-    lam = eg_full.edge_connectivity()
     m = net.m
     limit = m if max_attack is None else max(0, min(int(max_attack), m))
+    try:
+        lam = eg_full.edge_connectivity(deadline)
+    except LambdaUnfinished as exc:
+        return _unsettled_matrix(net, limit + 1, exc.upper, time.perf_counter() - t0, solver, jobs)
     states: list[dict] = []
     for t in range(lam):
         st = None
@@ -306,7 +315,7 @@ def milp_matrix(
         states.append(st or new_level_state(t))
     resumed = sum(len(s["alpha"]) for s in states)
     for st in states:
-        seed_level(eg_full, lam, st)
+        seed_level(eg_full, lam, st, limit)
     cdir = str(cache_dir) if cache_dir is not None else None
     # a named scheduler is contacted first, so that an unreachable one is reported before any work
     pool, client = executor(1, scheduler) if scheduler else (None, None)
@@ -333,7 +342,13 @@ def milp_matrix(
         # column 0 first (when the DP did not settle it), then the highest level first: it has
         # the fewest certificates to beat and finishes quickest, so with a time limit the
         # cheap levels are never left waiting behind the hard ones
-        todo = [t for t in [0, *range(lam - 1, 0, -1)] if not states[t]["done"]]
+        # a level whose next target is already past the limit needs no process, setup or save
+        # (complete:447, K = 3: 446 levels, settled by their seeded targets alone)
+        todo = [
+            t
+            for t in [0, *range(lam - 1, 0, -1)]
+            if not states[t]["done"] and not (t > 0 and next_target_settled(states[t], lam, m, limit))
+        ]
         bar.update(lam - len(todo))
         if pool is None and len(todo) > 1:
             pool, client = executor(jobs, None)
@@ -403,6 +418,38 @@ def milp_matrix(
         for t in range(lam):
             _cache.remove(cache_dir, net, kind=f"level{t}")
     return res
+
+
+def _unsettled_matrix(
+    net: Network, rows: int, lam_upper: int, seconds: float, solver: str, jobs: int
+) -> LambdaHatMatrix:
+    """Rows 0..rows−1 when the deadline came before λ(G) was known: proven intervals only.
+
+    With r = a − d edges missing after the recovery, G − (those edges) has at most r + 1
+    components, so λ̂(a, d) ≥ −r, and λ̂(a, a) = λ(G) ≥ 1 (G is connected); every entry is at most
+    λ(G) ≤ ``lam_upper`` (F4: λ̂(a, d) ≤ λ̂(0, 0) = λ). No entry is exact and none has a witness."""
+    a, d = np.indices((rows, rows))
+    below = d <= a
+    lower = np.where(below, np.maximum(np.where(a == d, 1, d - a), 1 - net.n), 0)
+    upper = np.where(below, lam_upper, 0)
+    status = np.where(below, "time_limit", "").astype(object)
+    stats = {
+        "seconds": seconds,
+        "lambda": None,
+        "lambda_upper": lam_upper,
+        "levels": [],
+        "witness_augmentations": 0,
+        "witness_rows_skipped": rows,
+        "exact_without_witness": 0,
+        "resumed_targets": 0,
+        "jobs": jobs,
+        "solver": solver,
+        "max_attack": rows - 1,
+    }
+    table = WitnessBuilder(net.m, rows).table()
+    return LambdaHatMatrix(
+        network=net, lower=lower, upper=upper, status=status, witnesses=table, method="milp", stats=stats
+    )
 
 
 def best_recovery(net: Network, attacked: tuple[int, ...], d: int) -> tuple[tuple[int, ...], int]:

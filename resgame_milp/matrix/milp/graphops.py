@@ -15,11 +15,23 @@ import numpy as np
 from ...graphs import Network
 
 #: Above this many nodes λ(G) comes from path searches along a spanning tree
-#: (:meth:`EdgeGraph._lambda_by_tree_edges`) instead of n − 1 compiled max-flows.
+#: (:meth:`EdgeGraph._lambda_by_dominating_pairs`) or cut labels instead of n − 1 compiled max-flows.
 LOCAL_LAMBDA_NODES = 1000
+
+#: The λ(G) loops check the deadline before every this many flows or path searches, and not
+#: before the first batch: a small graph's λ (a few ms) is always finished.
+LAMBDA_CHECK_EVERY = 32
 
 #: λ(G) of recent graphs, keyed by (n, edges): each level builds its own EdgeGraph of G.
 _LAMBDA: dict[tuple[int, tuple[tuple[int, int], ...]], int] = {}
+
+
+class LambdaUnfinished(Exception):
+    """λ(G) was not settled before the deadline; ``upper`` is a proven upper bound on it."""
+
+    def __init__(self, upper: int):
+        super().__init__(f"edge connectivity not settled before the deadline (λ ≤ {upper})")
+        self.upper = upper
 
 
 class UnionFind:
@@ -59,6 +71,13 @@ class EdgeGraph:
         for e, (a, b) in enumerate(net.edges):
             self.adj[a].append((b, e, 1))
             self.adj[b].append((a, e, -1))
+        # path-search arrays, allocated on first use and kept (see _paths)
+        self._flow: list[int] | None = None
+        self._fwd: list[int] = []
+        self._bwd: list[int] = []
+        self._base = 0
+        #: a time.time() value after which :meth:`reverse_delete` stops deleting (None: never)
+        self.stop_at: float | None = None
 
     # -- path searches ---------------------------------------------------------------
     def _paths(self, alive: list[bool], s: int, t: int, k: int) -> tuple[int, list[bool] | None]:
@@ -71,23 +90,36 @@ class EdgeGraph:
         of radius about L/2 instead of one of radius L (profiled: the single BFS was 85–95 % of a
         truncated run on 3,000-edge graphs). When either search runs out, no augmenting path is
         left: the forward search's set, or the complement of the backward search's set, is the
-        source side of a minimum cut (Ford–Fulkerson), and either serves as the deficient set."""
-        flow = [0] * self.m
+        source side of a minimum cut (Ford–Fulkerson), and either serves as the deficient set.
+
+        The search trees and the flow live in arrays kept between calls, so a search costs what it
+        explores, not O(n + m) to set up (on a 20,000-node graph fresh arrays were a fifth of the
+        time): a tree entry counts as set in this round when it is ≥ ``base``, a number that grows
+        by m + 1 every round, and it then holds base + 1 + the edge that reached the node (base
+        alone at the root); the flow of the edges a call used is reset to 0 before it returns."""
+        if self._flow is None:
+            self._flow = [0] * self.m
+            self._fwd = [-1] * self.n
+            self._bwd = [-1] * self.n
+        flow, prev_f, next_b = self._flow, self._fwd, self._bwd
+        used: list[int] = []
         adj = self.adj
-        n = self.n
         ends = self._ends
+        step = self.m + 1
+        base = self._base
 
         def grow(layer: list[int], mine: list[int], other: list[int], sign: int) -> tuple[list[int], int]:
-            """One BFS layer of one side: mine[y] = the tree edge that reached y. The forward side
-            (sign 1) moves x -> y where the residual capacity allows; the backward side (sign -1)
-            looks for x with capacity x -> y. Returns the next layer and a meeting node or -1."""
+            """One BFS layer of one side: mine[y] = base + 1 + the tree edge that reached y. The
+            forward side (sign 1) moves x -> y where the residual capacity allows; the backward
+            side (sign -1) looks for x with capacity x -> y. Returns the next layer and a meeting
+            node or -1."""
             nxt: list[int] = []
             for x in layer:
                 for y, e, d in adj[x]:
-                    if mine[y] != -2 or not alive[e] or sign * d * flow[e] >= 1:
+                    if mine[y] >= base or not alive[e] or sign * d * flow[e] >= 1:
                         continue
-                    mine[y] = e
-                    if other[y] != -2:
+                    mine[y] = base + 1 + e
+                    if other[y] >= base:
                         return nxt, y
                     nxt.append(y)
             return nxt, -1
@@ -96,32 +128,36 @@ class EdgeGraph:
             """One unit of flow along a tree path between node and stop, toward t: into node on the
             forward tree (sign 1), out of node on the backward tree (sign -1)."""
             while node != stop:
-                e = tree[node]
+                e = tree[node] - base - 1
                 a, b = ends[e]
                 flow[e] += 1 if (node == b) == (sign == 1) else -1
+                used.append(e)
                 node = a if node == b else b
 
-        for found in range(k):
-            # prev_f[x]: edge into x on the forward tree (-1 at s); next_b[x]: edge out of x on
-            # the backward tree (-1 at t); -2 = not reached
-            prev_f = [-2] * n
-            next_b = [-2] * n
-            prev_f[s] = -1
-            next_b[t] = -1
-            front, back = [s], [t]
-            meet = -1
-            while front and back and meet < 0:
-                if len(front) <= len(back):
-                    front, meet = grow(front, prev_f, next_b, 1)
-                else:
-                    back, meet = grow(back, next_b, prev_f, -1)
-            if meet < 0:
-                if not front:
-                    return found, [p != -2 for p in prev_f]
-                return found, [b == -2 for b in next_b]
-            push(meet, s, prev_f, 1)
-            push(meet, t, next_b, -1)
-        return k, None
+        try:
+            for found in range(k):
+                # a new round: every tree entry below the new base reads as "not reached"
+                base += step
+                prev_f[s] = base
+                next_b[t] = base
+                front, back = [s], [t]
+                meet = -1
+                while front and back and meet < 0:
+                    if len(front) <= len(back):
+                        front, meet = grow(front, prev_f, next_b, 1)
+                    else:
+                        back, meet = grow(back, next_b, prev_f, -1)
+                if meet < 0:
+                    if not front:
+                        return found, [p >= base for p in prev_f]
+                    return found, [b < base for b in next_b]
+                push(meet, s, prev_f, 1)
+                push(meet, t, next_b, -1)
+            return k, None
+        finally:
+            self._base = base
+            for e in used:
+                flow[e] = 0
 
     def components(self, mask: np.ndarray) -> tuple[int, np.ndarray]:
         uf = UnionFind(self.n)
@@ -182,53 +218,113 @@ class EdgeGraph:
                 break
         return cuts
 
-    def edge_connectivity(self) -> int:
-        """λ(G) of the whole graph (G is connected, so λ ≥ 1); computed once per graph."""
+    def edge_connectivity(self, deadline: float | None = None) -> int:
+        """λ(G) of the whole graph (G is connected, so λ ≥ 1); computed once per graph.
+
+        The max-flow and path-search methods watch ``deadline`` (they raise
+        :class:`LambdaUnfinished` with an upper bound); the others (a leaf, a high minimum degree,
+        the cut labels) are near-linear: 0.3 s on a 30,000-node cubic graph."""
         cached = getattr(self, "_lambda", None)
         if cached is not None:
             return int(cached)
         key = (self.n, tuple(self._ends))
         k = _LAMBDA.get(key)
-        if k is None:  # compiled max-flows (scipy), kept for the other EdgeGraphs of this graph
-            from ...connectivity import edge_connectivity
-
+        if k is None:
             degree = np.bincount(np.r_[self.u, self.v], minlength=self.n)
-            # a vertex of degree 1 settles it (G is connected): no n − 1 max-flows on a leafy graph
-            if self.n >= 2 and degree.min() == 1:
-                k = 1
-            elif self.n > LOCAL_LAMBDA_NODES and degree.min() <= 3:
+            low = int(degree.min()) if self.n >= 2 else 0
+            if self.n < 2:
+                k = 0
+            elif low == 1 or 2 * low >= self.n - 1:
+                # a leaf settles it (G is connected); so does δ ≥ (n − 1)/2: both sides of a cut
+                # smaller than δ have more than δ nodes (docs/theory.md, "λ(G) of a large graph")
+                k = low
+            elif self.n > LOCAL_LAMBDA_NODES and low <= 3:
                 # a bridge or a 2-edge cut, found through the cut labels, decides it
                 from .kcut_bounds import lambda_at_most_three
 
-                k = lambda_at_most_three(self, int(degree.min()))
+                k = lambda_at_most_three(self, low)
             elif self.n > LOCAL_LAMBDA_NODES:
-                k = self._lambda_by_tree_edges(int(degree.min()))
+                k = self._lambda_by_dominating_pairs(low, deadline)
             else:
-                k = edge_connectivity(self.n, self._ends)
+                k = self._lambda_by_flows(low, deadline)
             if len(_LAMBDA) >= 16:
                 _LAMBDA.pop(next(iter(_LAMBDA)))
             _LAMBDA[key] = k
         self._lambda = k
         return k
 
-    def _lambda_by_tree_edges(self, min_degree: int) -> int:
-        """λ(G) of a connected graph as the minimum of λ(a, b) over the edges ab of one spanning tree.
+    def dominating_pairs(self) -> tuple[list[int], list[tuple[int, int]]]:
+        """A dominating set D (sorted) and pairs (a, b) of it that join all of D into one tree.
 
-        Every minimum cut δ(S) is crossed by some tree edge ab (the tree connects S to its
-        complement), so λ(a, b) ≤ λ(G), and λ(a, b) ≥ λ(G) for any pair. The ends of an edge are
-        joined by short paths in a sparse graph, so the bidirectional search finds up to
-        ``min_degree`` of them by exploring small balls (grid:150x150: 9.9 s against 97 s of
-        n − 1 compiled max-flows, each paying for a 45,000-edge sparse matrix; the engine takes
-        the cut labels there instead, as for every minimum degree ≤ 3)."""
-        from scipy.sparse import coo_matrix
-        from scipy.sparse.csgraph import breadth_first_order
+        D is greedy: each node not yet dominated is dominated by the member of its closed
+        neighbourhood that dominates the most new nodes. Every node x gets an owner in D ∩ N[x],
+        so each owner's cell is a star around it; G is connected, so the cells are joined by
+        edges, and the pairs of owners of those edges (kept when they join two trees of a
+        union-find) form a spanning tree on D whose pairs are at most three edges apart."""
+        n = self.n
+        nbrs = [[y for y, _, _ in row] for row in self.adj]
+        owner = [-1] * n
 
-        adj = coo_matrix((np.ones(self.m), (self.u, self.v)), shape=(self.n, self.n)).tocsr()
-        _, parent = breadth_first_order(adj + adj.T, 0, directed=False, return_predecessors=True)
-        alive = [True] * self.m
+        def gain(y: int) -> int:
+            return (owner[y] < 0) + sum(owner[z] < 0 for z in nbrs[y])
+
+        for x in range(n):
+            if owner[x] >= 0:
+                continue
+            best = max([x, *nbrs[x]], key=gain)
+            owner[best] = best
+            for z in nbrs[best]:
+                if owner[z] < 0:
+                    owner[z] = best
+        joined = UnionFind(n)
+        pairs: list[tuple[int, int]] = []
+        for x, y in self._ends:
+            a, b = owner[x], owner[y]
+            if a != b and joined.union(a, b):
+                pairs.append((a, b))
+        return sorted({x for x in owner}), pairs
+
+    def _lambda_by_flows(self, min_degree: int, deadline: float | None = None) -> int:
+        """λ(G) as min(δ, λ(a, b) over the pairs of :meth:`dominating_pairs`), each by a
+        compiled max-flow (scipy) on the whole graph: graphs up to LOCAL_LAMBDA_NODES nodes, where
+        one max-flow costs little. It raises :class:`LambdaUnfinished` past ``deadline``."""
+        import time
+
+        from scipy.sparse.csgraph import maximum_flow
+
+        from ...connectivity import _adjacency
+
+        adj = _adjacency(self.n, self._ends)
         best = min_degree
-        for child in range(1, self.n):
-            got, _ = self._paths(alive, int(parent[child]), child, best)
+        every = LAMBDA_CHECK_EVERY
+        for i, (a, b) in enumerate(self.dominating_pairs()[1]):
+            if deadline is not None and i >= every and i % every == 0 and time.time() > deadline:
+                raise LambdaUnfinished(best)
+            best = min(best, int(maximum_flow(adj, a, b).flow_value))
+            if best <= 1:
+                break
+        return best
+
+    def _lambda_by_dominating_pairs(self, min_degree: int, deadline: float | None = None) -> int:
+        """λ(G) of a connected graph as min(δ, λ(a, b) over the pairs of :meth:`dominating_pairs`).
+
+        docs/theory.md, "λ(G) of a large graph": when λ < δ, both sides of a minimum cut contain a
+        node whose whole closed neighbourhood lies on that side, so D meets both sides and some
+        pair of the tree on D crosses the cut. On a 4-regular graph D has about a quarter of the
+        nodes, so this takes a quarter of the path searches of a spanning tree of G; the pairs are
+        at most three edges apart, so the bidirectional searches stay local.
+
+        Past ``deadline`` (a time.time() value) it raises :class:`LambdaUnfinished` with the
+        smallest λ(a, b) found so far, a proven upper bound."""
+        import time
+
+        best = min_degree
+        alive = [True] * self.m
+        every = LAMBDA_CHECK_EVERY
+        for i, (a, b) in enumerate(self.dominating_pairs()[1]):
+            if deadline is not None and i >= every and i % every == 0 and time.time() > deadline:
+                raise LambdaUnfinished(best)
+            got, _ = self._paths(alive, a, b, best)
             if got < best:
                 best = got
                 if best <= 1:
@@ -253,17 +349,30 @@ class EdgeGraph:
         return not self.deficient_cuts(mask, k, limit=1)
 
     def reverse_delete(self, mask: np.ndarray, k: int, order: np.ndarray) -> np.ndarray:
-        """Drop edges of ``mask`` in ``order`` while the graph stays k-edge-connected."""
+        """Drop edges of ``mask`` in ``order`` while the graph stays k-edge-connected.
+
+        Past :attr:`stop_at` it stops deleting and returns what it has: a k-edge-connected
+        superset of a minimal one, which every caller may use in its place (a certificate row
+        that is still valid, a restoration that is still feasible), only weaker. On a
+        30,000-node cubic graph one full pass at k = 2 took 27 s, as the remaining graph thins
+        out and its cycles grow long."""
+        import time
+
         alive = mask.tolist()
         # an end of degree k keeps its edge (without it that end has fewer than k edges):
         # no path search needed, and on a k-regular graph none at all
         degree = (np.bincount(self.u[mask], minlength=self.n) + np.bincount(self.v[mask], minlength=self.n)).tolist()
+        stop_at = self.stop_at
+        searches = 0
         for e in order.tolist():
             if not alive[e]:
                 continue
             a, b = self._ends[e]
             if degree[a] <= k or degree[b] <= k:
                 continue
+            searches += 1
+            if stop_at is not None and searches % 16 == 0 and time.time() > stop_at:
+                break
             alive[e] = False
             got, _ = self._paths(alive, a, b, k)
             if got < k:

@@ -113,17 +113,47 @@ def consistent_prefix(state: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
-def seed_level(eg: EdgeGraph, lam: int, state: dict[str, Any]) -> None:
-    """α_t(1) = λ − t without solving (F1): λ − t edges of a minimum cut force one restoration,
-    and fewer leave every cut with at least t + 1 edges."""
+def seed_level(eg: EdgeGraph, lam: int, state: dict[str, Any], limit: int | None = None) -> None:
+    """α_t(τ) = λ − t + τ − 1 for τ = 1..t + 1 without solving (docs/theory.md, "The first t + 1
+    targets of level t"): attacking that many edges of a minimum cut leaves t + 1 − τ of its
+    edges, so τ restorations are needed, and fewer attacked edges cannot force τ (α_t(1) = λ − t
+    by F1, and α_t is strictly increasing). Any τ of the attacked edges restore (t + 1)-connectivity:
+    λ − t − 1 edges are then missing. Only the targets up to ``limit`` (and always τ = 1) are
+    seeded: a truncated run of a graph with a large λ needs no more."""
     t = state["t"]
     if state["alpha"] or t == 0:
         return
     cut = np.flatnonzero(eg.crossing(eg.min_cut_side(lam))).tolist()
-    attack = sorted(cut[: lam - t])
-    state["alpha"].append(lam - t)
-    state["attack"].append(attack)
-    state["restore"].append(attack[:1])
+    top = t + 1 if limit is None else max(1, min(t + 1, limit - lam + t + 1))
+    for tau in range(1, top + 1):
+        attack = sorted(cut[: lam - t + tau - 1])
+        state["alpha"].append(len(attack))
+        state["attack"].append(attack)
+        state["restore"].append(attack[:tau])
+        if len(attack) >= eg.m:
+            state["done"] = True
+            break
+
+
+def next_target_settled(state: dict[str, Any], lam: int, m: int, limit: int) -> bool:
+    """True when level t needs no solving for rows ≤ ``limit``: done, or the proven lower bound
+    of its next target τ, max(α_t(τ − 1) + 1, τ − 1 + λ − t) (F1, F6), already exceeds ``limit``
+    (the level is paused there, as solve_level would) or M (the level is done)."""
+    if state["done"]:
+        return True
+    t = state["t"]
+    alpha = state["alpha"]
+    tau = len(alpha) + 1
+    lb = max(alpha[-1] + 1 if alpha else 0, tau - 1 + lam - t)
+    if state["pending"] and state["pending"]["tau"] == tau:
+        lb = max(lb, int(state["pending"]["lower"]))
+    if lb > m:
+        state["done"] = True
+        return True
+    if lb > limit:
+        _pause(state, tau, lb)
+        return True
+    return False
 
 
 def _remaining(deadline: float | None) -> float | None:
@@ -165,16 +195,38 @@ def _cut_rows(
     eg: EdgeGraph, cuts: list[list[int]], k: int, columns: np.ndarray, pos: np.ndarray
 ) -> tuple[list[np.ndarray], list[int]]:
     """Rows Σ_{e ∈ δ(U) ∩ C} x_e ≥ k − |δ(U) \\ C| of the augmentation MILP for every node set U
-    in ``cuts`` still short of k (C = ``columns``, the edges it may choose; ``pos`` numbers them)."""
+    in ``cuts`` still short of k (C = ``columns``, the edges it may choose; ``pos`` numbers them).
+
+    A small U's boundary comes from the adjacency lists, at the cost of the degrees in U; only a
+    large U pays for an edge mask over all of G (every level starts with the n single-node cuts,
+    and a 30,000-node graph spent 10 s on their masks)."""
     rows, rhs = [], []
+    outside = ~columns
+    fixed = (np.bincount(eg.u[outside], minlength=eg.n) + np.bincount(eg.v[outside], minlength=eg.n)).tolist()
+    free = columns.tolist()
+    adj = eg.adj
     for nodes in cuts:
-        side = np.zeros(eg.n, dtype=bool)
-        side[nodes] = True
-        cross = eg.crossing(side)
-        need = k - int(np.sum(cross & ~columns))
-        if need > 0:
-            rows.append(pos[np.flatnonzero(cross & columns)])
-            rhs.append(need)
+        if len(nodes) == 1:
+            x = nodes[0]
+            need = k - fixed[x]
+            if need > 0:
+                rows.append(pos[sorted(e for _, e, _ in adj[x] if free[e])])
+                rhs.append(need)
+        elif 8 * len(nodes) < eg.n:
+            inside = set(nodes)
+            cross = [e for x in nodes for y, e, _ in adj[x] if y not in inside]
+            need = k - sum(not free[e] for e in cross)
+            if need > 0:
+                rows.append(pos[sorted(e for e in cross if free[e])])
+                rhs.append(need)
+        else:
+            side = np.zeros(eg.n, dtype=bool)
+            side[nodes] = True
+            cross_mask = eg.crossing(side)
+            need = k - int(np.sum(cross_mask & outside))
+            if need > 0:
+                rows.append(pos[np.flatnonzero(cross_mask & columns)])
+                rhs.append(need)
     return rows, rhs
 
 
@@ -275,6 +327,9 @@ def solve_level(
     if rem is not None and rem <= 0:  # out of time before the setup (automorphisms, rows) even starts
         return state
     eg = EdgeGraph(net)
+    # the reverse-deletes inside the level stop at the deadline with a k-connected superset of a
+    # minimal certificate (still a valid row or restoration, only weaker); the loop then pauses
+    eg.stop_at = deadline
     m = net.m
     limit = m if limit is None else min(limit, m)
     k = t + 1
@@ -308,15 +363,11 @@ def solve_level(
             tau = len(state["alpha"]) + 1
             if lam is None:
                 lam = eg.edge_connectivity()
+            if next_target_settled(state, lam, m, limit):  # done, or every α_t ≤ limit is known
+                break
             lb = max(state["alpha"][-1] + 1 if state["alpha"] else 0, tau - 1 + lam - t)
             if state["pending"] and state["pending"]["tau"] == tau:
                 lb = max(lb, int(state["pending"]["lower"]))
-            if lb > m:
-                state["done"] = True
-                break
-            if lb > limit:  # every α_t ≤ limit is known
-                _pause(state, tau, lb)
-                break
             master.set_targets(tau, lb)
             status = _solve_tau(eg, k, tau, lb, state, master, orbit, deadline, stats, augment, options, limit)
             if status == TIME_LIMIT:
