@@ -115,13 +115,17 @@ def make_graphs(folder: Path) -> dict[str, str]:
 def run(code_root: Path, graph: str, k: int, limit: float) -> dict:
     args = [graph, "--max-attack", str(k), "--no-cache", "--quiet", "--time-limit", str(limit), "--format", "json"]
     env = dict(os.environ, PYTHONPATH=str(code_root))
-    proc = subprocess.run(
-        [sys.executable, "-c", CHILD, str(code_root), "matrix", *args],
-        capture_output=True,
-        text=True,
-        env=env,
-        timeout=limit * 3 + 120,
-    )
+    kill_after = limit * 3 + 120
+    try:
+        proc = subprocess.run(
+            [sys.executable, "-c", CHILD, str(code_root), "matrix", *args],
+            capture_output=True,
+            text=True,
+            env=env,
+            timeout=kill_after,
+        )
+    except subprocess.TimeoutExpired:
+        return {"error": f"killed after {kill_after:.0f} s"}
     if proc.returncode != 0:
         return {"error": proc.stderr.strip().splitlines()[-1] if proc.stderr.strip() else "failed"}
     return json.loads(proc.stdout.strip().splitlines()[-1])

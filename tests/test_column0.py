@@ -489,6 +489,9 @@ def test_lambda_past_the_deadline_is_an_upper_bound(monkeypatch):
     res = milp_matrix(net, time_limit=0.0, max_attack=3)
     assert not res.rows_exact
     assert res.stats["lambda"] is None
+    from resgame_milp.matrix.summary import summary
+
+    assert "λ = 1..3 (not settled)" in summary(res).splitlines()[0]
     for a in range(4):
         for d in range(a + 1):
             assert res.lower[a, d] <= truth.lower[a, d] <= res.upper[a, d], (a, d)

@@ -195,3 +195,84 @@ def test_degree2_chain_needs_more_than_the_reduced_column0():
     assert enumerate_matrix(bridge).values[:, 0].tolist() == [1, -1, -2, -2, -3, -4]
     assert enumerate_matrix(cycle).values[:, 0].tolist() == [1, -1, -1, -2, -3, -4]
     assert h.m == 4 and bridge.m == cycle.m == 5
+
+
+def _three_connected_graphs(count: int, seed: int) -> list:
+    """Small graphs with λ = 3: named ones (K4, the prism, K3,3, the cube, the Wagner graph, the
+    Petersen graph, a triangle-rich cubic graph) and random ones (random cubic graphs, dense
+    random graphs with a node of degree 3), some with nontrivial 3-edge cuts."""
+    r = random.Random(seed)
+    graphs = [
+        nx.complete_graph(4),
+        nx.circular_ladder_graph(3),
+        nx.complete_bipartite_graph(3, 3),
+        nx.hypercube_graph(3),
+        nx.circulant_graph(8, [1, 4]),
+        nx.petersen_graph(),
+        nx.truncated_tetrahedron_graph(),
+    ]
+    tries = 0
+    while len(graphs) < count and tries < 10_000:
+        tries += 1
+        if r.random() < 0.5:
+            g = nx.random_regular_graph(3, 2 * r.randint(3, 6), seed=r.randint(0, 10**6))
+        else:
+            g = nx.gnm_random_graph(r.randint(5, 8), r.randint(9, 14), seed=r.randint(0, 10**6))
+        if g.number_of_edges() <= 15 and nx.is_connected(g) and nx.edge_connectivity(g) == 3:
+            graphs.append(g)
+    return [as_network(g, name=f"lambda3-{i}") for i, g in enumerate(graphs)]
+
+
+def test_three_cuts_and_the_third_target_of_level_one():
+    """docs/theory.md, "The target after them": kcut_bounds.three_cuts lists every 3-edge cut
+    (against all node sets), and α_1(3) = 4 exactly when four edges lie pairwise in common
+    3-edge cuts (against brute force over every 4-edge attack and every restoration of it)."""
+    from resgame_milp.matrix.milp.kcut_bounds import cocut_clique, three_cuts
+
+    seen = {True: 0, False: 0}
+    for net in _three_connected_graphs(40, 3):
+        eg = EdgeGraph(net)
+        trivial, other = three_cuts(eg)
+        truth = set()
+        for mask in range(1, 2 ** (net.n - 1)):  # node sets without the last node
+            cut = tuple(i for i, (a, b) in enumerate(net.edges) if ((mask >> a) & 1) != ((mask >> b) & 1))
+            if len(cut) == 3:
+                truth.add(cut)
+        assert set(trivial) | set(other) == truth, net.edges
+        assert len(set(trivial) | set(other)) == len(trivial) + len(other)
+        # α_1(3) ≤ 4 iff some 4-edge attack needs 3 restorations for 2-edge-connectivity, i.e.
+        # restoring any two of its edges (or fewer: a subgraph) leaves G minus the other two
+        # without 2-edge-connectivity
+        bad = {pair: lambda_hat(net.n, _kept(net, pair)) < 2 for pair in itertools.combinations(range(net.m), 2)}
+        needs_three = any(
+            all(bad[pair] for pair in itertools.combinations(attack, 2))
+            for attack in itertools.combinations(range(net.m), 4)
+        )
+        clique = cocut_clique(trivial + other)
+        assert (clique is not None) == needs_three, net.edges
+        seen[needs_three] += 1
+        if clique is not None:  # the witness: any three of the four restore 2-edge-connectivity
+            assert all(lambda_hat(net.n, _kept(net, [e])) >= 2 for e in clique)
+    # no graph here has such four edges (nor did 2,128 random graphs with λ = 3 tried while writing
+    # this; docs/theory.md): the clique search itself on cut families that do have one
+    assert seen[False] > 30
+    assert cocut_clique([(0, 1, 2), (0, 3, 9), (1, 3, 8), (2, 3, 7)]) == [0, 1, 2, 3]
+    assert cocut_clique([(0, 1, 2), (0, 3, 9), (1, 3, 8), (4, 5, 6)]) is None
+    assert cocut_clique([(5, 6, 7), (1, 5, 6), (1, 7, 9), (1, 2, 3)]) == [1, 5, 6, 7]
+
+
+def test_truncated_rows_of_three_connected_graphs_equal_enumeration():
+    """The seeded targets of every level (the first t + 1 in closed form, and for λ = 3 the bound
+    α_1(3) ≥ 5 or its witness) inside the engine: rows m^A ≤ 5 of the truncated MILP matrix equal
+    enumeration on small graphs with λ = 3, and every entry of them is exact with its witness."""
+    from resgame_milp.matrix.milp import milp_matrix
+    from resgame_milp.matrix.result import validate_matrix
+
+    for net in _three_connected_graphs(16, 11):
+        truth = enumerate_matrix(net).values
+        res = milp_matrix(net, max_attack=5)
+        assert res.rows_exact, net.edges
+        for a in range(6):
+            for d in range(a + 1):
+                assert res.lower[a, d] == truth[a, d], (net.edges, a, d)
+        validate_matrix(res, require_witnesses=True)

@@ -75,10 +75,12 @@ def staircase(mat: LambdaHatMatrix, t: int) -> list[str]:
 def summary(mat: LambdaHatMatrix) -> str:
     """The structure of λ̂_G in a few lines (module docstring)."""
     net = mat.network
-    lam = int(mat.lower[0, 0])
+    # λ = λ̂(0, 0); a run stopped before λ was known holds it as an interval
+    lam_lo, lam = int(mat.lower[0, 0]), int(mat.upper[0, 0])
+    lam_text = str(lam) if lam_lo == lam else f"{lam_lo}..{lam} (not settled)"
     state = "exact" if mat.rows_exact else "not exact"
     trunc = "" if mat.is_complete else f", rows m^A = 0..{mat.max_attack} only (truncated)"
-    lines = [f"graph {net.name}: n = {net.n}, |E| = {net.m}, λ = {lam}, method = {mat.method}, {state}{trunc}"]
+    lines = [f"graph {net.name}: n = {net.n}, |E| = {net.m}, λ = {lam_text}, method = {mat.method}, {state}{trunc}"]
     if mat.protected:  # the attacker's edges are the others: rows stop at |E| − |P|
         from ..graphs import pair_text
 

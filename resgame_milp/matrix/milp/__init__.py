@@ -298,6 +298,7 @@ def milp_matrix(
     t0 = time.perf_counter()
     deadline = None if time_limit is None else time.time() + time_limit
     eg_full = EdgeGraph(net)
+    eg_full.stop_at = deadline  # its reverse-deletes and cut searches stop there too (still valid)
     m = net.m
     limit = m if max_attack is None else max(0, min(int(max_attack), m))
     try:

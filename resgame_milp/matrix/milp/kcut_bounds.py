@@ -154,20 +154,113 @@ def lambda_at_most_three(eg: EdgeGraph, min_degree: int = 3) -> int:
     return 2 if any(len(_part_sizes_without(eg, [e, f])) > 1 for e, f in _equal_label_pairs(label)) else 3
 
 
+#: Most edge pairs whose labels the λ = 3 search XORs (M(M − 1)/2); above it
+#: :func:`three_cuts` answers "unknown" (measured: 3,000 edges 1.4 s, 6,000 edges 7.1 s, so the
+#: cap, about 6,300 edges, keeps it under 10 s; it also stops at the EdgeGraph's deadline).
+MAX_TRIPLE_PAIRS = 20_000_000
+
+
+def three_cuts(
+    eg: EdgeGraph, label: np.ndarray | None = None, stop_at_nontrivial: bool = False
+) -> tuple[list[tuple[int, ...]], list[tuple[int, ...]]] | None:
+    """Every 3-edge cut of a 3-edge-connected graph as sorted edge triples: (the stars of the
+    degree-3 nodes, the others, whose sides both have two or more nodes); None when the graph is
+    too large for the search (:data:`MAX_TRIPLE_PAIRS`) or it has too many candidates.
+
+    The labels of a cut XOR to 0 (:func:`cut_labels`), so every 3-edge cut {e, f, g} has
+    label[g] = label[e] ^ label[f]: the pair XORs are looked up in the sorted labels, a chunk of
+    rows at a time. The stars of degree-3 nodes are cuts without a check; every other candidate is
+    checked by removing it (a chance collision is rejected, a cut is never missed). With
+    ``stop_at_nontrivial`` the search ends at the first cut with two or more nodes on each side.
+    Past ``eg.stop_at`` (a time.time() value) it gives up with None."""
+    import time
+
+    m = eg.m
+    if m * (m - 1) // 2 > MAX_TRIPLE_PAIRS:
+        return None
+    if label is None:
+        label, _, _ = cut_labels(eg)
+    degree = np.bincount(np.r_[eg.u, eg.v], minlength=eg.n).tolist()
+    ends = [(int(a), int(b)) for a, b in zip(eg.u.tolist(), eg.v.tolist(), strict=True)]
+    stars: dict[int, list[int]] = {}
+    for e, (a, b) in enumerate(ends):
+        for x in (a, b):
+            if degree[x] == 3:
+                stars.setdefault(x, []).append(e)
+    trivial = [tuple(sorted(star)) for star in stars.values()]
+    found: list[tuple[int, ...]] = []
+    by_label = np.argsort(label, kind="stable")
+    sorted_label = label[by_label]
+    columns = np.arange(m)
+    checked = 0
+    for start in range(0, m, 256):
+        if eg.stop_at is not None and time.time() > eg.stop_at:
+            return None
+        rows = np.arange(start, min(m, start + 256))
+        want = label[rows, None] ^ label[None, :]
+        pos = np.minimum(np.searchsorted(sorted_label, want), m - 1)
+        hit = (sorted_label[pos] == want) & (columns[None, :] > rows[:, None])
+        for i, f in zip(*np.nonzero(hit), strict=True):
+            e, f = int(rows[i]), int(f)
+            j = int(pos[i, f])
+            while j < m and sorted_label[j] == want[i, f]:  # every edge g with that label
+                g = int(by_label[j])
+                j += 1
+                if g <= f:
+                    continue
+                common = set(ends[e]) & set(ends[f]) & set(ends[g])
+                if common and degree[common.pop()] == 3:
+                    continue  # the star of a degree-3 node, already listed
+                checked += 1
+                if checked > MAX_CUT_PAIRS:
+                    return None
+                # a real cut that is no star has two or more nodes on each side (a single node
+                # with 3 cut edges has degree 3, and its star was skipped)
+                if len(_part_sizes_without(eg, [e, f, g])) == 2:
+                    found.append((e, f, g))
+                    if stop_at_nontrivial:
+                        break
+            if found and stop_at_nontrivial:
+                break
+        if found and stop_at_nontrivial:
+            break
+    return trivial, found
+
+
+def cocut_clique(cuts: list[tuple[int, ...]]) -> list[int] | None:
+    """Four edges every two of which lie in a common cut of ``cuts`` (a 4-clique of the graph
+    joining the edges of each cut), or None."""
+    nbr: dict[int, set[int]] = {}
+    for cut in cuts:
+        for e in cut:
+            nbr.setdefault(e, set()).update(x for x in cut if x != e)
+    for e in sorted(nbr):
+        for f in sorted(x for x in nbr[e] if x > e):
+            both = nbr[e] & nbr[f]
+            for g in sorted(x for x in both if x > f):
+                rest = [h for h in both & nbr[g] if h > g]
+                if rest:
+                    return [e, f, g, min(rest)]
+    return None
+
+
 def nontrivial_min_cut(eg: EdgeGraph, lam: int, seed: int = 0) -> bool | None:
     """Whether some λ-edge cut δ(S) has 2 ≤ |S| ≤ n − 2 (docs/theory.md, "Lower bounds for
-    column 0"); None when that is not decided (λ > 2, or too many candidate pairs).
+    column 0"); None when that is not decided (λ > 3, or too many candidates).
 
     λ = 1: a bridge whose sides both have two or more nodes. λ = 2: two edges e, f form a cut of a
     2-edge-connected graph iff they lie on exactly the same cycles; with random 64-bit labels on
     the non-tree edges of a spanning tree and each tree edge labelled by the XOR of the labels of
     the non-tree edges that cross its fundamental cut, every cut pair has equal labels, so the
     pairs within each label class are all the candidates (a chance collision is removed by
-    checking the pair itself; a cut is never missed)."""
+    checking the pair itself; a cut is never missed). λ = 3: :func:`three_cuts`."""
     n = eg.n
-    if lam > 2 or n < 4:
-        return None if lam > 2 else False
+    if lam > 3 or n < 4:
+        return None if lam > 3 else False
     label, child_of, size = cut_labels(eg, seed)
+    if lam == 3:
+        cuts = three_cuts(eg, label, stop_at_nontrivial=True)
+        return None if cuts is None else bool(cuts[1])
     if lam == 1:  # bridges: tree edges that no non-tree edge crosses; subtree sizes give the sides
         return any(label[e] == 0 and 2 <= size[c] <= n - 2 for e, c in child_of.items())
     for pairs, (e, f) in enumerate(_equal_label_pairs(label), start=1):

@@ -132,7 +132,30 @@ def seed_level(eg: EdgeGraph, lam: int, state: dict[str, Any], limit: int | None
         state["restore"].append(attack[:tau])
         if len(attack) >= eg.m:
             state["done"] = True
-            break
+            return
+    if lam == 3 and t == 1 and top == 2 and (limit is None or limit >= 4):
+        _seed_third_target(eg, state)
+
+
+def _seed_third_target(eg: EdgeGraph, state: dict[str, Any]) -> None:
+    """λ = 3, level 1: α_1(3) = 4 iff four edges lie pairwise in common 3-edge cuts, else
+    α_1(3) ≥ 5 (docs/theory.md, "The target after them"). Found from all the 3-edge cuts
+    (kcut_bounds.three_cuts) when the graph is small enough for that search; the witness restores
+    any three of the four edges (G minus one edge is 2-edge-connected)."""
+    from .kcut_bounds import cocut_clique, three_cuts
+
+    cuts = three_cuts(eg)
+    if cuts is None:
+        return
+    clique = cocut_clique(cuts[0] + cuts[1])
+    if clique is None:
+        state["pending"] = {"tau": 3, "lower": 5}
+        return
+    state["alpha"].append(4)
+    state["attack"].append(sorted(clique))
+    state["restore"].append(sorted(clique)[:3])
+    if eg.m <= 4:
+        state["done"] = True
 
 
 def next_target_settled(state: dict[str, Any], lam: int, m: int, limit: int) -> bool:
