@@ -13,7 +13,7 @@ from resgame_milp.connectivity import components, edge_connectivity, lambda_hat
 from resgame_milp.graphs import as_network, load_graph
 from resgame_milp.matrix.enumeration import enumerate_matrix
 from resgame_milp.matrix.milp.graphops import EdgeGraph
-from resgame_milp.matrix.milp.levels import new_level_state, seed_level
+from resgame_milp.matrix.milp.levels import new_level_state, only_trivial_min_cuts, seed_level
 from resgame_milp.thresholds import attack_threshold
 from tests.conftest import random_connected_graph, small_networks
 
@@ -104,6 +104,9 @@ def test_f6_staircases_and_alpha(net):
                 assert rho[frozenset(att)] >= tau and len(rest) == tau and set(rest) <= set(att)
                 kept = [e for i, e in enumerate(net.edges) if i not in set(att) - set(rest)]
                 assert lambda_hat(net.n, kept) >= t + 1
+            # the target after them, when the only minimum cuts are stars: α_t(t + 2) ≥ λ + 2
+            if t <= lam - 2 and len(alpha) >= t + 2 and only_trivial_min_cuts(EdgeGraph(net), lam):
+                assert alpha[t + 1] >= lam + 2
             assert all(d_t[a] <= max(-1, a - lam + t) for a in range(m + 1))  # the time-limit bound
         stairs.append(d_t)
         alphas.append(alpha)
@@ -259,6 +262,43 @@ def test_three_cuts_and_the_third_target_of_level_one():
     assert cocut_clique([(0, 1, 2), (0, 3, 9), (1, 3, 8), (2, 3, 7)]) == [0, 1, 2, 3]
     assert cocut_clique([(0, 1, 2), (0, 3, 9), (1, 3, 8), (4, 5, 6)]) is None
     assert cocut_clique([(5, 6, 7), (1, 5, 6), (1, 7, 9), (1, 2, 3)]) == [1, 5, 6, 7]
+
+
+def test_target_after_the_seeds_with_only_trivial_minimum_cuts():
+    """docs/theory.md, "The target after them": when every minimum cut is a star
+    (levels.only_trivial_min_cuts proves it), α_t(t + 2) ≥ λ + 2 for 1 ≤ t ≤ λ − 2, against brute
+    force over certificates on small graphs with λ = 3 and 4; and rows m^A ≤ λ + 2 of the
+    truncated engine, which starts from that bound, equal enumeration."""
+    from resgame_milp.matrix.milp import milp_matrix
+
+    graphs = [  # at most 12 edges: the brute force lists every certificate
+        nx.complete_graph(4),
+        nx.complete_graph(5),
+        nx.octahedral_graph(),
+        nx.complete_bipartite_graph(3, 3),
+        nx.hypercube_graph(3),
+        nx.circulant_graph(8, [1, 4]),
+    ]
+    checked = 0
+    for i, g in enumerate(graphs):
+        net = as_network(g, name=f"trivial-cuts-{i}")
+        lam = edge_connectivity(net.n, net.edges)
+        eg = EdgeGraph(net)
+        if not only_trivial_min_cuts(eg, lam):
+            continue
+        checked += 1
+        truth = enumerate_matrix(net).values
+        for t in range(1, lam - 1):
+            certs = _certificates(net, t + 1)
+            attacks = itertools.combinations(range(net.m), lam + 1)
+            assert all(_rho(frozenset(A), certs) < t + 2 for A in attacks), (net.name, t)
+        k = lam + 2
+        res = milp_matrix(net, max_attack=k)
+        assert res.rows_exact
+        for a in range(k + 1):
+            for d in range(a + 1):
+                assert res.lower[a, d] == truth[a, d], (net.name, a, d)
+    assert checked >= 4
 
 
 def test_truncated_rows_of_three_connected_graphs_equal_enumeration():

@@ -133,8 +133,30 @@ def seed_level(eg: EdgeGraph, lam: int, state: dict[str, Any], limit: int | None
         if len(attack) >= eg.m:
             state["done"] = True
             return
-    if lam == 3 and t == 1 and top == 2 and (limit is None or limit >= 4):
+    if top < t + 1 or t > lam - 2 or (limit is not None and limit < lam + 1):
+        return  # target t + 2 is not needed, or the rule below does not apply
+    if lam == 3:
         _seed_third_target(eg, state)
+    elif only_trivial_min_cuts(eg, lam):
+        # docs/theory.md, "The target after them": with stars as the only minimum cuts, no λ + 1
+        # edges have every (λ − t)-subset inside one, so α_t(t + 2) ≥ λ + 2
+        state["pending"] = {"tau": t + 2, "lower": lam + 2}
+
+
+def only_trivial_min_cuts(eg: EdgeGraph, lam: int) -> bool:
+    """True when it is proven that every λ-edge cut is the star of one node: no nontrivial
+    minimum cut (kcut_bounds.nontrivial_min_cut, λ ≤ 3), or a lower bound of at least λ + 1 on
+    the boundary of every set of 2..n − 2 nodes (kcut_bounds.boundary_profile). Cached per graph."""
+    cached = getattr(eg, "_only_trivial", None)
+    if cached is None:
+        from .kcut_bounds import boundary_profile, nontrivial_min_cut
+
+        cached = nontrivial_min_cut(eg, lam) is False
+        if not cached and lam > 3 and eg.n >= 4:
+            _, anyset = boundary_profile(eg, lam)
+            cached = bool(np.min(anyset[2 : eg.n - 1]) >= lam + 1)
+        eg._only_trivial = cached
+    return cached
 
 
 def _seed_third_target(eg: EdgeGraph, state: dict[str, Any]) -> None:
