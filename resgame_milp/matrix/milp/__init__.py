@@ -36,6 +36,7 @@ from .levels import (
     consistent_prefix,
     exact_restore,
     new_level_state,
+    next_target_bound,
     next_target_settled,
     restoration_heuristic,
     seed_level,
@@ -114,10 +115,7 @@ def _staircases(
         if st["done"]:
             d_hi[t] = d_lo[t]
             continue
-        tau0 = len(alpha) + 1
-        lb0 = max(alpha[-1] + 1 if alpha else 0, tau0 - 1 + lam - t)
-        if st.get("pending") and st["pending"]["tau"] == tau0:
-            lb0 = max(lb0, int(st["pending"]["lower"]))
+        tau0, lb0 = next_target_bound(st, lam)
         hi = np.where(a >= lb0, tau0 + (a - lb0), d_lo[t] + 1) - 1
         hi = np.minimum(hi, np.minimum(a - 1, a - lam + t))
         d_hi[t] = np.maximum(hi, d_lo[t])

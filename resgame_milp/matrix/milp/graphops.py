@@ -10,12 +10,14 @@ loses e separates u and w), so reverse-delete costs one path search per edge.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from ...graphs import Network
 
-#: Above this many nodes λ(G) comes from path searches along a spanning tree
-#: (:meth:`EdgeGraph._lambda_by_dominating_pairs`) or cut labels instead of n − 1 compiled max-flows.
+#: Above this many nodes λ(G) comes from path searches between dominating pairs
+#: (:meth:`EdgeGraph._lambda_by_dominating_pairs`) or cut labels instead of compiled max-flows.
 LOCAL_LAMBDA_NODES = 1000
 
 #: The λ(G) loops check the deadline before every this many flows or path searches, and not
@@ -93,8 +95,8 @@ class EdgeGraph:
         source side of a minimum cut (Ford–Fulkerson), and either serves as the deficient set.
 
         The search trees and the flow live in arrays kept between calls, so a search costs what it
-        explores, not O(n + m) to set up (on a 20,000-node graph fresh arrays were a fifth of the
-        time): a tree entry counts as set in this round when it is ≥ ``base``, a number that grows
+        explores, not O(n + m) to set up (on a 20,000-node graph fresh arrays were about a third
+        of the time): a tree entry counts as set in this round when it is ≥ ``base``, a number that grows
         by m + 1 every round, and it then holds base + 1 + the edge that reached the node (base
         alone at the root); the flow of the edges a call used is reset to 0 before it returns."""
         if self._flow is None:
@@ -282,54 +284,46 @@ class EdgeGraph:
             a, b = owner[x], owner[y]
             if a != b and joined.union(a, b):
                 pairs.append((a, b))
-        return sorted({x for x in owner}), pairs
+        return sorted(set(owner)), pairs
 
-    def _lambda_by_flows(self, min_degree: int, deadline: float | None = None) -> int:
-        """λ(G) as min(δ, λ(a, b) over the pairs of :meth:`dominating_pairs`), each by a
-        compiled max-flow (scipy) on the whole graph: graphs up to LOCAL_LAMBDA_NODES nodes, where
-        one max-flow costs little. It raises :class:`LambdaUnfinished` past ``deadline``."""
+    def _lambda_over_pairs(self, min_degree: int, deadline: float | None, local: Callable[[int, int, int], int]) -> int:
+        """min(δ, λ(a, b) over the pairs of :meth:`dominating_pairs`), with λ(a, b) capped at the
+        best value so far from ``local(a, b, cap)``; stops at 1. The deadline is checked before every
+        LAMBDA_CHECK_EVERY pairs from the second batch on; past it :class:`LambdaUnfinished` carries
+        the smallest λ(a, b) found so far, a proven upper bound."""
         import time
 
+        best = min_degree
+        every = LAMBDA_CHECK_EVERY
+        for i, (a, b) in enumerate(self.dominating_pairs()[1]):
+            if deadline is not None and i >= every and i % every == 0 and time.time() > deadline:
+                raise LambdaUnfinished(best)
+            best = min(best, local(a, b, best))
+            if best <= 1:
+                break
+        return best
+
+    def _lambda_by_flows(self, min_degree: int, deadline: float | None = None) -> int:
+        """:meth:`_lambda_over_pairs` with a compiled max-flow (scipy) per pair, on the whole graph:
+        graphs up to LOCAL_LAMBDA_NODES nodes, where one max-flow costs little."""
         from scipy.sparse.csgraph import maximum_flow
 
         from ...connectivity import _adjacency
 
         adj = _adjacency(self.n, self._ends)
-        best = min_degree
-        every = LAMBDA_CHECK_EVERY
-        for i, (a, b) in enumerate(self.dominating_pairs()[1]):
-            if deadline is not None and i >= every and i % every == 0 and time.time() > deadline:
-                raise LambdaUnfinished(best)
-            best = min(best, int(maximum_flow(adj, a, b).flow_value))
-            if best <= 1:
-                break
-        return best
+        return self._lambda_over_pairs(min_degree, deadline, lambda a, b, _: int(maximum_flow(adj, a, b).flow_value))
 
     def _lambda_by_dominating_pairs(self, min_degree: int, deadline: float | None = None) -> int:
-        """λ(G) of a connected graph as min(δ, λ(a, b) over the pairs of :meth:`dominating_pairs`).
+        """:meth:`_lambda_over_pairs` with the bidirectional path search per pair (capped at the best
+        value so far): large graphs.
 
         docs/theory.md, "λ(G) of a large graph": when λ < δ, both sides of a minimum cut contain a
         node whose whole closed neighbourhood lies on that side, so D meets both sides and some
         pair of the tree on D crosses the cut. On a 4-regular graph D has about a quarter of the
         nodes, so this takes a quarter of the path searches of a spanning tree of G; the pairs are
-        at most three edges apart, so the bidirectional searches stay local.
-
-        Past ``deadline`` (a time.time() value) it raises :class:`LambdaUnfinished` with the
-        smallest λ(a, b) found so far, a proven upper bound."""
-        import time
-
-        best = min_degree
+        at most three edges apart, so the bidirectional searches stay local."""
         alive = [True] * self.m
-        every = LAMBDA_CHECK_EVERY
-        for i, (a, b) in enumerate(self.dominating_pairs()[1]):
-            if deadline is not None and i >= every and i % every == 0 and time.time() > deadline:
-                raise LambdaUnfinished(best)
-            got, _ = self._paths(alive, a, b, best)
-            if got < best:
-                best = got
-                if best <= 1:
-                    break
-        return best
+        return self._lambda_over_pairs(min_degree, deadline, lambda a, b, cap: self._paths(alive, a, b, cap)[0])
 
     def min_cut_side(self, lam: int) -> np.ndarray:
         """A node set S with |δ(S)| = λ(G) = ``lam`` (computed once per EdgeGraph): a node of

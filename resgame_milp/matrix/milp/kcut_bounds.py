@@ -160,6 +160,37 @@ def lambda_at_most_three(eg: EdgeGraph, min_degree: int = 3) -> int:
 MAX_TRIPLE_PAIRS = 20_000_000
 
 
+#: Complete results of :func:`three_cuts` for recent graphs, keyed by (n, edges): level 1's
+#: seed and column 0's nontrivial-cut test ask for the same graph (1.4 s each at 3,000 edges).
+_THREE_CUTS: dict[tuple[int, tuple[tuple[int, int], ...]], tuple[list[tuple[int, ...]], list[tuple[int, ...]]]] = {}
+
+
+def _xor_triples(eg: EdgeGraph, label: np.ndarray):
+    """Edge triples e < f < g with label[e] ^ label[f] == label[g], a chunk of 256 rows of pair
+    XORs at a time looked up in the sorted labels; yields None before each chunk started past
+    ``eg.stop_at`` (the caller gives up there)."""
+    import time
+
+    m = eg.m
+    by_label = np.argsort(label, kind="stable")
+    sorted_label = label[by_label]
+    columns = np.arange(m)
+    for start in range(0, m, 256):
+        if eg.stop_at is not None and time.time() > eg.stop_at:
+            yield None
+        rows = np.arange(start, min(m, start + 256))
+        want = label[rows, None] ^ label[None, :]
+        pos = np.minimum(np.searchsorted(sorted_label, want), m - 1)
+        hit = (sorted_label[pos] == want) & (columns[None, :] > rows[:, None])
+        for i, f in zip(*np.nonzero(hit), strict=True):
+            j = int(pos[i, f])
+            while j < m and sorted_label[j] == want[i, f]:  # every edge g with that label
+                g = int(by_label[j])
+                j += 1
+                if g > f:
+                    yield int(rows[i]), int(f), g
+
+
 def three_cuts(
     eg: EdgeGraph, label: np.ndarray | None = None, stop_at_nontrivial: bool = False
 ) -> tuple[list[tuple[int, ...]], list[tuple[int, ...]]] | None:
@@ -168,20 +199,21 @@ def three_cuts(
     too large for the search (:data:`MAX_TRIPLE_PAIRS`) or it has too many candidates.
 
     The labels of a cut XOR to 0 (:func:`cut_labels`), so every 3-edge cut {e, f, g} has
-    label[g] = label[e] ^ label[f]: the pair XORs are looked up in the sorted labels, a chunk of
-    rows at a time. The stars of degree-3 nodes are cuts without a check; every other candidate is
-    checked by removing it (a chance collision is rejected, a cut is never missed). With
-    ``stop_at_nontrivial`` the search ends at the first cut with two or more nodes on each side.
-    Past ``eg.stop_at`` (a time.time() value) it gives up with None."""
-    import time
-
+    label[g] = label[e] ^ label[f] (:func:`_xor_triples`). The stars of degree-3 nodes are cuts
+    without a check; every other candidate is checked by removing it (a chance collision is
+    rejected, a cut is never missed). With ``stop_at_nontrivial`` the search ends at the first cut
+    with two or more nodes on each side, unless a complete list is cached. Past ``eg.stop_at``
+    (a time.time() value) it gives up with None."""
     m = eg.m
     if m * (m - 1) // 2 > MAX_TRIPLE_PAIRS:
         return None
+    key = (eg.n, tuple(eg._ends))
+    if key in _THREE_CUTS:
+        return _THREE_CUTS[key]
     if label is None:
         label, _, _ = cut_labels(eg)
     degree = np.bincount(np.r_[eg.u, eg.v], minlength=eg.n).tolist()
-    ends = [(int(a), int(b)) for a, b in zip(eg.u.tolist(), eg.v.tolist(), strict=True)]
+    ends = eg._ends
     stars: dict[int, list[int]] = {}
     for e, (a, b) in enumerate(ends):
         for x in (a, b):
@@ -189,41 +221,26 @@ def three_cuts(
                 stars.setdefault(x, []).append(e)
     trivial = [tuple(sorted(star)) for star in stars.values()]
     found: list[tuple[int, ...]] = []
-    by_label = np.argsort(label, kind="stable")
-    sorted_label = label[by_label]
-    columns = np.arange(m)
     checked = 0
-    for start in range(0, m, 256):
-        if eg.stop_at is not None and time.time() > eg.stop_at:
+    for triple in _xor_triples(eg, label):
+        if triple is None:
             return None
-        rows = np.arange(start, min(m, start + 256))
-        want = label[rows, None] ^ label[None, :]
-        pos = np.minimum(np.searchsorted(sorted_label, want), m - 1)
-        hit = (sorted_label[pos] == want) & (columns[None, :] > rows[:, None])
-        for i, f in zip(*np.nonzero(hit), strict=True):
-            e, f = int(rows[i]), int(f)
-            j = int(pos[i, f])
-            while j < m and sorted_label[j] == want[i, f]:  # every edge g with that label
-                g = int(by_label[j])
-                j += 1
-                if g <= f:
-                    continue
-                common = set(ends[e]) & set(ends[f]) & set(ends[g])
-                if common and degree[common.pop()] == 3:
-                    continue  # the star of a degree-3 node, already listed
-                checked += 1
-                if checked > MAX_CUT_PAIRS:
-                    return None
-                # a real cut that is no star has two or more nodes on each side (a single node
-                # with 3 cut edges has degree 3, and its star was skipped)
-                if len(_part_sizes_without(eg, [e, f, g])) == 2:
-                    found.append((e, f, g))
-                    if stop_at_nontrivial:
-                        break
-            if found and stop_at_nontrivial:
-                break
-        if found and stop_at_nontrivial:
-            break
+        e, f, g = triple
+        common = set(ends[e]) & set(ends[f]) & set(ends[g])
+        if common and degree[common.pop()] == 3:
+            continue  # the star of a degree-3 node, already listed
+        checked += 1
+        if checked > MAX_CUT_PAIRS:
+            return None
+        # a real cut that is no star has two or more nodes on each side (a single node with 3 cut
+        # edges has degree 3, and its star was skipped)
+        if len(_part_sizes_without(eg, [e, f, g])) == 2:
+            found.append(triple)
+            if stop_at_nontrivial:
+                return trivial, found
+    if len(_THREE_CUTS) >= 4:
+        _THREE_CUTS.pop(next(iter(_THREE_CUTS)))
+    _THREE_CUTS[key] = (trivial, found)
     return trivial, found
 
 

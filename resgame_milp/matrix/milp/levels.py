@@ -133,8 +133,8 @@ def seed_level(eg: EdgeGraph, lam: int, state: dict[str, Any], limit: int | None
         if len(attack) >= eg.m:
             state["done"] = True
             return
-    if top < t + 1 or t > lam - 2 or (limit is not None and limit < lam + 1):
-        return  # target t + 2 is not needed, or the rule below does not apply
+    if t > lam - 2 or (limit is not None and limit < lam + 1):
+        return  # target t + 2 is not needed (nor seeded up to t + 1), or the rules below do not apply
     if lam == 3:
         _seed_third_target(eg, state)
     elif only_trivial_min_cuts(eg, lam):
@@ -173,25 +173,29 @@ def _seed_third_target(eg: EdgeGraph, state: dict[str, Any]) -> None:
     if clique is None:
         state["pending"] = {"tau": 3, "lower": 5}
         return
-    state["alpha"].append(4)
-    state["attack"].append(sorted(clique))
-    state["restore"].append(sorted(clique)[:3])
-    if eg.m <= 4:
-        state["done"] = True
+    state["alpha"].append(4)  # < M: a graph with λ = 3 has at least 6 edges, so not done
+    state["attack"].append(clique)  # increasing already
+    state["restore"].append(clique[:3])
+
+
+def next_target_bound(state: dict[str, Any], lam: int) -> tuple[int, int]:
+    """Level t's next target τ and its proven lower bound max(α_t(τ − 1) + 1, τ − 1 + λ − t)
+    (F1, F6), raised to the pending bound kept for τ (docs/theory.md, "Bounds under a time limit")."""
+    alpha = state["alpha"]
+    tau = len(alpha) + 1
+    lb = max(alpha[-1] + 1 if alpha else 0, tau - 1 + lam - state["t"])
+    if state.get("pending") and state["pending"]["tau"] == tau:
+        lb = max(lb, int(state["pending"]["lower"]))
+    return tau, lb
 
 
 def next_target_settled(state: dict[str, Any], lam: int, m: int, limit: int) -> bool:
     """True when level t needs no solving for rows ≤ ``limit``: done, or the proven lower bound
-    of its next target τ, max(α_t(τ − 1) + 1, τ − 1 + λ − t) (F1, F6), already exceeds ``limit``
-    (the level is paused there, as solve_level would) or M (the level is done)."""
+    of its next target (:func:`next_target_bound`) already exceeds ``limit`` (the level is paused
+    there, as solve_level would) or M (the level is done)."""
     if state["done"]:
         return True
-    t = state["t"]
-    alpha = state["alpha"]
-    tau = len(alpha) + 1
-    lb = max(alpha[-1] + 1 if alpha else 0, tau - 1 + lam - t)
-    if state["pending"] and state["pending"]["tau"] == tau:
-        lb = max(lb, int(state["pending"]["lower"]))
+    tau, lb = next_target_bound(state, lam)
     if lb > m:
         state["done"] = True
         return True
@@ -247,17 +251,10 @@ def _cut_rows(
     and a 30,000-node graph spent 10 s on their masks)."""
     rows, rhs = [], []
     outside = ~columns
-    fixed = (np.bincount(eg.u[outside], minlength=eg.n) + np.bincount(eg.v[outside], minlength=eg.n)).tolist()
     free = columns.tolist()
     adj = eg.adj
     for nodes in cuts:
-        if len(nodes) == 1:
-            x = nodes[0]
-            need = k - fixed[x]
-            if need > 0:
-                rows.append(pos[sorted(e for _, e, _ in adj[x] if free[e])])
-                rhs.append(need)
-        elif 8 * len(nodes) < eg.n:
+        if 8 * len(nodes) < eg.n:
             inside = set(nodes)
             cross = [e for x in nodes for y, e, _ in adj[x] if y not in inside]
             need = k - sum(not free[e] for e in cross)
@@ -405,14 +402,11 @@ def solve_level(
         orbit.add(np.asarray(s, dtype=np.int32))
     try:
         while not state["done"]:
-            tau = len(state["alpha"]) + 1
             if lam is None:
                 lam = eg.edge_connectivity()
             if next_target_settled(state, lam, m, limit):  # done, or every α_t ≤ limit is known
                 break
-            lb = max(state["alpha"][-1] + 1 if state["alpha"] else 0, tau - 1 + lam - t)
-            if state["pending"] and state["pending"]["tau"] == tau:
-                lb = max(lb, int(state["pending"]["lower"]))
+            tau, lb = next_target_bound(state, lam)
             master.set_targets(tau, lb)
             status = _solve_tau(eg, k, tau, lb, state, master, orbit, deadline, stats, augment, options, limit)
             if status == TIME_LIMIT:
