@@ -37,9 +37,9 @@ from .levels import (
     exact_restore,
     new_level_state,
     next_target_bound,
-    next_target_settled,
     restoration_heuristic,
     seed_level,
+    settle_from_bounds,
     solve_level,
 )
 from .options import DEFAULT, EngineOptions
@@ -346,7 +346,7 @@ def milp_matrix(
         todo = [
             t
             for t in [0, *range(lam - 1, 0, -1)]
-            if not states[t]["done"] and not (t > 0 and next_target_settled(states[t], lam, m, limit))
+            if not states[t]["done"] and not (t > 0 and settle_from_bounds(states[t], lam, m, limit))
         ]
         bar.update(lam - len(todo))
         if pool is None and len(todo) > 1:
@@ -383,27 +383,18 @@ def milp_matrix(
             client.close()
     rows = limit + 1
     lower, upper, status, table, wstats, skipped = assemble(net, states, lam, rows, deadline)
-    stats = {
-        "seconds": time.perf_counter() - t0,
-        "lambda": lam,
-        "levels": [
-            {k: st["stats"][k] for k in ("master", "lp", "separations", "augment", "seconds")}
-            | {
-                k: st["stats"].get(k, 0)
-                for k in ("exact_lp", "extensions", "automorphisms", "orbital_nodes", "small_master")
-            }
-            | {"alpha": list(st["alpha"]), "done": st["done"], "certificates": len(st["pool"])}
-            | {"column0": st["stats"].get("column0", "partition" if st["t"] == 0 else "")}
-            for st in states
-        ],
-        "witness_augmentations": wstats["augment"],
-        "witness_rows_skipped": rows - wstats["rows"],
-        "exact_without_witness": skipped,
-        "resumed_targets": resumed,
-        "jobs": jobs,
-        "solver": solver,
-        "max_attack": limit,
-    }
+    stats = _run_stats(
+        time.perf_counter() - t0,
+        lam,
+        states,
+        jobs,
+        solver,
+        limit,
+        witness_augmentations=wstats["augment"],
+        witness_rows_skipped=rows - wstats["rows"],
+        exact_without_witness=skipped,
+        resumed_targets=resumed,
+    )
     res = LambdaHatMatrix(
         network=net,
         lower=lower,
@@ -419,6 +410,44 @@ def milp_matrix(
     return res
 
 
+def _run_stats(
+    seconds: float,
+    lam: int | None,
+    states: list[dict],
+    jobs: int,
+    solver: str,
+    max_attack: int,
+    witness_augmentations: int = 0,
+    witness_rows_skipped: int = 0,
+    exact_without_witness: int = 0,
+    resumed_targets: int = 0,
+) -> dict[str, Any]:
+    """The ``stats`` of a MILP matrix, one schema for every way a run ends (``lam`` None: the
+    deadline came before λ(G) was known, and there are no level states)."""
+    levels = [
+        {k: st["stats"][k] for k in ("master", "lp", "separations", "augment", "seconds")}
+        | {
+            k: st["stats"].get(k, 0)
+            for k in ("exact_lp", "extensions", "automorphisms", "orbital_nodes", "small_master")
+        }
+        | {"alpha": list(st["alpha"]), "done": st["done"], "certificates": len(st["pool"])}
+        | {"column0": st["stats"].get("column0", "partition" if st["t"] == 0 else "")}
+        for st in states
+    ]
+    return {
+        "seconds": seconds,
+        "lambda": lam,
+        "levels": levels,
+        "witness_augmentations": witness_augmentations,
+        "witness_rows_skipped": witness_rows_skipped,
+        "exact_without_witness": exact_without_witness,
+        "resumed_targets": resumed_targets,
+        "jobs": jobs,
+        "solver": solver,
+        "max_attack": max_attack,
+    }
+
+
 def _unsettled_matrix(
     net: Network, rows: int, lam_upper: int, seconds: float, solver: str, jobs: int
 ) -> LambdaHatMatrix:
@@ -432,19 +461,8 @@ def _unsettled_matrix(
     lower = np.where(below, np.maximum(np.where(a == d, 1, d - a), 1 - net.n), 0)
     upper = np.where(below, lam_upper, 0)
     status = np.where(below, "time_limit", "").astype(object)
-    stats = {
-        "seconds": seconds,
-        "lambda": None,
-        "lambda_upper": lam_upper,
-        "levels": [],
-        "witness_augmentations": 0,
-        "witness_rows_skipped": rows,
-        "exact_without_witness": 0,
-        "resumed_targets": 0,
-        "jobs": jobs,
-        "solver": solver,
-        "max_attack": rows - 1,
-    }
+    stats = _run_stats(seconds, None, [], jobs, solver, rows - 1, witness_rows_skipped=rows)
+    stats["lambda_upper"] = lam_upper
     table = WitnessBuilder(net.m, rows).table()
     return LambdaHatMatrix(
         network=net, lower=lower, upper=upper, status=status, witnesses=table, method="milp", stats=stats

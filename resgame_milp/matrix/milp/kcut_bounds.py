@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 import time
+from typing import Any
 
 import numpy as np
 
@@ -160,9 +161,22 @@ def lambda_at_most_three(eg: EdgeGraph, min_degree: int = 3) -> int:
 MAX_TRIPLE_PAIRS = 20_000_000
 
 
-#: Complete results of :func:`three_cuts` for recent graphs, keyed by (n, edges): level 1's
-#: seed and column 0's nontrivial-cut test ask for the same graph (1.4 s each at 3,000 edges).
-_THREE_CUTS: dict[tuple[int, tuple[tuple[int, int], ...]], tuple[list[tuple[int, ...]], list[tuple[int, ...]]]] = {}
+#: Complete results of :func:`three_cuts` and :func:`boundary_profile` for the last few graphs,
+#: keyed by (what, n, edges, arguments): the engine's seeds work on the full graph's EdgeGraph and
+#: column 0 on its own, and both ask for the same graph (three_cuts: 1.4 s each at 3,000 edges;
+#: boundary_profile: up to 2 s on large graphs). Only results not cut short by a deadline are kept.
+_MEMO: dict[tuple[Any, ...], Any] = {}
+_MEMO_SIZE = 8
+
+
+def _memo_key(what: str, eg: EdgeGraph, *args: Any) -> tuple[Any, ...]:
+    return (what, eg.n, tuple(eg._ends), *args)
+
+
+def _remember(key: tuple[Any, ...], value: Any) -> None:
+    if len(_MEMO) >= _MEMO_SIZE:
+        _MEMO.pop(next(iter(_MEMO)))  # the oldest entry
+    _MEMO[key] = value
 
 
 def _xor_triples(eg: EdgeGraph, label: np.ndarray):
@@ -207,9 +221,9 @@ def three_cuts(
     m = eg.m
     if m * (m - 1) // 2 > MAX_TRIPLE_PAIRS:
         return None
-    key = (eg.n, tuple(eg._ends))
-    if key in _THREE_CUTS:
-        return _THREE_CUTS[key]
+    key = _memo_key("three_cuts", eg)
+    if key in _MEMO:
+        return _MEMO[key]
     if label is None:
         label, _, _ = cut_labels(eg)
     degree = np.bincount(np.r_[eg.u, eg.v], minlength=eg.n).tolist()
@@ -238,9 +252,7 @@ def three_cuts(
             found.append(triple)
             if stop_at_nontrivial:
                 return trivial, found
-    if len(_THREE_CUTS) >= 4:
-        _THREE_CUTS.pop(next(iter(_THREE_CUTS)))
-    _THREE_CUTS[key] = (trivial, found)
+    _remember(key, (trivial, found))
     return trivial, found
 
 
@@ -293,7 +305,21 @@ def boundary_profile(eg: EdgeGraph, lam: int, max_size: int = 7) -> tuple[np.nda
     """(β_conn, β_any): lower bounds on |δ(S)| for connected S and any S, by |S| = 0..n.
 
     When no λ-cut has two or more nodes on each side (:func:`nontrivial_min_cut`), every S with
-    2 ≤ |S| ≤ n − 2 has |δ(S)| ≥ λ + 1."""
+    2 ≤ |S| ≤ n − 2 has |δ(S)| ≥ λ + 1. Remembered per graph (see :data:`_MEMO`); the arrays
+    returned are the caller's own."""
+    key = _memo_key("boundary_profile", eg, lam, max_size)
+    if key not in _MEMO:
+        value = _boundary_profile(eg, lam, max_size)
+        # a profile computed past the deadline may hold weaker bounds (nontrivial_min_cut gave
+        # up): valid, but not worth keeping for a later call
+        if eg.stop_at is None or time.time() < eg.stop_at:
+            _remember(key, value)
+    else:
+        value = _MEMO[key]
+    return value[0].copy(), value[1].copy()
+
+
+def _boundary_profile(eg: EdgeGraph, lam: int, max_size: int) -> tuple[np.ndarray, np.ndarray]:
     n = eg.n
     layers = connected_sets(eg, max_size)
     s0 = max(layers)

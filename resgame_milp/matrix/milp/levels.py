@@ -189,10 +189,11 @@ def next_target_bound(state: dict[str, Any], lam: int) -> tuple[int, int]:
     return tau, lb
 
 
-def next_target_settled(state: dict[str, Any], lam: int, m: int, limit: int) -> bool:
-    """True when level t needs no solving for rows ≤ ``limit``: done, or the proven lower bound
-    of its next target (:func:`next_target_bound`) already exceeds ``limit`` (the level is paused
-    there, as solve_level would) or M (the level is done)."""
+def settle_from_bounds(state: dict[str, Any], lam: int, m: int, limit: int) -> bool:
+    """Record what the bounds already settle, and say whether level t needs no solving for rows
+    ≤ ``limit``: True when it is done, or when the proven lower bound of its next target
+    (:func:`next_target_bound`) exceeds M (then marked done) or ``limit`` (then paused there, as
+    solve_level would pause it). An action, not a pure test: it writes ``done`` or ``pending``."""
     if state["done"]:
         return True
     tau, lb = next_target_bound(state, lam)
@@ -404,7 +405,7 @@ def solve_level(
         while not state["done"]:
             if lam is None:
                 lam = eg.edge_connectivity()
-            if next_target_settled(state, lam, m, limit):  # done, or every α_t ≤ limit is known
+            if settle_from_bounds(state, lam, m, limit):  # done, or every α_t ≤ limit is known
                 break
             tau, lb = next_target_bound(state, lam)
             master.set_targets(tau, lb)
