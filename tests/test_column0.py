@@ -590,3 +590,31 @@ def test_reverse_delete_past_its_stop_time_keeps_a_connected_superset():
             h.add_nodes_from(range(net.n))
             assert nx.edge_connectivity(h) < k
     assert stopped > 0  # the stop time did cut some passes short
+
+
+def test_boundary_profile_memo_returns_private_arrays_and_skips_late_results():
+    """The per-graph memo of boundary_profile: a second EdgeGraph of the same graph gets equal
+    values in arrays of its own, and a result computed past the deadline is not kept."""
+    import time
+
+    from resgame_milp.matrix.milp import kcut_bounds
+
+    net = load_graph("random-regular:3:16:4")
+    eg = EdgeGraph(net)
+    lam = eg.edge_connectivity()
+    kcut_bounds._MEMO.clear()
+    late = EdgeGraph(net)
+    late.stop_at = time.time() - 1.0  # already past: the result must not be remembered
+    first = boundary_profile(late, lam)
+    assert not any(key[0] == "boundary_profile" for key in kcut_bounds._MEMO)
+    again = boundary_profile(eg, lam)
+    assert any(key[0] == "boundary_profile" for key in kcut_bounds._MEMO)
+    other = EdgeGraph(net)
+    third = boundary_profile(other, lam)
+    for x, y in zip(again, third, strict=True):
+        assert np.array_equal(x, y)
+        x[:] = -7  # the caller's own copy: the memo keeps its values
+    fourth = boundary_profile(EdgeGraph(net), lam)
+    assert np.array_equal(fourth[0], third[0]) and np.array_equal(fourth[1], third[1])
+    # the late result holds valid lower bounds too, never above the complete ones
+    assert np.all(first[1] <= third[1])
