@@ -366,3 +366,35 @@ def test_lex_leader_pairs_cut_short_by_a_deadline_are_a_valid_prefix():
     assert not complete and len(none) == 0  # a prefix (here empty) of the full list: fewer rows, still valid
     assert len(lex_leader_pairs(perms, deadline=time.time() - 1)) == 0  # not cached ...
     assert np.array_equal(lex_leader_pairs(perms), full)  # ... so the next caller gets the whole list
+
+
+def test_cover_master_time_limit_follows_highs_clocks():
+    """CoverMaster.solve's budget on HiGHS's two clocks (tools/check_highs_clock.py): an LP's
+    time_limit goes on top of the object's accumulated run clock, a MIP's counts from its own
+    start (adding the run clock there let MIPs overrun the deadline by that much)."""
+    from resgame_milp.matrix.milp.highs import CoverMaster
+
+    class Recording:
+        def __init__(self, h):
+            self._h, self.limits = h, []
+
+        def getRunTime(self):  # noqa: N802 - HiGHS's name
+            return 100.0  # as if the object had already run for 100 s
+
+        def setOptionValue(self, name, value):  # noqa: N802 - HiGHS's name
+            if name == "time_limit":
+                self.limits.append(value)
+            return self._h.setOptionValue(name, value)
+
+        def __getattr__(self, name):
+            return getattr(self._h, name)
+
+    master = CoverMaster(4)
+    master.add([np.array([0, 1, 2], dtype=np.int32)])
+    master.set_targets(2, 0)
+    rec = Recording(master.h)
+    master.h = rec
+    lp = master.solve(integer=False, time_limit=2.0)
+    mip = master.solve(integer=True, time_limit=2.0)
+    assert rec.limits == [102.0, 2.0]
+    assert lp.status == "optimal" and mip.status == "optimal" and mip.objective == pytest.approx(2.0)

@@ -316,3 +316,43 @@ def test_truncated_rows_of_three_connected_graphs_equal_enumeration():
             for d in range(a + 1):
                 assert res.lower[a, d] == truth[a, d], (net.edges, a, d)
         validate_matrix(res, require_witnesses=True)
+
+
+def test_lp_bound_of_an_edge_transitive_graph_is_m_tau_over_s():
+    """docs/theory.md, "Why symmetric graphs stay hard": on an edge-transitive graph the LP
+    relaxation of target τ of level t over every (t + 1)-certificate is exactly M·τ/s, with s the
+    fewest edges of a (t + 1)-certificate. Checked by solving that LP (scipy) over all minimal
+    certificates of small edge-transitive graphs. On other graphs uniform y = τ/s is still feasible,
+    so the LP is at most M·τ/s, and it is below it somewhere (the rule needs the symmetry)."""
+    from scipy.optimize import linprog
+
+    graphs = [  # at most 12 edges: every certificate is listed
+        (nx.complete_graph(4), True),
+        (nx.complete_bipartite_graph(3, 3), True),
+        (nx.hypercube_graph(3), True),
+        (nx.cycle_graph(7), True),
+        (nx.complete_graph(4).copy(), None),  # replaced below by K4 minus an edge
+        (nx.circulant_graph(8, [1, 4]), False),  # the Wagner graph: rim and rungs, two edge orbits
+    ]
+    below = 0
+    for i, (g, transitive) in enumerate(graphs):
+        if transitive is None:
+            g.remove_edge(0, 1)
+            transitive = False
+        net = as_network(g, name=f"lp-{i}")
+        lam = edge_connectivity(net.n, net.edges)
+        for t in range(1, lam):
+            certs = _certificates(net, t + 1)
+            s = min(len(c) for c in certs)
+            rows = np.zeros((len(certs), net.m))
+            for r, c in enumerate(certs):
+                rows[r, list(c)] = 1.0
+            for tau in range(1, s + 1):
+                lp = linprog(np.ones(net.m), A_ub=-rows, b_ub=-np.full(len(certs), tau), bounds=(0, 1))
+                assert lp.status == 0
+                if transitive:
+                    assert lp.fun == pytest.approx(net.m * tau / s, abs=1e-7), (net.name, t, tau)
+                else:
+                    assert lp.fun <= net.m * tau / s + 1e-7, (net.name, t, tau)
+                    below += lp.fun < net.m * tau / s - 1e-7
+    assert below > 0

@@ -182,11 +182,14 @@ class CoverMaster:
 
     def solve(self, integer: bool, time_limit: float | None = None, start: np.ndarray | None = None) -> Solve:
         self._set_integer(integer)
-        # HiGHS compares time_limit with the run clock of this object, which accumulates over
-        # all earlier runs: the budget of this solve goes on top of what was used so far
-        # (found when a level stopped with "time_limit" 55 s before its deadline)
-        used = self.h.getRunTime()
-        self.h.setOptionValue("time_limit", INF if time_limit is None else used + max(time_limit, 1e-3))
+        # HiGHS 1.16 measures the two kinds of solve differently (tools/check_highs_clock.py):
+        # the simplex compares time_limit with this object's run clock, which accumulates over all
+        # earlier runs, so an LP's budget goes on top of what was used so far (found when a level
+        # stopped with "time_limit" 55 s before its deadline); the MIP solver counts from the
+        # start of its own run, so adding the used time there gave every MIP that much extra
+        # (hypercube:5, --time-limit 120 --jobs 2 on a busy machine: 170.7 s)
+        budget = INF if time_limit is None else max(time_limit, 1e-3)
+        self.h.setOptionValue("time_limit", budget if integer else self.h.getRunTime() + budget)
         if integer and start is not None:
             sol = highspy.HighsSolution()
             sol.col_value = list(map(float, start))
