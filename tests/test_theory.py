@@ -341,8 +341,16 @@ def test_lp_bound_of_an_edge_transitive_graph_is_m_tau_over_s():
             transitive = False
         net = as_network(g, name=f"lp-{i}")
         lam = edge_connectivity(net.n, net.edges)
+        # every edge set whose nodes all keep degree ≥ 2 (a cheap filter), then the oracle
+        ends = np.array(net.edges)
+        masks = (np.arange(1 << net.m)[:, None] >> np.arange(net.m)) & 1
+        degree = np.stack([masks @ (ends[:, 0] == v) + masks @ (ends[:, 1] == v) for v in range(net.n)], axis=1)
+        conn = {}
+        for row in np.flatnonzero(degree.min(axis=1) >= 2):
+            c = frozenset(np.flatnonzero(masks[row]).tolist())
+            conn[c] = edge_connectivity(net.n, [net.edges[e] for e in c])
         for t in range(1, lam):
-            certs = _certificates(net, t + 1)
+            certs = [c for c, k in conn.items() if k >= t + 1]
             s = min(len(c) for c in certs)
             rows = np.zeros((len(certs), net.m))
             for r, c in enumerate(certs):
