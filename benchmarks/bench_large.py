@@ -66,6 +66,8 @@ DEADLINE_CASES = {
     "complete:447": 3,
     "grid:150x150": 4,
     "cycle:40000": 4,
+    # the full matrix (K = M): long integer masters, the case of HiGHS's MIP clock (aae4f99)
+    "hypercube:5": 80,
 }
 
 
