@@ -47,11 +47,18 @@ def test_f2_column0_is_minimum_k_cuts(net):
 
 
 def _certificates(net, k: int) -> list[frozenset[int]]:
-    """All k-certificates (edge sets S with (V, S) k-edge-connected); k = 1: connected spanning."""
+    """All k-certificates (edge sets S with (V, S) k-edge-connected); k = 1: connected spanning.
+    A node with fewer than k edges of S rules S out before the connectivity oracle runs."""
     out = []
     for s in _subsets(net.m):
         edges = [net.edges[i] for i in s]
         if len(edges) < net.n - 1:
+            continue
+        degree = [0] * net.n
+        for u, w in edges:
+            degree[u] += 1
+            degree[w] += 1
+        if min(degree) < k:
             continue
         if components(net.n, edges)[0] == 1 and edge_connectivity(net.n, edges) >= k:
             out.append(frozenset(s))
@@ -321,36 +328,27 @@ def test_truncated_rows_of_three_connected_graphs_equal_enumeration():
 def test_lp_bound_of_an_edge_transitive_graph_is_m_tau_over_s():
     """docs/theory.md, "Why symmetric graphs stay hard": on an edge-transitive graph the LP
     relaxation of target τ of level t over every (t + 1)-certificate is exactly M·τ/s, with s the
-    fewest edges of a (t + 1)-certificate. Checked by solving that LP (scipy) over all minimal
+    fewest edges of a (t + 1)-certificate. Checked by solving that LP (scipy) over all
     certificates of small edge-transitive graphs. On other graphs uniform y = τ/s is still feasible,
     so the LP is at most M·τ/s, and it is below it somewhere (the rule needs the symmetry)."""
     from scipy.optimize import linprog
 
+    k4_minus_edge = nx.complete_graph(4)
+    k4_minus_edge.remove_edge(0, 1)
     graphs = [  # at most 12 edges: every certificate is listed
         (nx.complete_graph(4), True),
         (nx.complete_bipartite_graph(3, 3), True),
         (nx.hypercube_graph(3), True),
         (nx.cycle_graph(7), True),
-        (nx.complete_graph(4).copy(), None),  # replaced below by K4 minus an edge
+        (k4_minus_edge, False),
         (nx.circulant_graph(8, [1, 4]), False),  # the Wagner graph: rim and rungs, two edge orbits
     ]
     below = 0
     for i, (g, transitive) in enumerate(graphs):
-        if transitive is None:
-            g.remove_edge(0, 1)
-            transitive = False
         net = as_network(g, name=f"lp-{i}")
         lam = edge_connectivity(net.n, net.edges)
-        # every edge set whose nodes all keep degree ≥ 2 (a cheap filter), then the oracle
-        ends = np.array(net.edges)
-        masks = (np.arange(1 << net.m)[:, None] >> np.arange(net.m)) & 1
-        degree = np.stack([masks @ (ends[:, 0] == v) + masks @ (ends[:, 1] == v) for v in range(net.n)], axis=1)
-        conn = {}
-        for row in np.flatnonzero(degree.min(axis=1) >= 2):
-            c = frozenset(np.flatnonzero(masks[row]).tolist())
-            conn[c] = edge_connectivity(net.n, [net.edges[e] for e in c])
         for t in range(1, lam):
-            certs = [c for c, k in conn.items() if k >= t + 1]
+            certs = _certificates(net, t + 1)
             s = min(len(c) for c in certs)
             rows = np.zeros((len(certs), net.m))
             for r, c in enumerate(certs):

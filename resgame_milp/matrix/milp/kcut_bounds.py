@@ -183,8 +183,6 @@ def _xor_triples(eg: EdgeGraph, label: np.ndarray):
     """Edge triples e < f < g with label[e] ^ label[f] == label[g], a chunk of 256 rows of pair
     XORs at a time looked up in the sorted labels; yields None before each chunk started past
     ``eg.stop_at`` (the caller gives up there)."""
-    import time
-
     m = eg.m
     by_label = np.argsort(label, kind="stable")
     sorted_label = label[by_label]
