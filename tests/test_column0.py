@@ -739,3 +739,146 @@ def test_boundary_profile_memo_returns_private_arrays_and_skips_late_results():
     assert np.array_equal(fourth[0], third[0]) and np.array_equal(fourth[1], third[1])
     # the late result holds valid lower bounds too, never above the complete ones
     assert np.all(first[1] <= third[1])
+
+
+def test_frontier_dp_stops_at_the_deadline_and_runs_again_later():
+    """Past ``eg.stop_at`` the frontier DP raises DPStopped (random-regular:7:16:2 is narrow
+    enough to be tried and took 8 s under ``--time-limit 1``); the level is marked "dp-stopped",
+    not "too wide", stays empty while the stop time has passed, and a later call without a stop
+    time (a resume) runs the DP and equals enumeration."""
+    from resgame_milp.matrix.milp.column0_dp import DPStopped
+    from resgame_milp.matrix.milp.levels import column0_dp_into
+
+    no_pendants = [net for net in NETS if min(np.bincount(np.ravel(net.edges), minlength=net.n)) >= 2]
+    assert len(no_pendants) >= 10
+    for net in no_pendants[:10]:  # (pendant vertices send column 0 to the 2-core instead)
+        eg = EdgeGraph(net)
+        eg.stop_at = 0.0
+        with pytest.raises(DPStopped):
+            column0_by_dp(eg)
+        state = new_level_state(0)
+        assert column0_dp_into(eg, state) is False
+        assert state["stats"]["column0"] == "dp-stopped" and not state["alpha"]
+        assert column0_dp_into(eg, state) is False and not state["alpha"]  # still past it
+        eg.stop_at = None
+        assert column0_dp_into(eg, state) is True
+        assert state["alpha"] == min_kcuts_from_enumeration(net)
+
+
+def _graphs_with_chains(seed: int, count: int) -> list:
+    """Random graphs of minimum degree 2 with degree-2 chains, at most 16 edges: a random
+    base of minimum degree 2 (a cycle with chords, or a cubic graph), some edges subdivided 1–3
+    times, sometimes a cycle hung at one node (a kernel loop) or a second chain between the ends
+    of an edge (parallel links)."""
+    import random
+
+    import networkx as nx
+
+    from resgame_milp.graphs import as_network
+
+    rng = random.Random(seed)
+    out = []
+    while len(out) < count:
+        if rng.random() < 0.5:
+            n = rng.randint(3, 6)
+            g = nx.cycle_graph(n)
+            for _ in range(rng.randint(1, 3)):
+                u, v = rng.sample(range(n), 2)
+                g.add_edge(u, v)
+        else:
+            g = nx.random_regular_graph(3, rng.choice([4, 6]), seed=rng.randrange(10**6))
+        nxt = max(g) + 1
+        for u, v in list(g.edges):
+            if rng.random() < 0.4:
+                g.remove_edge(u, v)
+                nx.add_path(g, [u, *range(nxt, nxt + rng.randint(1, 3)), v])
+                nxt = max(g) + 1
+        if rng.random() < 0.3:  # a cycle hung at one node
+            u = rng.choice(list(g))
+            nx.add_cycle(g, [u, *range(nxt, nxt + rng.randint(2, 3))])
+            nxt = max(g) + 1
+        if rng.random() < 0.3:  # a second chain between the ends of an edge
+            u, v = rng.choice(list(g.edges))
+            nx.add_path(g, [u, *range(nxt, nxt + rng.randint(1, 2)), v])
+        degrees = [d for _, d in g.degree]
+        if g.number_of_edges() <= 16 and 2 in degrees and max(degrees) >= 3 and nx.is_connected(g):
+            out.append(as_network(g, name=f"chains-{seed}-{len(out)}"))
+    return out
+
+
+CHAIN_NETS = _graphs_with_chains(5, 30)
+
+
+def test_chain_kernel_links_partition_the_edges_into_walks():
+    """Every edge lies on exactly one link; each link is a walk from its first end through its
+    inner nodes (all of degree 2) to its second end; the kernel nodes are those of degree ≥ 3."""
+    from resgame_milp.matrix.milp.reductions import chain_kernel
+
+    for net in CHAIN_NETS:
+        deg = np.bincount(np.ravel(net.edges), minlength=net.n)
+        kern = chain_kernel(net.n, net.edges)
+        assert kern is not None
+        assert list(kern.nodes) == [v for v in range(net.n) if deg[v] >= 3]
+        assert sorted(e for path in kern.path for e in path) == list(range(net.m))
+        for (a, b), path, inner in zip(kern.ends, kern.path, kern.inner, strict=True):
+            walk = [kern.nodes[a], *inner, kern.nodes[b]]
+            assert all(deg[v] == 2 for v in inner) and len(path) == len(inner) + 1
+            for i, e in enumerate(path):
+                assert set(net.edges[e]) == {walk[i], walk[i + 1]}
+    assert chain_kernel(5, [(0, 1), (1, 2), (2, 3), (3, 4), (0, 4)]) is None  # a cycle
+    assert chain_kernel(4, [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)]) is None  # no degree 2
+
+
+def test_kernel_partition_milp_equals_enumeration():
+    """The kernel model of solve_kcut (docs/theory.md, "Degree-2 chains: the kernel model of
+    column 0") gives λ_k for every k, against enumeration, with and without a start and with the
+    tight lower bound; its labels cut exactly the objective's edges into at least k components."""
+    from resgame_milp.matrix.milp.highs import OPTIMAL, solve_kcut
+    from resgame_milp.matrix.milp.reductions import chain_kernel
+
+    for net in CHAIN_NETS:
+        eg = EdgeGraph(net)
+        edges = np.array(net.edges)
+        kern = chain_kernel(net.n, net.edges)
+        truth = min_kcuts_from_enumeration(net)
+        for k in range(2, net.n + 1):
+            plain, plain_labels = solve_kcut(net.n, edges, k, 1)
+            for start, lower in ((None, 1), (plain_labels, 1), (None, truth[k - 2])):
+                sol, labels = solve_kcut(net.n, edges, k, lower, start, kernel=kern)
+                assert sol.status == OPTIMAL and round(sol.objective) == truth[k - 2], (net.edges, k)
+                cut = labels[eg.u] != labels[eg.v]
+                assert int(cut.sum()) == truth[k - 2] and np.array_equal(sol.x.astype(bool), cut)
+                assert eg.components(~cut)[0] >= k
+            assert round(plain.objective) == truth[k - 2]
+
+
+def test_column0_through_the_kernel_milp_equals_enumeration():
+    """With the frontier DP off, column 0 of graphs with chains goes through the partition
+    MILP: on the kernel (default) and on G, both equal enumeration, and the MILP ran."""
+    from resgame_milp.matrix.milp import milp_matrix
+
+    masters = 0
+    for net in CHAIN_NETS:
+        truth = enumerate_matrix(net).values
+        for kernel in (True, False):
+            res = milp_matrix(net, options=EngineOptions(use_dp=False, chain_kernel=kernel))
+            assert np.array_equal(res.values, truth), (net.edges, kernel)
+            masters += res.stats["levels"][0]["master"] if kernel else 0
+    assert masters > 0
+
+
+def test_pyomo_kernel_partition_milp_equals_highspy():
+    pytest.importorskip("pyomo")
+    from resgame_milp.matrix.milp.highs import solve_kcut
+    from resgame_milp.matrix.milp.pyomo_backend import make_pyomo_kcut
+    from resgame_milp.matrix.milp.reductions import chain_kernel
+
+    solve = make_pyomo_kcut("appsi_highs")
+    for net in CHAIN_NETS[:4]:
+        edges = np.array(net.edges)
+        kern = chain_kernel(net.n, net.edges)
+        for k in range(2, net.n + 1):
+            a, la = solve(net.n, edges, k, 1, None, None, kern)
+            b, _ = solve_kcut(net.n, edges, k, 1, kernel=kern)
+            assert round(a.objective) == round(b.objective)
+            assert int((la[edges[:, 0]] != la[edges[:, 1]]).sum()) == round(a.objective)

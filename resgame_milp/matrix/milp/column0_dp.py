@@ -16,11 +16,17 @@ back to the k-cut MILP. Witness cut sets are recovered by backtracking the store
 
 from __future__ import annotations
 
+import time
 from collections.abc import Iterable
 
 import numpy as np
 
 from .graphops import EdgeGraph
+
+
+class DPStopped(Exception):
+    """:attr:`EdgeGraph.stop_at` passed during the node order or the DP's forward pass: nothing is known yet."""
+
 
 MAX_FRONTIER = 11
 MAX_STATES = 150_000
@@ -41,7 +47,11 @@ _ORDER_CACHE: dict[tuple[int, tuple[tuple[int, int], ...], int | None], tuple[li
 
 
 def node_order(
-    n: int, edges: Iterable[tuple[int, int]], tries: int | None = None, give_up_above: int | None = None
+    n: int,
+    edges: Iterable[tuple[int, int]],
+    tries: int | None = None,
+    give_up_above: int | None = None,
+    stop_at: float | None = None,
 ) -> tuple[list[int], int]:
     """A node order with a small maximum frontier (greedy, several starts), and that width.
 
@@ -49,6 +59,8 @@ def node_order(
     only use orders up to a width cap; on a random 3-regular graph with 2,000 nodes the full
     greedy took 8 s); the width returned is then only known to exceed the cap.
     The last few results are kept: the frontier DP and the boundary DP ask for the same graph.
+    Past ``stop_at`` (a time.time() value, checked every 1,024 nodes) it raises
+    :class:`DPStopped`: on cycle:40000 the greedy takes 1.5 s.
     """
     edge_key = tuple((int(a), int(b)) for a, b in edges)
     default = 12 if n <= NODE_ORDER_MANY_TRIES else 2
@@ -57,7 +69,7 @@ def node_order(
     if key is not None and key in _ORDER_CACHE:
         order, width = _ORDER_CACHE[key]
         return list(order), width
-    result = _node_order(n, edge_key, tries, give_up_above)
+    result = _node_order(n, edge_key, tries, give_up_above, stop_at)
     if key is not None:
         if len(_ORDER_CACHE) >= 4:
             _ORDER_CACHE.pop(next(iter(_ORDER_CACHE)))
@@ -66,7 +78,11 @@ def node_order(
 
 
 def _node_order(
-    n: int, edges: tuple[tuple[int, int], ...], tries: int, give_up_above: int | None = None
+    n: int,
+    edges: tuple[tuple[int, int], ...],
+    tries: int,
+    give_up_above: int | None = None,
+    stop_at: float | None = None,
 ) -> tuple[list[int], int]:
     nbrs: list[set[int]] = [set() for _ in range(n)]
     for a, b in edges:
@@ -94,6 +110,8 @@ def _node_order(
             width = max(width, len(frontier) + 1)
             if len(order) == n or (give_up_above is not None and width > give_up_above):
                 break
+            if stop_at is not None and len(order) % 1024 == 0 and time.time() > stop_at:
+                raise DPStopped
             cand = {w for x in frontier for w in nbrs[x] if not done[w]} or {i for i in range(n) if not done[i]}
 
             cur = min(cand, key=lambda w: (_growth(nbrs[w], done, left, w), w))
@@ -112,14 +130,19 @@ def column0_by_dp(eg: EdgeGraph, limit: int | None = None) -> tuple[np.ndarray, 
     """(kmax, witnesses): kmax[a] = most components after deleting exactly a edges, and for
     every k = 2..n an edge mask of a minimum k-way cut. With ``limit``, kmax covers the budgets
     a ≤ limit + 1 only and the witnesses the k whose minimum cut has at most ``limit`` edges (a
-    truncated matrix needs no other). None if the graph is too wide."""
+    truncated matrix needs no other). None if the graph is too wide; raises :class:`DPStopped`
+    past ``eg.stop_at`` during the forward pass (checked once per layer: a layer of 150,000
+    states takes about a second, and random-regular:7:16:2, narrow enough to be tried, needs 8 s
+    in all); past it during the backtracking, the witnesses are those of the first k only."""
     m = eg.m
     from .kcut_bounds import MAX_BOUNDARY_WIDTH
 
     # the boundary DP's cap, not ours: both ask for this graph's order, and with one cap the
     # cached order serves both (the order is the same whenever its width is within our cap)
     cap = max(MAX_FRONTIER, MAX_BOUNDARY_WIDTH)
-    order, width = node_order(eg.n, zip(eg.u.tolist(), eg.v.tolist(), strict=True), give_up_above=cap)
+    order, width = node_order(
+        eg.n, zip(eg.u.tolist(), eg.v.tolist(), strict=True), give_up_above=cap, stop_at=eg.stop_at
+    )
     if width > MAX_FRONTIER:
         return None
     pos = {v: i for i, v in enumerate(order)}
@@ -137,6 +160,8 @@ def column0_by_dp(eg: EdgeGraph, limit: int | None = None) -> tuple[np.ndarray, 
     layers: list[tuple[np.ndarray, list[tuple[np.ndarray, int, np.ndarray, int]]]] = []
     cells = 0
     for v in order:
+        if eg.past_stop():
+            raise DPStopped
         # introduce v as a block of its own
         labels = [_canon((*lab, len(lab) + 1000)) for lab in labels]
         frontier.append(v)
@@ -163,6 +188,8 @@ def column0_by_dp(eg: EdgeGraph, limit: int | None = None) -> tuple[np.ndarray, 
                 tgt_keep[s] = j
             if len(new_labels) > MAX_STATES:
                 return None
+            if eg.past_stop():
+                raise DPStopped
             new_values = np.full((len(new_labels), top + 1), -1, dtype=np.int16)
             shifted = np.full_like(values, -1)
             shifted[:, 1:] = values[:, :-1]
@@ -206,6 +233,11 @@ def column0_by_dp(eg: EdgeGraph, limit: int | None = None) -> tuple[np.ndarray, 
     ]
     witnesses = []
     for k in range(2, eg.n + 1):
+        if eg.past_stop():
+            # kmax is complete; the witnesses so far are a prefix, and the caller pauses the
+            # level at the next k with its exact value as the bound (cycle:1162: 1,161
+            # backtracks took 8 s)
+            break
         reach = np.flatnonzero(kmax >= k)
         if reach.size == 0 or (limit is not None and reach[0] > limit):
             break  # (truncated: kmax covers budgets ≤ limit + 1 only)

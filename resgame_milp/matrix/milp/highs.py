@@ -23,6 +23,7 @@ import numpy as np
 
 from .cover_bb import min_cover
 from .options import DEFAULT
+from .reductions import ChainKernel
 
 INF = highspy.kHighsInf
 _banner_done = False
@@ -275,6 +276,17 @@ def solve_augmentation(
     return Solve(st, info.objective_function_value, info.mip_dual_bound, x)
 
 
+def kcut_links(
+    n: int, edges: np.ndarray, kernel: ChainKernel | None = None
+) -> tuple[int, list[tuple[int, int]], list[int]]:
+    """The partition MILP's nodes, links (u, w) and link capacities L: G itself (every edge a
+    link with L = 0), or its chain kernel (:func:`.reductions.chain_kernel`: one link per chain,
+    L its inner nodes)."""
+    if kernel is None:
+        return n, [(int(a), int(b)) for a, b in edges.tolist()], [0] * len(edges)
+    return len(kernel.nodes), list(kernel.ends), [len(x) for x in kernel.inner]
+
+
 def solve_kcut(
     n: int,
     edges: np.ndarray,
@@ -282,6 +294,7 @@ def solve_kcut(
     lower: int,
     start: np.ndarray | None = None,
     time_limit: float | None = None,
+    kernel: ChainKernel | None = None,
 ) -> tuple[Solve, np.ndarray]:
     """Minimum k-way cut λ_k (fewest edges whose removal leaves ≥ k components), as a MILP.
 
@@ -290,13 +303,24 @@ def solve_kcut(
     Σ_r y_{v,r} = 1, y_{v,r} ≤ y_{r,r}, x_e ≥ |y_{u,r} − y_{w,r}|, Σ_r y_{r,r} ≥ k,
     Σ_e x_e ≥ ``lower`` (λ_k is strictly increasing in k). Returns the solve and the part
     label of every node (the smallest node of its part).
+
+    With ``kernel`` (a graph with degree-2 chains) the nodes are the kernel's and each link c
+    has, besides x_c (the chain is cut somewhere), an integer s_c ∈ [0, L_c · x_c]: the chain's
+    extra cuts, each splitting off one more segment of inner nodes. The objective and the
+    ``lower`` row count Σ x_c + s_c edges, the parts row Σ_r y_{r,r} + Σ_c s_c components
+    (docs/theory.md, "Degree-2 chains: the kernel model of column 0", with the proof that this
+    is exact). The labels are then those of G's nodes, the extra cuts taken from each chain's
+    first end.
     """
     from scipy.sparse import coo_matrix
 
     m = len(edges)
-    pairs = [(v, r) for v in range(n) for r in range(v + 1)]
-    yid = {p: m + i for i, p in enumerate(pairs)}
-    nv = m + len(pairs)
+    nk, links, cap = kcut_links(n, edges, kernel)
+    nl = len(links)
+    sid = {c: nl + i for i, c in enumerate(c for c in range(nl) if cap[c] > 0)}
+    pairs = [(v, r) for v in range(nk) for r in range(v + 1)]
+    yid = {p: nl + len(sid) + i for i, p in enumerate(pairs)}
+    nv = nl + len(sid) + len(pairs)
     rows: list[int] = []
     cols: list[int] = []
     vals: list[float] = []
@@ -312,28 +336,35 @@ def solve_kcut(
         lo.append(lb)
         hi.append(ub)
 
-    for v in range(n):
+    for v in range(nk):
         row([(yid[v, r], 1.0) for r in range(v + 1)], 1.0, 1.0)
         for r in range(v):
             row([(yid[v, r], 1.0), (yid[r, r], -1.0)], -INF, 0.0)
-    for e, (a, b) in enumerate(edges.tolist()):
+    for e, (a, b) in enumerate(links):
         u, w = min(a, b), max(a, b)
+        if e in sid:  # extra cuts only on a chain that is cut
+            row([(sid[e], 1.0), (e, -float(cap[e]))], -INF, 0.0)
+        if u == w:  # a chain hanging at one node: no part boundary to cross
+            continue
         for r in range(u + 1):
             row([(e, 1.0), (yid[u, r], -1.0), (yid[w, r], 1.0)], 0.0, INF)
             row([(e, 1.0), (yid[u, r], 1.0), (yid[w, r], -1.0)], 0.0, INF)
         for r in range(u + 1, w + 1):
             row([(e, 1.0), (yid[w, r], -1.0)], 0.0, INF)
-    row([(yid[r, r], 1.0) for r in range(n)], float(k), INF)
-    row([(e, 1.0) for e in range(m)], float(lower), INF)
+    row([(yid[r, r], 1.0) for r in range(nk)] + [(c, 1.0) for c in sid.values()], float(k), INF)
+    row([(e, 1.0) for e in range(nl + len(sid))], float(lower), INF)
     mat = coo_matrix((vals, (rows, cols)), shape=(len(lo), nv)).tocsc()
     lp = highspy.HighsLp()
     lp.num_col_ = nv
     lp.num_row_ = len(lo)
     cost = np.zeros(nv)
-    cost[:m] = 1.0
+    cost[: nl + len(sid)] = 1.0
     lp.col_cost_ = cost
     lp.col_lower_ = np.zeros(nv)
-    lp.col_upper_ = np.ones(nv)
+    upper = np.ones(nv)
+    for c, j in sid.items():
+        upper[j] = cap[c]
+    lp.col_upper_ = upper
     lp.row_lower_ = np.asarray(lo)
     lp.row_upper_ = np.asarray(hi)
     lp.a_matrix_.format_ = highspy.MatrixFormat.kColwise
@@ -346,22 +377,69 @@ def solve_kcut(
     h = new_highs()
     h.passModel(lp)
     h.setOptionValue("time_limit", INF if time_limit is None else max(time_limit, 1e-3))
-    if start is not None:  # start = part label (smallest node) per node
-        x0 = np.zeros(nv)
-        lab = np.asarray(start)
-        x0[:m] = (lab[edges[:, 0]] != lab[edges[:, 1]]).astype(float)
-        for v in range(n):
-            x0[yid[v, int(lab[v])]] = 1.0
+    if start is not None:  # start = part label (smallest node) per node of G
         sol = highspy.HighsSolution()
-        sol.col_value = list(x0)
+        sol.col_value = list(_kcut_start(np.asarray(start), edges, nv, sid, yid, kernel))
         sol.value_valid = True
         h.setSolution(sol)
     h.run()
     st = _status(h)
     info = h.getInfo()
     x = np.asarray(h.getSolution().col_value) if st in (OPTIMAL, TIME_LIMIT) else np.zeros(nv)
-    labels = np.zeros(n, dtype=np.int64)
+    labels = np.zeros(nk, dtype=np.int64)
     if st in (OPTIMAL, TIME_LIMIT):
-        for v in range(n):
+        for v in range(nk):
             labels[v] = max(range(v + 1), key=lambda r: x[yid[v, r]])
-    return Solve(st, info.objective_function_value, info.mip_dual_bound, x[:m]), labels
+    if kernel is None:
+        return Solve(st, info.objective_function_value, info.mip_dual_bound, x[:m]), labels
+    full = _labels_from_kernel(n, kernel, labels, x, sid)
+    cut = (full[edges[:, 0]] != full[edges[:, 1]]).astype(float)
+    return Solve(st, info.objective_function_value, info.mip_dual_bound, cut), full
+
+
+def _kcut_start(
+    lab: np.ndarray,
+    edges: np.ndarray,
+    nv: int,
+    sid: dict[int, int],
+    yid: dict[tuple[int, int], int],
+    kernel: ChainKernel | None,
+) -> np.ndarray:
+    """The MILP point of a partition of G (a part label per node): with a kernel, a chain cut
+    j ≥ 1 times has x_c = 1 and s_c = j − 1 (its inner segments), and a kernel node joins the
+    part of the smallest kernel node with its label."""
+    x0 = np.zeros(nv)
+    crossing = lab[edges[:, 0]] != lab[edges[:, 1]]
+    if kernel is None:
+        x0[: len(edges)] = crossing
+        nodes = list(range(len(lab)))
+    else:
+        nodes = list(kernel.nodes)
+        for c, path in enumerate(kernel.path):
+            j = int(crossing[list(path)].sum())
+            x0[c] = float(j > 0)
+            if c in sid:
+                x0[sid[c]] = float(min(max(j - 1, 0), len(kernel.inner[c])))
+    first: dict[int, int] = {}
+    for i, v in enumerate(nodes):
+        r = first.setdefault(int(lab[v]), i)
+        x0[yid[i, r]] = 1.0
+    return x0
+
+
+def _labels_from_kernel(
+    n: int, kernel: ChainKernel, labels: np.ndarray, x: np.ndarray, sid: dict[int, int]
+) -> np.ndarray:
+    """A part label for every node of G from a kernel solution: kernel nodes take the G id of
+    their part's smallest kernel node; on a cut chain with s_c extra cuts the first s_c inner
+    nodes (from its first end) are parts of their own and the rest join the far end's part; an
+    uncut chain joins its ends' part (both ends are in one part: x_c ≥ the crossing)."""
+    full = np.full(n, -1, dtype=np.int64)
+    for i, v in enumerate(kernel.nodes):
+        full[v] = kernel.nodes[int(labels[i])]
+    for c, inner in enumerate(kernel.inner):
+        far = full[kernel.nodes[kernel.ends[c][1]]]
+        alone = int(round(x[sid[c]])) if c in sid and x[c] > 0.5 else 0
+        for i, v in enumerate(inner):
+            full[v] = v if i < alone else far
+    return full

@@ -23,6 +23,7 @@ written to the cache after every τ and resumed after an interruption.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 import time
@@ -450,30 +451,43 @@ def column0_dp_into(
     """Fill level 0 from the frontier DP when it applies (and was not tried before). With
     ``limit`` only the cuts of at most ``limit`` edges get witnesses; the level then pauses with
     the DP's exact next value as its pending lower bound (returns False: not done)."""
-    from .column0_dp import column0_by_dp
+    from .column0_dp import DPStopped, column0_by_dp
 
     if state["stats"].get("column0") == "dp (truncated)" and not state["done"]:
         pend = state.get("pending") or {}
         if limit is not None and int(pend.get("lower", 0)) > limit:
             return False  # what this limit needs is there
+        if eg.past_stop():
+            return False  # stopped by the deadline: keep the prefix until a later run
         state["alpha"], state["attack"], state["restore"] = [], [], []  # a larger limit: run the DP again
         state["stats"]["column0"] = None
-    if state["alpha"] or not options.use_dp or state["stats"].get("column0") == "dp-too-wide":
+    tried = state["stats"].get("column0")
+    stopped = tried in ("dp-stopped", "dp (stopped)") and eg.past_stop()
+    if state["alpha"] or not options.use_dp or tried == "dp-too-wide" or stopped:
         return state["done"]
     if options.reduce and eg.m and np.bincount(np.r_[eg.u, eg.v], minlength=eg.n).min() == 1:
         return False  # pendant vertices: the level solves the 2-core instead (reductions.py)
-    found = column0_by_dp(eg, limit)
+    try:
+        found = column0_by_dp(eg, limit)
+    except DPStopped:
+        # not "too wide": a later run (a resume, with its own deadline) tries the DP again
+        state["stats"]["column0"] = "dp-stopped"
+        return False
     if found is None:
         state["stats"]["column0"] = "dp-too-wide"
         return False
     kmax, cuts = found
-    fill_column0(eg, state, cuts, "dp")
-    if len(cuts) < eg.n - 1:  # truncated: λ_k for the next k is exact but above the limit
+    fill_column0(eg, state, cuts, "dp")  # (no deadline: a spanning tree per cut, a quarter of its backtrack)
+    if len(cuts) < eg.n - 1:  # truncated (λ_k for the next k exact but above the limit) or stopped
         k = len(cuts) + 2
         reach = np.flatnonzero(kmax >= k)  # kmax covers budgets ≤ limit + 1
+        lower = int(reach[0]) if reach.size else len(kmax)
         state["done"] = False
-        state["pending"] = {"tau": k - 1, "lower": int(reach[0]) if reach.size else len(kmax)}
-        state["stats"]["column0"] = "dp (truncated)"
+        state["pending"] = {"tau": k - 1, "lower": lower}
+        # stopped by the deadline: the level goes on from this prefix like any other (its next
+        # bound is exact), never by a second DP that would start the backtracking again
+        stopped = limit is None or lower <= limit
+        state["stats"]["column0"] = "dp (stopped)" if stopped else "dp (truncated)"
         return False
     return True
 
@@ -520,7 +534,7 @@ def _solve_column0(
         multistart_splits,
         shattered_sets,
     )
-    from .reductions import peel_leaves
+    from .reductions import chain_kernel, peel_leaves
 
     stats = state["stats"]
     if options.reduce:
@@ -543,6 +557,10 @@ def _solve_column0(
     )
     split_cache: dict[bytes, Any] = {}
     candidates: dict[str, dict[int, np.ndarray]] = {}  # "starts", "clusters": {k: labels}
+    # the partition MILP runs on the chain kernel when there are degree-2 nodes (exact; fewer
+    # node-pair variables, and far quicker: options.chain_kernel)
+    # (built on first need: most large graphs never reach the MILP)
+    kernel_of = functools.cache(lambda: chain_kernel(net.n, net.edges) if options.chain_kernel else None)
     while not state["done"]:
         tau = len(state["alpha"]) + 1
         k = tau + 1
@@ -602,7 +620,9 @@ def _solve_column0(
                 if rem is not None and rem <= 0:
                     _pause(state, tau, lb)
                     return
-                if net.n * (net.n + 1) // 2 > options.kcut_max_pairs:
+                kernel = kernel_of()
+                kcut_nodes = net.n if kernel is None else len(kernel.nodes)
+                if kcut_nodes * (kcut_nodes + 1) // 2 > options.kcut_max_pairs:
                     # the partition MILP has one variable per node pair (r ≤ v): too large to
                     # build; the entry stays a proven interval [lb, ub] instead
                     stats["kcut_too_large"] = stats.get("kcut_too_large", 0) + 1
@@ -610,7 +630,7 @@ def _solve_column0(
                     return
                 c_split, lab_split = eg.components(~(split[eg.u] != split[eg.v]))
                 start = np.array([np.flatnonzero(lab_split == lab_split[x])[0] for x in range(net.n)])
-                sol, lab = kcut_factory(net.n, edges, k, lb, start, rem)
+                sol, lab = kcut_factory(net.n, edges, k, lb, start, rem, kernel)
                 stats["master"] += 1
                 if sol.status != OPTIMAL:
                     bound = sol.bound if math.isfinite(sol.bound) else lb

@@ -69,8 +69,13 @@ class EngineOptions:
     small_cover_columns: int = 30
     small_cover_nodes: int = 500
     #: Peel pendant trees off exactly before the MILP (reductions.py, docs/theory.md
-    #: "Reductions"; chains of degree-2 vertices are not reduced yet).
+    #: "Reductions").
     reduce: bool = True
+    #: Solve column 0's partition MILP on the chain kernel when the graph has degree-2 nodes
+    #: (reductions.chain_kernel, docs/theory.md "Degree-2 chains: the kernel model of column 0").
+    #: Measured on a cubic graph with 23 of its 90 edges subdivided (n = 83, |E| = 113), λ_3..λ_9
+    #: one MILP each: 0.4–31 s on the kernel, against 10–60 s and five stopped at 60 s on G.
+    chain_kernel: bool = True
     #: Largest partition MILP for column 0 (highs.solve_kcut), counted in node-pair variables
     #: n(n+1)/2. Above it the entry is left as a proven interval: grid:40x40 (1.28 M variables)
     #: spent 600 s building and solving one such MILP and overran its time limit; grid:20x20

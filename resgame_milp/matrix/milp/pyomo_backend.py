@@ -134,36 +134,52 @@ def make_pyomo_augmentation(solver: str):
 
 
 def make_pyomo_kcut(solver: str):
-    def solve(n: int, edges: np.ndarray, k: int, lower: int, start=None, time_limit=None):
+    def solve(n: int, edges: np.ndarray, k: int, lower: int, start=None, time_limit=None, kernel=None):
+        """The partition MILP of :func:`.highs.solve_kcut` (the same model, kernel included)."""
         import pyomo.environ as pyo
 
+        from .highs import _labels_from_kernel, kcut_links
+
+        nk, links, cap = kcut_links(n, edges, kernel)
+        chains = [c for c in range(len(links)) if cap[c] > 0]
         mdl = pyo.ConcreteModel()
-        m = len(edges)
-        pairs = [(v, r) for v in range(n) for r in range(v + 1)]
-        mdl.x = pyo.Var(range(m), domain=pyo.Binary)
+        pairs = [(v, r) for v in range(nk) for r in range(v + 1)]
+        mdl.x = pyo.Var(range(len(links)), domain=pyo.Binary)
+        mdl.s = pyo.Var(chains, domain=pyo.NonNegativeIntegers)
         mdl.y = pyo.Var(pairs, domain=pyo.Binary)
         mdl.c = pyo.ConstraintList()
-        for v in range(n):
+        for v in range(nk):
             mdl.c.add(sum(mdl.y[v, r] for r in range(v + 1)) == 1)
             for r in range(v):
                 mdl.c.add(mdl.y[v, r] <= mdl.y[r, r])
-        for e, (a, b) in enumerate(edges.tolist()):
+        for c in chains:
+            mdl.c.add(mdl.s[c] <= cap[c] * mdl.x[c])
+        for e, (a, b) in enumerate(links):
             u, w = min(a, b), max(a, b)
+            if u == w:
+                continue
             for r in range(u + 1):
                 mdl.c.add(mdl.x[e] >= mdl.y[u, r] - mdl.y[w, r])
                 mdl.c.add(mdl.x[e] >= mdl.y[w, r] - mdl.y[u, r])
             for r in range(u + 1, w + 1):
                 mdl.c.add(mdl.x[e] >= mdl.y[w, r])
-        mdl.c.add(sum(mdl.y[r, r] for r in range(n)) >= k)
-        mdl.c.add(sum(mdl.x[e] for e in range(m)) >= lower)
-        mdl.obj = pyo.Objective(expr=sum(mdl.x[e] for e in range(m)), sense=pyo.minimize)
+        mdl.c.add(sum(mdl.y[r, r] for r in range(nk)) + sum(mdl.s[c] for c in chains) >= k)
+        total = sum(mdl.x[e] for e in range(len(links))) + sum(mdl.s[c] for c in chains)
+        mdl.c.add(total >= lower)
+        mdl.obj = pyo.Objective(expr=total, sense=pyo.minimize)
         status, obj, bound = _run(solver, mdl, time_limit)
-        labels = np.zeros(n, dtype=np.int64)
-        x = np.zeros(m)
+        labels = np.zeros(nk, dtype=np.int64)
+        x = np.zeros(len(links) + len(chains))
         if status == OPTIMAL:
-            x = np.array([pyo.value(mdl.x[e]) or 0.0 for e in range(m)])
-            for v in range(n):
+            x[: len(links)] = [pyo.value(mdl.x[e]) or 0.0 for e in range(len(links))]
+            for i, c in enumerate(chains):
+                x[len(links) + i] = pyo.value(mdl.s[c]) or 0.0
+            for v in range(nk):
                 labels[v] = max(range(v + 1), key=lambda r: pyo.value(mdl.y[v, r]) or 0.0)
-        return Solve(status, obj, bound, x), labels
+        if kernel is None:
+            return Solve(status, obj, bound, x), labels
+        sid = {c: len(links) + i for i, c in enumerate(chains)}
+        full = _labels_from_kernel(n, kernel, labels, x, sid)
+        return Solve(status, obj, bound, (full[edges[:, 0]] != full[edges[:, 1]]).astype(float)), full
 
     return solve

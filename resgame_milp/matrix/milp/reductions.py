@@ -11,10 +11,16 @@ but one node when G is a tree) with p peeled edges gives
 
 A graph with a pendant vertex has λ = 1, so column 0 is its only level: the whole matrix of a
 graph with many leaves is solved on its core.
+
+Chains of degree-2 vertices have no such closed form (docs/theory.md, "Degree-2 chains"), but
+they reduce the partition MILP of column 0 exactly to the graph's *kernel*: the nodes of degree
+at least 3, joined by one link per chain (:func:`chain_kernel`; the model is
+:func:`.highs.solve_kcut` with ``kernel``).
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 from ...graphs import Network
@@ -70,3 +76,58 @@ def peel_leaves(net: Network) -> Peeling:
     core = Network(labels=core.labels, edges=tuple(pairs), name=core.name)
     by_pair = {(index[net.edges[e][0]], index[net.edges[e][1]]): e for e in keep}
     return Peeling(tuple(peeled), core, tuple(by_pair[p] for p in core.edges))
+
+
+@dataclass(frozen=True)
+class ChainKernel:
+    """The kernel of a graph of minimum degree 2: its nodes of degree ≥ 3 (``nodes``, node ids
+    of G; kernel index i is ``nodes[i]``) and one *link* per maximal path whose inner nodes all
+    have degree 2 (an edge between two kernel nodes is a link without inner nodes).
+
+    Link c runs from kernel index ``ends[c][0]`` to ``ends[c][1]`` (equal for a cycle hanging
+    at one node) through the G edges ``path[c]`` and the inner nodes ``inner[c]``, both in that
+    order: ``path[c][i]`` joins the i-th and (i + 1)-th node of the walk
+    ``nodes[ends[c][0]], *inner[c], nodes[ends[c][1]]``.
+    """
+
+    nodes: tuple[int, ...]
+    ends: tuple[tuple[int, int], ...]
+    path: tuple[tuple[int, ...], ...]
+    inner: tuple[tuple[int, ...], ...]
+
+
+def chain_kernel(n: int, edges: Sequence[tuple[int, int]]) -> ChainKernel | None:
+    """The kernel (:class:`ChainKernel`) of a graph with degree-2 nodes, or None when there is
+    nothing to reduce: no degree-2 node, no node of degree ≥ 3 (a cycle), or a node of degree
+    below 2 (pendant vertices are peeled first, :func:`peel_leaves`)."""
+    adj: list[list[tuple[int, int]]] = [[] for _ in range(n)]
+    for e, (a, b) in enumerate(edges):
+        adj[a].append((b, e))
+        adj[b].append((a, e))
+    deg = [len(x) for x in adj]
+    if n == 0 or min(deg) < 2 or 2 not in deg or max(deg) < 3:
+        return None
+    nodes = tuple(v for v in range(n) if deg[v] >= 3)
+    index = {v: i for i, v in enumerate(nodes)}
+    seen = [False] * len(edges)
+    ends: list[tuple[int, int]] = []
+    paths: list[tuple[int, ...]] = []
+    inners: list[tuple[int, ...]] = []
+    for s in nodes:
+        for w, e in adj[s]:
+            if seen[e]:
+                continue
+            seen[e] = True
+            path, inner, cur = [e], [], w
+            while deg[cur] == 2:  # walk on through the other edge of a degree-2 node
+                inner.append(cur)
+                (a, ea), (b, eb) = adj[cur]
+                cur, nxt = (b, eb) if ea == path[-1] else (a, ea)
+                path.append(nxt)
+                seen[nxt] = True
+            ends.append((index[s], index[cur]))
+            paths.append(tuple(path))
+            inners.append(tuple(inner))
+    # every degree-2 node lies on a path between kernel nodes: a component that is a cycle of
+    # degree-2 nodes only would have been missed, but G is connected and has a kernel node
+    return ChainKernel(nodes, tuple(ends), tuple(paths), tuple(inners))
