@@ -124,6 +124,8 @@ def seed_level(eg: EdgeGraph, lam: int, state: dict[str, Any], limit: int | None
     t = state["t"]
     if state["alpha"] or t == 0:
         return
+    if t == lam - 1 and _seed_forced_edges(eg, lam, state, limit):
+        return
     cut = np.flatnonzero(eg.crossing(eg.min_cut_side(lam))).tolist()
     top = t + 1 if limit is None else max(1, min(t + 1, limit - lam + t + 1))
     for tau in range(1, top + 1):
@@ -142,6 +144,27 @@ def seed_level(eg: EdgeGraph, lam: int, state: dict[str, Any], limit: int | None
         # docs/theory.md, "The target after them": with stars as the only minimum cuts, no λ + 1
         # edges have every (λ − t)-subset inside one, so α_t(t + 2) ≥ λ + 2
         state["pending"] = {"tau": t + 2, "lower": lam + 2}
+
+
+def _seed_forced_edges(eg: EdgeGraph, lam: int, state: dict[str, Any], limit: int | None) -> bool:
+    """The top level t = λ − 1 (docs/theory.md, "The top level: edges at nodes of degree λ"): an
+    edge at a node of degree λ lies in every λ-certificate (a λ-edge-connected spanning subgraph
+    keeps all λ edges of that node), so any τ of the f such edges force τ restorations and
+    α_{λ−1}(τ) = τ for τ ≤ f (α_{λ−1}(1) = 1 and α strictly increasing); restoring all τ gives G
+    back. Seeds those targets (up to ``limit``) and returns True, or False when f ≤ λ (then the
+    minimum-cut seeds say as much)."""
+    deg = np.bincount(np.r_[eg.u, eg.v], minlength=eg.n)
+    forced = np.flatnonzero((deg[eg.u] == lam) | (deg[eg.v] == lam)).tolist()
+    if len(forced) <= lam:
+        return False
+    top = len(forced) if limit is None else max(1, min(len(forced), limit))
+    for tau in range(1, top + 1):
+        attack = forced[:tau]  # increasing already
+        state["alpha"].append(tau)
+        state["attack"].append(attack)
+        state["restore"].append(attack)
+    state["done"] = top >= eg.m  # every edge forced (a λ-regular graph): nothing above
+    return True
 
 
 def only_trivial_min_cuts(eg: EdgeGraph, lam: int) -> bool:
