@@ -882,3 +882,36 @@ def test_pyomo_kernel_partition_milp_equals_highspy():
             b, _ = solve_kcut(net.n, edges, k, 1, kernel=kern)
             assert round(a.objective) == round(b.objective)
             assert int((la[edges[:, 0]] != la[edges[:, 1]]).sum()) == round(a.objective)
+
+
+def test_frontier_dp_backtracking_stopped_keeps_a_prefix_and_the_exact_next_bound(monkeypatch):
+    """When the deadline passes during the backtracking (after the first witness here), the DP
+    returns the witnesses so far; the level keeps them as a prefix ("dp (stopped)") with the exact
+    next λ_k as its pending bound, keeps them while the deadline has passed, and a later run
+    without one runs the DP again and completes column 0, equal to enumeration."""
+    from resgame_milp.matrix.milp import column0_dp
+    from resgame_milp.matrix.milp.levels import column0_dp_into
+
+    net = next(x for x in NETS if x.n >= 5 and min(np.bincount(np.ravel(x.edges), minlength=x.n)) >= 2)
+    truth = min_kcuts_from_enumeration(net)
+    eg = EdgeGraph(net)
+    real = column0_dp._backtrack
+
+    def first_then_stop(*args):
+        eg.stop_at = 0.0  # the deadline passes after this backtrack
+        return real(*args)
+
+    monkeypatch.setattr(column0_dp, "_backtrack", first_then_stop)
+    kmax, cuts = column0_by_dp(eg)
+    assert len(cuts) == 1 and int(cuts[0].sum()) == truth[0]
+    assert [int(np.flatnonzero(kmax >= k)[0]) for k in range(2, net.n + 1)] == truth  # kmax is whole
+    eg.stop_at = None
+    state = new_level_state(0)
+    assert column0_dp_into(eg, state) is False
+    assert state["stats"]["column0"] == "dp (stopped)" and state["alpha"] == truth[:1]
+    assert state["pending"] == {"tau": 2, "lower": truth[1]}
+    assert column0_dp_into(eg, state) is False and state["alpha"] == truth[:1]  # still past it
+    monkeypatch.setattr(column0_dp, "_backtrack", real)
+    eg.stop_at = None
+    assert column0_dp_into(eg, state) is True
+    assert state["alpha"] == truth and state["done"]

@@ -468,6 +468,11 @@ def solve_level(
     return state
 
 
+#: Column 0 paused with a prefix from the frontier DP and the exact next λ_k as its bound: cut at
+#: the truncation limit, or its backtracking stopped by the deadline.
+PAUSED_DP = ("dp (truncated)", "dp (stopped)")
+
+
 def column0_dp_into(
     eg: EdgeGraph, state: dict[str, Any], options: EngineOptions = DEFAULT, limit: int | None = None
 ) -> bool:
@@ -476,17 +481,17 @@ def column0_dp_into(
     the DP's exact next value as its pending lower bound (returns False: not done)."""
     from .column0_dp import DPStopped, column0_by_dp
 
-    if state["stats"].get("column0") == "dp (truncated)" and not state["done"]:
+    if state["stats"].get("column0") in PAUSED_DP and not state["done"]:
         pend = state.get("pending") or {}
         if limit is not None and int(pend.get("lower", 0)) > limit:
             return False  # what this limit needs is there
         if eg.past_stop():
-            return False  # stopped by the deadline: keep the prefix until a later run
-        state["alpha"], state["attack"], state["restore"] = [], [], []  # a larger limit: run the DP again
+            return False  # past the deadline: keep the prefix for a later run
+        # a larger limit, or a later run: run the DP again
+        state["alpha"], state["attack"], state["restore"] = [], [], []
         state["stats"]["column0"] = None
     tried = state["stats"].get("column0")
-    stopped = tried in ("dp-stopped", "dp (stopped)") and eg.past_stop()
-    if state["alpha"] or not options.use_dp or tried == "dp-too-wide" or stopped:
+    if state["alpha"] or not options.use_dp or tried == "dp-too-wide" or (tried == "dp-stopped" and eg.past_stop()):
         return state["done"]
     if options.reduce and eg.m and np.bincount(np.r_[eg.u, eg.v], minlength=eg.n).min() == 1:
         return False  # pendant vertices: the level solves the 2-core instead (reductions.py)
@@ -507,8 +512,7 @@ def column0_dp_into(
         lower = int(reach[0]) if reach.size else len(kmax)
         state["done"] = False
         state["pending"] = {"tau": k - 1, "lower": lower}
-        # stopped by the deadline: the level goes on from this prefix like any other (its next
-        # bound is exact), never by a second DP that would start the backtracking again
+        # the next λ_k is above the limit (truncated), or the deadline stopped the backtracking
         stopped = limit is None or lower <= limit
         state["stats"]["column0"] = "dp (stopped)" if stopped else "dp (truncated)"
         return False
@@ -565,7 +569,7 @@ def _solve_column0(
         if peel.peeled:
             _column0_by_peeling(net, eg, state, peel, deadline, on_progress, kcut_factory, options, limit)
             return
-    if column0_dp_into(eg, state, options, limit) or state["stats"].get("column0") == "dp (truncated)":
+    if column0_dp_into(eg, state, options, limit) or state["stats"].get("column0") in PAUSED_DP:
         if on_progress is not None:
             on_progress(state)
         return
