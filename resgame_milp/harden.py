@@ -109,7 +109,8 @@ class HardenResult:
     ``status`` is "optimal" when every class of choices was evaluated or excluded by its proven
     bound, else "time_limit"; then ``upper`` (profile objective) bounds every choice's profile
     lexicographically. ``ties`` counts the classes (profile) or choices (consensus) as good as
-    ``best``."""
+    ``best``; ``evaluated`` counts the choices whose matrix was finished (one cut short by the
+    time limit is not counted)."""
 
     network: Network
     mode: str
@@ -494,13 +495,13 @@ def harden(
                     cut = True
                     break
                 mat = evaluate(s)
-                evaluated += 1
                 bar.update(1)
                 if not mat.is_exact:  # out of time inside this candidate: its proven upper matrix stays open
                     open_uppers.append(profile_of(mat.upper))
                     open_uppers.extend(u for u, _, _ in bounded[i + 1 :])
                     cut = True
                     break
+                evaluated += 1  # (finished ones only: the report says "none evaluated" otherwise)
                 prof = profile_of(mat.values)
                 if best is None or prof > best_key:
                     best, best_key, ties = Choice(labels(s), mat), prof, 1
@@ -527,11 +528,11 @@ def harden(
                     cut = True
                     break
                 mat = evaluate(s)
-                evaluated += 1
                 bar.update(1)
                 if not mat.is_exact:
                     cut = True
                     break
+                evaluated += 1
                 ct, cf = consensus(mat)
                 times.append(math.inf if ct is None else ct)
                 key = (-times[-1], profile_of(mat.values))  # faster first, then the better profile

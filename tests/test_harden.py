@@ -242,6 +242,7 @@ def test_harden_time_limit_reports_a_proven_upper_bound(mode):
     truth = harden(net, mode, 2, get_matrix=_get).best.profile
     for limit in (1e-6, 0.05, 0.3):
         cut = harden(net, mode, 2, get_matrix=_get, time_limit=limit)
+        assert (cut.best is None) == (cut.evaluated == 0)  # only finished choices are counted
         if cut.optimal:  # finished in time: then it is the truth
             assert cut.best.profile == truth
             continue
