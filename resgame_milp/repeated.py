@@ -161,8 +161,13 @@ def iter_games(
             rec_start = min(att_end, tau_a + defender.gamma)
             rec_end = rec_start + res.recover_duration if d else rec_start
         attacked, recovered = edge_sets(matrix, a, d, memo)
-        lam_a = lambda_hat_after(net.n, net.edges, attacked)
-        lam_d = lambda_hat_after(net.n, net.edges, attacked, recovered)
+        if ("lambda", a, d) not in memo:  # the edge sets depend on (a, d) only: so does λ̂
+            # (one max-flow λ per game dominated long runs: karate, 483 games, 2/3 of 16 s)
+            memo["lambda", a, d] = (
+                lambda_hat_after(net.n, net.edges, attacked),
+                lambda_hat_after(net.n, net.edges, attacked, recovered),
+            )
+        lam_a, lam_d = memo["lambda", a, d]
         yield GameRecord(
             k=k,
             start=t,

@@ -7,6 +7,7 @@ import random
 
 import pytest
 
+from resgame_milp.connectivity import lambda_hat_after
 from resgame_milp.energy import PlayerParams
 from resgame_milp.graphs import load_graph
 from resgame_milp.matrix.enumeration import enumerate_matrix
@@ -43,6 +44,10 @@ def test_timeline_and_energy_invariants():
             assert set(rec.recovered_edges) <= set(rec.attacked_edges)
             assert rec.lambda_hat_attacked == mat.values[r.m_attack, 0]
             assert rec.lambda_hat_recovered >= mat.values[r.m_attack, r.m_recover]
+            # λ̂ is remembered per (m^A, m^D): it must be that of this game's own edge sets
+            assert rec.lambda_hat_recovered == lambda_hat_after(
+                net.n, net.edges, rec.attacked_edges, rec.recovered_edges
+            )
             prev_end = rec.end
 
 
