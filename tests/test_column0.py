@@ -915,3 +915,20 @@ def test_frontier_dp_backtracking_stopped_keeps_a_prefix_and_the_exact_next_boun
     eg.stop_at = None
     assert column0_dp_into(eg, state) is True
     assert state["alpha"] == truth and state["done"]
+
+
+def test_frontier_dp_gives_up_past_its_visit_cap_and_the_engine_falls_back(monkeypatch):
+    """The DP returns None once it has visited more than MAX_VISITS states (a truncated run is
+    not bounded by the cell cap), and the level then takes the other column-0 path: still equal
+    to enumeration."""
+    from resgame_milp.matrix.milp import column0_dp, milp_matrix
+
+    nets = [x for x in NETS if min(np.bincount(np.ravel(x.edges), minlength=x.n)) >= 2][:8]
+    assert all(column0_by_dp(EdgeGraph(net)) is not None for net in nets)
+    monkeypatch.setattr(column0_dp, "MAX_VISITS", 3)
+    for net in nets:
+        assert column0_by_dp(EdgeGraph(net)) is None
+        res = milp_matrix(net, max_attack=3)
+        assert res.stats["levels"][0]["column0"] == "dp-too-wide"
+        kk = min(3, net.m)
+        assert np.array_equal(res.values_up_to(kk), enumerate_matrix(net).values[: kk + 1, : kk + 1])

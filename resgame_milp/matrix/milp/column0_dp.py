@@ -31,6 +31,11 @@ class DPStopped(Exception):
 MAX_FRONTIER = 11
 MAX_STATES = 150_000
 MAX_CELLS = 60_000_000  # stored (state, budget) cells over all layers, for backtracking
+#: Most states visited over all layers (the Python work, about 5 µs each, and the backtracking
+#: lists). The cell cap alone does not bound a truncated run, which keeps a few budgets per
+#: state: grid:10x10 with K = 3 visited 2.6 M states in 33 s and 1.25 GB, where the other
+#: column-0 path takes 5 s; grid:8x8's full DP visits about 140,000.
+MAX_VISITS = 400_000
 
 
 def _growth(nb: set[int], done: list[bool], left: list[int], w: int) -> tuple[int, int]:
@@ -158,7 +163,7 @@ def column0_by_dp(eg: EdgeGraph, limit: int | None = None) -> tuple[np.ndarray, 
     values[0, 0] = 0
     frontier: list[int] = []
     layers: list[tuple[np.ndarray, list[tuple[np.ndarray, int, np.ndarray, int]]]] = []
-    cells = 0
+    cells = visits = 0
     for v in order:
         if eg.past_stop():
             raise DPStopped
@@ -186,7 +191,8 @@ def column0_by_dp(eg: EdgeGraph, limit: int | None = None) -> tuple[np.ndarray, 
                     j = index[merged] = len(new_labels)
                     new_labels.append(merged)
                 tgt_keep[s] = j
-            if len(new_labels) > MAX_STATES:
+            visits += len(labels)
+            if len(new_labels) > MAX_STATES or visits > MAX_VISITS:
                 return None
             if eg.past_stop():
                 raise DPStopped
