@@ -108,13 +108,20 @@ def test_f6_staircases_and_alpha(net):
             seed_level(EdgeGraph(net), lam, state)
             assert state["alpha"][: t + 1] == first
             # the top level also seeds α(τ) = τ for every τ up to the number f of edges at
-            # nodes of degree λ (they lie in every λ-certificate), and the brute force agrees
+            # nodes of degree λ (they lie in every λ-certificate) when that settles the level:
+            # f = |E|, or a truncation limit of at most f; the brute force agrees
             deg = np.bincount(np.ravel(net.edges), minlength=net.n)
             forced = sum(1 for a, b in net.edges if lam in (deg[a], deg[b]))
-            assert len(state["alpha"]) == (max(t + 1, forced) if t == lam - 1 else t + 1)
+            assert len(state["alpha"]) == (m if t == lam - 1 and forced == m else t + 1)
             assert state["alpha"] == alpha[: len(state["alpha"])]
             if t == lam - 1:
                 assert alpha[: max(t + 1, forced)] == list(range(1, max(t + 1, forced) + 1))
+                if forced > lam:
+                    cut = new_level_state(t)
+                    seed_level(EdgeGraph(net), lam, cut, limit=forced)
+                    assert cut["alpha"] == list(range(1, forced + 1)) and cut["done"] == (forced == m)
+                    for tau, (att, rest) in enumerate(zip(cut["attack"], cut["restore"], strict=True), start=1):
+                        assert rho[frozenset(att)] >= tau and rest == att
             for tau, (att, rest) in enumerate(zip(state["attack"], state["restore"], strict=True), start=1):
                 assert rho[frozenset(att)] >= tau and len(rest) == tau and set(rest) <= set(att)
                 kept = [e for i, e in enumerate(net.edges) if i not in set(att) - set(rest)]

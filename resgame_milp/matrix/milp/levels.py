@@ -151,11 +151,14 @@ def _seed_forced_edges(eg: EdgeGraph, lam: int, state: dict[str, Any], limit: in
     edge at a node of degree λ lies in every λ-certificate (a λ-edge-connected spanning subgraph
     keeps all λ edges of that node), so any τ of the f such edges force τ restorations and
     α_{λ−1}(τ) = τ for τ ≤ f (α_{λ−1}(1) = 1 and α strictly increasing); restoring all τ gives G
-    back. Seeds those targets (up to ``limit``) and returns True, or False when f ≤ λ (then the
-    minimum-cut seeds say as much)."""
+    back. Seeds those targets (up to ``limit``) and returns True when they settle the level: every
+    edge is forced (a λ-regular graph), or the truncation limit is at most f. Otherwise False, and
+    the minimum-cut seeds are used: the targets solved after f free seeds start with none of the
+    certificates that solving them would have pooled, which made grid:6x6's level 1 slower (5.8 s
+    against 4.0 s)."""
     deg = np.bincount(np.r_[eg.u, eg.v], minlength=eg.n)
     forced = np.flatnonzero((deg[eg.u] == lam) | (deg[eg.v] == lam)).tolist()
-    if len(forced) <= lam:
+    if len(forced) <= lam or (len(forced) < eg.m and (limit is None or limit > len(forced))):
         return False
     top = len(forced) if limit is None else max(1, min(len(forced), limit))
     for tau in range(1, top + 1):
