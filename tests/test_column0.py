@@ -918,17 +918,36 @@ def test_frontier_dp_backtracking_stopped_keeps_a_prefix_and_the_exact_next_boun
 
 
 def test_frontier_dp_gives_up_past_its_visit_cap_and_the_engine_falls_back(monkeypatch):
-    """The DP returns None once it has visited more than MAX_VISITS states (a truncated run is
-    not bounded by the cell cap), and the level then takes the other column-0 path: still equal
-    to enumeration."""
+    """In a truncated run with K ≤ SMALL_K the DP returns None once it has visited more than
+    MAX_VISITS states (the cell cap does not bound such a run), and the level then takes the
+    other column-0 path: still equal to enumeration. Whole matrices and larger K are not capped."""
     from resgame_milp.matrix.milp import column0_dp, milp_matrix
 
     nets = [x for x in NETS if min(np.bincount(np.ravel(x.edges), minlength=x.n)) >= 2][:8]
     assert all(column0_by_dp(EdgeGraph(net)) is not None for net in nets)
     monkeypatch.setattr(column0_dp, "MAX_VISITS", 3)
     for net in nets:
-        assert column0_by_dp(EdgeGraph(net)) is None
+        with pytest.raises(column0_dp.DPCapped):
+            column0_by_dp(EdgeGraph(net), 3)
+        assert column0_by_dp(EdgeGraph(net)) is not None and column0_by_dp(EdgeGraph(net), 5) is not None
         res = milp_matrix(net, max_attack=3)
-        assert res.stats["levels"][0]["column0"] == "dp-too-wide"
+        assert res.stats["levels"][0]["column0"] == "dp-capped"
         kk = min(3, net.m)
         assert np.array_equal(res.values_up_to(kk), enumerate_matrix(net).values[: kk + 1, : kk + 1])
+
+
+def test_a_capped_dp_runs_again_for_a_larger_truncation_limit(tmp_path, monkeypatch):
+    """Column 0 capped at K = 2 (the other path filled it) is cached; K = 6 from that cache runs
+    the DP after all, and its rows equal enumeration."""
+    from resgame_milp.matrix.milp import column0_dp, milp_matrix
+
+    monkeypatch.setattr(column0_dp, "MAX_VISITS", 3)
+    nets = [x for x in NETS if x.m >= 8 and min(np.bincount(np.ravel(x.edges), minlength=x.n)) >= 2][:5]
+    assert nets
+    for net in nets:
+        cache = tmp_path / net.name
+        assert milp_matrix(net, max_attack=2, cache_dir=cache).stats["levels"][0]["column0"] == "dp-capped"
+        mat = milp_matrix(net, max_attack=6, cache_dir=cache)
+        assert mat.stats["levels"][0]["column0"] in ("dp", "dp (truncated)")
+        kk = min(6, net.m)
+        assert np.array_equal(mat.values_up_to(kk), enumerate_matrix(net).values[: kk + 1, : kk + 1])

@@ -28,14 +28,23 @@ class DPStopped(Exception):
     """:attr:`EdgeGraph.stop_at` passed during the node order or the DP's forward pass: nothing is known yet."""
 
 
+class DPCapped(Exception):
+    """A truncated run with K ≤ :data:`SMALL_K` passed :data:`MAX_VISITS`: the DP may still apply
+    to a larger K."""
+
+
 MAX_FRONTIER = 11
 MAX_STATES = 150_000
 MAX_CELLS = 60_000_000  # stored (state, budget) cells over all layers, for backtracking
 #: Most states visited over all layers (the Python work, about 5 µs each, and the backtracking
-#: lists). The cell cap alone does not bound a truncated run, which keeps a few budgets per
-#: state: grid:10x10 with K = 3 visited 2.6 M states in 33 s and 1.25 GB, where the other
-#: column-0 path takes 5 s; grid:8x8's full DP visits about 140,000.
+#: lists) in a truncated run with K ≤ SMALL_K. The cell cap does not bound a truncated run,
+#: which keeps a few budgets per state, and for such K the other column-0 path (greedy splits
+#: against the boundary bounds) is quick: grid:10x10 with K = 3 visited 2.6 M states in 33 s and
+#: 1.25 GB, against 4.4 s and 112 MB without the DP. For larger K that path stops with bounds
+#: (grid:9x9, K = 6: not exact in 60 s) and the DP is exact (6.6 s), so there is no cap.
+#: grid:8x8's whole DP visits about 133,000 states.
 MAX_VISITS = 400_000
+SMALL_K = 4
 
 
 def _growth(nb: set[int], done: list[bool], left: list[int], w: int) -> tuple[int, int]:
@@ -135,7 +144,8 @@ def column0_by_dp(eg: EdgeGraph, limit: int | None = None) -> tuple[np.ndarray, 
     """(kmax, witnesses): kmax[a] = most components after deleting exactly a edges, and for
     every k = 2..n an edge mask of a minimum k-way cut. With ``limit``, kmax covers the budgets
     a ≤ limit + 1 only and the witnesses the k whose minimum cut has at most ``limit`` edges (a
-    truncated matrix needs no other). None if the graph is too wide; raises :class:`DPStopped`
+    truncated matrix needs no other). None if the graph is too wide, :class:`DPCapped` past the
+    visit cap of a small K (:data:`MAX_VISITS`); raises :class:`DPStopped`
     past ``eg.stop_at`` during the forward pass (checked once per layer: a layer of 150,000
     states takes about a second, and random-regular:7:16:2, narrow enough to be tried, needs 8 s
     in all); past it during the backtracking, the witnesses are those of the first k only."""
@@ -164,6 +174,7 @@ def column0_by_dp(eg: EdgeGraph, limit: int | None = None) -> tuple[np.ndarray, 
     frontier: list[int] = []
     layers: list[tuple[np.ndarray, list[tuple[np.ndarray, int, np.ndarray, int]]]] = []
     cells = visits = 0
+    small_k = limit is not None and limit <= SMALL_K
     for v in order:
         if eg.past_stop():
             raise DPStopped
@@ -192,8 +203,10 @@ def column0_by_dp(eg: EdgeGraph, limit: int | None = None) -> tuple[np.ndarray, 
                     new_labels.append(merged)
                 tgt_keep[s] = j
             visits += len(labels)
-            if len(new_labels) > MAX_STATES or visits > MAX_VISITS:
+            if len(new_labels) > MAX_STATES:
                 return None
+            if small_k and visits > MAX_VISITS:
+                raise DPCapped
             if eg.past_stop():
                 raise DPStopped
             new_values = np.full((len(new_labels), top + 1), -1, dtype=np.int16)

@@ -482,7 +482,7 @@ def column0_dp_into(
     """Fill level 0 from the frontier DP when it applies (and was not tried before). With
     ``limit`` only the cuts of at most ``limit`` edges get witnesses; the level then pauses with
     the DP's exact next value as its pending lower bound (returns False: not done)."""
-    from .column0_dp import DPStopped, column0_by_dp
+    from .column0_dp import SMALL_K, DPCapped, DPStopped, column0_by_dp
 
     if state["stats"].get("column0") in PAUSED_DP and not state["done"]:
         pend = state.get("pending") or {}
@@ -494,12 +494,24 @@ def column0_dp_into(
         state["alpha"], state["attack"], state["restore"] = [], [], []
         state["stats"]["column0"] = None
     tried = state["stats"].get("column0")
-    if state["alpha"] or not options.use_dp or tried == "dp-too-wide" or (tried == "dp-stopped" and eg.past_stop()):
+    if tried == "dp-capped" and not state["done"] and (limit is None or limit > SMALL_K) and not eg.past_stop():
+        # capped for a small K (column0_dp.MAX_VISITS): for this larger K the DP is worth it
+        state["alpha"], state["attack"], state["restore"] = [], [], []
+        state["stats"]["column0"] = tried = None
+    if (
+        state["alpha"]
+        or not options.use_dp
+        or tried in ("dp-too-wide", "dp-capped")
+        or (tried == "dp-stopped" and eg.past_stop())
+    ):
         return state["done"]
     if options.reduce and eg.m and np.bincount(np.r_[eg.u, eg.v], minlength=eg.n).min() == 1:
         return False  # pendant vertices: the level solves the 2-core instead (reductions.py)
     try:
         found = column0_by_dp(eg, limit)
+    except DPCapped:
+        state["stats"]["column0"] = "dp-capped"
+        return False
     except DPStopped:
         # not "too wide": a later run (a resume, with its own deadline) tries the DP again
         state["stats"]["column0"] = "dp-stopped"
