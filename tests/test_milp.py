@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from resgame_milp.connectivity import lambda_hat_after
-from resgame_milp.graphs import load_graph
+from resgame_milp.graphs import as_network, load_graph
 from resgame_milp.matrix import lambda_hat_matrix
 from resgame_milp.matrix.enumeration import enumerate_matrix
 from resgame_milp.matrix.milp import EngineOptions, best_recovery, milp_matrix
@@ -102,7 +102,9 @@ def test_levels_share_the_time_limit_then_finish_in_a_second_turn(monkeypatch):
         return state
 
     monkeypatch.setattr(engine, "solve_level", record)
-    net = load_graph("petersen")  # λ = 3: column 0 by the frontier DP, levels 2 and 1 left
+    # λ = 3: column 0 by the frontier DP, levels 2 and 1 left (the extra edge joins two nodes of
+    # degree 4, so level 2 is not settled by forced edges as Petersen's own would be)
+    net = as_network([*load_graph("petersen").edges, (0, 2)], name="petersen+1")
     res = milp_matrix(net, time_limit=1000)
     assert calls == [(2, 0.5), (1, 1.0), (2, None), (1, None)]
     validate_matrix(res)

@@ -230,7 +230,8 @@ def test_symmetric_graphs_equal_enumeration(spec):
     res = milp_matrix(net)
     assert (res.values == enumerate_matrix(net).values).all()
     validate_matrix(res)
-    assert res.stats["levels"][-1]["automorphisms"] > 1 or res.stats["lambda"] == 1
+    # some solved level used the group (a λ-regular top level is settled by its forced edges)
+    assert max(level["automorphisms"] for level in res.stats["levels"]) > 1 or res.stats["lambda"] == 1
 
 
 def test_whole_group_found_on_random_graphs():

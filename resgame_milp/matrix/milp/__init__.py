@@ -358,6 +358,10 @@ def milp_matrix(
     from tqdm import tqdm
 
     opts = options if options is not None else DEFAULT
+    if solver not in ("highspy", "", None):
+        from .pyomo_backend import check_solver
+
+        check_solver(solver)
     t0 = time.perf_counter()
     deadline = None if time_limit is None else time.time() + time_limit
     eg_full = EdgeGraph(net)

@@ -31,6 +31,12 @@ def _solver(name: str):
     return pyo, opt
 
 
+def check_solver(name: str) -> None:
+    """InputError unless Pyomo and its solver ``name`` are available (checked before any work:
+    a matrix whose levels are all settled without a solve would otherwise never ask)."""
+    _solver(name)
+
+
 def _run(name: str, model: Any, time_limit: float | None) -> tuple[str, float, float]:
     pyo, opt = _solver(name)
     if time_limit is not None:
