@@ -481,21 +481,24 @@ def column0_dp_into(
 ) -> bool:
     """Fill level 0 from the frontier DP when it applies (and was not tried before). With
     ``limit`` only the cuts of at most ``limit`` edges get witnesses; the level then pauses with
-    the DP's exact next value as its pending lower bound (returns False: not done)."""
+    the DP's exact next value as its pending lower bound (returns False: not done).
+
+    ``stats["column0"]`` says what happened: "dp" (done), "dp (truncated)" or "dp (stopped)"
+    (a prefix, cut by the limit or by the deadline during the backtracking: run again when a
+    later call needs more rows and has time), "dp-stopped" (the deadline passed in the forward
+    pass: run again once there is time), "dp-capped" (over the visit cap of a small K: run again
+    for a larger K) and "dp-too-wide" (never again)."""
     from .column0_dp import SMALL_K, DPCapped, DPStopped, column0_by_dp
 
-    if state["stats"].get("column0") in PAUSED_DP and not state["done"]:
-        pend = state.get("pending") or {}
-        if limit is not None and int(pend.get("lower", 0)) > limit:
-            return False  # what this limit needs is there
-        if eg.past_stop():
-            return False  # past the deadline: keep the prefix for a later run
-        # a larger limit, or a later run: run the DP again
-        state["alpha"], state["attack"], state["restore"] = [], [], []
-        state["stats"]["column0"] = None
     tried = state["stats"].get("column0")
-    if tried == "dp-capped" and not state["done"] and (limit is None or limit > SMALL_K) and not eg.past_stop():
-        # capped for a small K (column0_dp.MAX_VISITS): for this larger K the DP is worth it
+    if not state["done"] and (tried in PAUSED_DP or tried == "dp-capped"):
+        if tried in PAUSED_DP:  # is the prefix short of this limit's rows?
+            wanted = limit is None or int((state.get("pending") or {}).get("lower", 0)) <= limit
+        else:  # capped for a small K (column0_dp.MAX_VISITS): for a larger one the DP is worth it
+            wanted = limit is None or limit > SMALL_K
+        if not wanted or eg.past_stop():
+            return False  # what this limit needs is there, or past the deadline: keep what there is
+        # a larger limit, a later run, or a K without the visit cap: run the DP again
         state["alpha"], state["attack"], state["restore"] = [], [], []
         state["stats"]["column0"] = tried = None
     if (
