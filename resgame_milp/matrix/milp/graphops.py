@@ -10,7 +10,9 @@ loses e separates u and w), so reverse-delete costs one path search per edge.
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
+from functools import cached_property
 
 import numpy as np
 
@@ -80,6 +82,13 @@ class EdgeGraph:
         self._base = 0
         #: a time.time() value after which :meth:`reverse_delete` stops deleting (None: never)
         self.stop_at: float | None = None
+
+    @cached_property
+    def degree(self) -> np.ndarray:
+        """Each node's degree in G (read-only: computed once and shared by every caller)."""
+        deg = np.bincount(np.r_[self.u, self.v], minlength=self.n)
+        deg.setflags(write=False)
+        return deg
 
     # -- path searches ---------------------------------------------------------------
     def _paths(self, alive: list[bool], s: int, t: int, k: int) -> tuple[int, list[bool] | None]:
@@ -232,7 +241,7 @@ class EdgeGraph:
         key = (self.n, tuple(self._ends))
         k = _LAMBDA.get(key)
         if k is None:
-            degree = np.bincount(np.r_[self.u, self.v], minlength=self.n)
+            degree = self.degree
             low = int(degree.min()) if self.n >= 2 else 0
             if self.n < 2:
                 k = 0
@@ -291,8 +300,6 @@ class EdgeGraph:
         best value so far from ``local(a, b, cap)``; stops at 1. The deadline is checked before every
         LAMBDA_CHECK_EVERY pairs from the second batch on; past it :class:`LambdaUnfinished` carries
         the smallest λ(a, b) found so far, a proven upper bound."""
-        import time
-
         best = min_degree
         every = LAMBDA_CHECK_EVERY
         for i, (a, b) in enumerate(self.dominating_pairs()[1]):
@@ -330,7 +337,7 @@ class EdgeGraph:
         degree λ when there is one, else the first deficient set of the (λ + 1)-search."""
         cached = getattr(self, "_min_cut", None)
         if cached is None:
-            degree = np.bincount(np.r_[self.u, self.v], minlength=self.n)
+            degree = self.degree
             if int(degree.min()) == lam:
                 cached = np.zeros(self.n, dtype=bool)
                 cached[int(np.argmin(degree))] = True
@@ -341,8 +348,6 @@ class EdgeGraph:
 
     def past_stop(self) -> bool:
         """Whether :attr:`stop_at` is set and has passed."""
-        import time
-
         return self.stop_at is not None and time.time() > self.stop_at
 
     def is_k_connected(self, mask: np.ndarray, k: int) -> bool:
@@ -356,8 +361,6 @@ class EdgeGraph:
         that is still valid, a restoration that is still feasible), only weaker. On a
         30,000-node cubic graph one full pass at k = 2 took 27 s, as the remaining graph thins
         out and its cycles grow long."""
-        import time
-
         alive = mask.tolist()
         # an end of degree k keeps its edge (without it that end has fewer than k edges):
         # no path search needed, and on a k-regular graph none at all

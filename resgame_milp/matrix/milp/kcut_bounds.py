@@ -230,7 +230,7 @@ def three_cuts(
         return _MEMO[key]
     if label is None:
         label, _, _ = cut_labels(eg)
-    degree = np.bincount(np.r_[eg.u, eg.v], minlength=eg.n).tolist()
+    degree = eg.degree.tolist()
     ends = eg._ends
     stars: dict[int, list[int]] = {}
     for e, (a, b) in enumerate(ends):
@@ -364,7 +364,7 @@ def _nontrivial_by_flows(eg: EdgeGraph, lam: int) -> bool | None:
                 break
     if len(roots) <= lam:
         return _nontrivial_by_enumeration(eg, lam) if n <= MAX_BRUTE_NODES else None
-    degree = np.bincount(np.r_[u, v], minlength=n)
+    degree = eg.degree
     independent = np.zeros(n, dtype=bool)
     blocked = np.zeros(n, dtype=bool)
     for x in np.argsort(degree, kind="stable").tolist():  # low degrees first: a large set
@@ -750,7 +750,7 @@ def multistart_splits(
     and at the deadline (what was found by then is returned)."""
     n = eg.n
     kmax = min(kmax, MAX_START_PARTS)
-    deg = np.bincount(np.r_[eg.u, eg.v], minlength=n)
+    deg = eg.degree
     low = deg == lam
     if not low.any() or kmax < 2:
         return {}

@@ -156,7 +156,7 @@ def _seed_forced_edges(eg: EdgeGraph, lam: int, state: dict[str, Any], limit: in
     the minimum-cut seeds are used: the targets solved after f free seeds start with none of the
     certificates that solving them would have pooled, which made grid:6x6's level 1 slower (5.8 s
     against 4.0 s)."""
-    deg = np.bincount(np.r_[eg.u, eg.v], minlength=eg.n)
+    deg = eg.degree
     forced = np.flatnonzero((deg[eg.u] == lam) | (deg[eg.v] == lam)).tolist()
     if len(forced) <= lam or (len(forced) < eg.m and (limit is None or limit > len(forced))):
         return False
@@ -508,7 +508,7 @@ def column0_dp_into(
         or (tried == "dp-stopped" and eg.past_stop())
     ):
         return state["done"]
-    if options.reduce and eg.m and np.bincount(np.r_[eg.u, eg.v], minlength=eg.n).min() == 1:
+    if options.reduce and eg.m and eg.degree.min() == 1:
         return False  # pendant vertices: the level solves the 2-core instead (reductions.py)
     try:
         found = column0_by_dp(eg, limit)
@@ -597,9 +597,7 @@ def _solve_column0(
     if exact_beta is not None:  # the exact profile over all sets bounds connected sets too
         conn = np.maximum(conn, exact_beta)
     # a truncated matrix needs λ_k only while λ_k ≤ limit, and λ_k ≥ k − 1, so k ≤ limit + 2
-    kbound = kcut_lower_bounds(
-        conn, np.bincount(np.r_[eg.u, eg.v], minlength=net.n), None if limit is None else limit + 2
-    )
+    kbound = kcut_lower_bounds(conn, eg.degree, None if limit is None else limit + 2)
     split_cache: dict[bytes, Any] = {}
     candidates: dict[str, dict[int, np.ndarray]] = {}  # "starts", "clusters": {k: labels}
     # the partition MILP runs on the chain kernel when there are degree-2 nodes (exact; fewer
