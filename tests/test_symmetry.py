@@ -185,6 +185,8 @@ VARIANTS = [
     # lex-leader rows with orbital branching (which switches them off and back on)
     {"lex_min_group": 2, "orbital_min_group": 2, "mip_first_seconds": 0.0},
     {"node_exact": True, "orbital_min_group": 2, "mip_first_seconds": 0.0},
+    # the orbital nodes' LP on the master with every pooled row, not on a working subset
+    {"node_rows": False, "orbital_min_group": 2, "mip_first_seconds": 0.0},
     {"more_minimal": False},
     {"small_master_edges": 64},  # the bitmask master (the default on these graphs)
     {"small_master_edges": 64, "small_master_nodes": 3},  # gives up almost at once
@@ -262,13 +264,51 @@ def test_no_time_gives_the_identity_only():
 
 def test_orbital_search_is_exercised():
     opts = EngineOptions(small_master_edges=0, orbital_min_group=2, mip_first_seconds=0.0)
-    total = 0
+    total = dropped = 0
     for spec in ["petersen", "hypercube:3", "complete:5", "cycle:8", "grid:3x3"]:
         net = load_graph(spec)
         res = milp_matrix(net, options=opts)
         assert (res.values == enumerate_matrix(net).values).all(), spec
         total += sum(level["orbital_nodes"] for level in res.stats["levels"])
+        dropped += sum(st["stats"].get("node_rows_dropped", 0) for st in _level_states(net, opts))
     assert total > 0
+    assert dropped > 0  # the node LP's working rows (levels._NodeLP) were dropped and taken in again
+
+
+def _level_states(net, opts):
+    """Every level's state after solving it alone (the stats that the matrix leaves out)."""
+    from resgame_milp.matrix.milp.graphops import EdgeGraph
+    from resgame_milp.matrix.milp.levels import new_level_state, seed_level, solve_level
+
+    eg = EdgeGraph(net)
+    lam = eg.edge_connectivity()
+    out = []
+    for t in range(1, lam):
+        st = new_level_state(t)
+        seed_level(eg, lam, st)
+        out.append(solve_level(net, t, st, options=opts))
+    return out
+
+
+def test_cover_master_drop_keeps_the_other_rows_in_order():
+    from resgame_milp.matrix.milp.highs import CoverMaster
+
+    rng = np.random.default_rng(3)
+    rows = [np.sort(rng.choice(9, size=4, replace=False)).astype(np.int32) for _ in range(12)]
+    cm = CoverMaster(9)
+    cm.add(rows)
+    cm.drop(np.array([0, 5, 6, 11]))
+    kept = [r for i, r in enumerate(rows) if i not in (0, 5, 6, 11)]
+    lp = cm.h.getLp()
+    assert lp.num_row_ == 1 + len(kept) == cm.n_rows and cm.target_rows == list(range(1, cm.n_rows))
+    _, starts, index, _ = cm.h.getRowsEntries(len(kept), np.array(cm.target_rows, dtype=np.int32))
+    ends = np.r_[starts[1:], index.size]
+    assert [sorted(index[a:b].tolist()) for a, b in zip(starts, ends, strict=True)] == [r.tolist() for r in kept]
+    cm.set_targets(2, 0)  # the right-hand sides reach the kept rows: the LP equals a fresh one
+    fresh = CoverMaster(9)
+    fresh.add(kept)
+    fresh.set_targets(2, 0)
+    assert cm.solve(False).objective == pytest.approx(fresh.solve(False).objective)
 
 
 def test_stabiliser_and_orbits():

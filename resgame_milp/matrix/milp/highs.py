@@ -160,6 +160,20 @@ class CoverMaster:
         self.target_rows.extend(range(self.n_rows, self.n_rows + k))
         self.n_rows += k
 
+    def drop(self, positions: np.ndarray) -> None:
+        """Delete the certificate rows at these positions of :attr:`target_rows` (the order
+        of the others is kept). Rows that are basic (slack) leave the basis valid."""
+        if not len(positions):
+            return
+        rows = np.asarray(self.target_rows, dtype=np.int32)
+        gone = rows[positions]
+        self.h.deleteRows(gone.size, np.sort(gone))
+        keep = np.delete(rows, positions)
+        shift = np.searchsorted(np.sort(gone), keep)  # rows deleted before each kept one
+        self.target_rows = (keep - shift).tolist()
+        self.order_rows = self.order_rows - np.searchsorted(np.sort(gone), self.order_rows)
+        self.n_rows -= gone.size
+
     def set_fixings(self, ones: np.ndarray, zeros: np.ndarray) -> None:
         """Bounds y_e = 1 on ``ones``, y_e = 0 on ``zeros``, 0 ≤ y_e ≤ 1 elsewhere."""
         lower = np.zeros(self.m)

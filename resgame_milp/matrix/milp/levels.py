@@ -1030,14 +1030,71 @@ def _extend_previous(ctx: _Target, lb: int, tries: int = 6) -> str | None:
     return None
 
 
-def _node_lp(ctx: _Target, size: int) -> np.ndarray | None:
+class _NodeLP:
+    """The master LP of the orbital search over a working subset of the pooled rows.
+
+    A HiGHS re-solve costs time in proportion to the rows even when nothing changed (about
+    6 µs a row here: 20 ms at 3,451 rows of hypercube:5), and at a node with fixings most pooled
+    rows are slack. So the node LP starts with no certificate rows and takes in the pooled rows
+    its solution violates, most violated first, until it violates none: that solution is then
+    feasible, hence optimal, for the LP over the whole pool, so every bound and pruning is the
+    one of the full LP (and any subset of certificate rows would still give a valid bound).
+    """
+
+    CHUNK = 100  # most rows taken in per round
+    AGE = 2  # a row slack at this many node solutions in a row leaves the LP (icosahedron: 1–5 all 21–25 s)
+
+    def __init__(self, ctx: _Target, size: int):
+        self.ctx = ctx
+        self.lp = CoverMaster(ctx.eg.m)
+        self.lp.set_targets(ctx.tau, size)
+        self.inside = np.zeros(0, dtype=bool)  # which rows of ctx.orbit are in self.lp
+        self.order = np.zeros(0, dtype=np.int64)  # the orbit row of each LP certificate row
+        self.age = np.zeros(0, dtype=np.int64)
+
+    def settled(self, y: np.ndarray) -> None:
+        """After a node's last LP: age the slack rows and drop the old ones (a slack row is
+        basic, so dropping it keeps the basis and the next solve warm)."""
+        if not self.order.size:
+            return
+        inc = self.ctx.orbit.incidence()
+        slack = inc[self.order] @ y > self.ctx.tau + EPS
+        self.age = np.where(slack, self.age + 1, 0)
+        old = np.flatnonzero(self.age >= self.AGE)
+        if old.size:
+            self.ctx.stats["node_rows_dropped"] = self.ctx.stats.get("node_rows_dropped", 0) + int(old.size)
+            self.lp.drop(old)
+            self.inside[self.order[old]] = False
+            self.order = np.delete(self.order, old)
+            self.age = np.delete(self.age, old)
+
+    def take_violated(self, y: np.ndarray) -> bool:
+        """Add the pooled rows that y violates (up to CHUNK); True if there were any."""
+        inc = self.ctx.orbit.incidence()
+        if self.inside.size < inc.shape[0]:
+            self.inside = np.r_[self.inside, np.zeros(inc.shape[0] - self.inside.size, dtype=bool)]
+        value = inc @ y
+        bad = np.flatnonzero((value < self.ctx.tau - EPS) & ~self.inside)
+        if not bad.size:
+            return False
+        bad = bad[np.argsort(value[bad], kind="stable")[: self.CHUNK]]
+        self.inside[bad] = True
+        self.order = np.r_[self.order, bad]
+        self.age = np.r_[self.age, np.zeros(bad.size, dtype=np.int64)]
+        self.lp.add([self.ctx.orbit.rows[i] for i in bad.tolist()])
+        return True
+
+
+def _node_lp(ctx: _Target, size: int, node: _NodeLP | None = None) -> np.ndarray | None:
     """The master LP at the current bounds, separated (exactly with options.node_exact); None when no attack of ``size``
-    edges can satisfy it (LP infeasible or above ``size``), else the fractional point."""
+    edges can satisfy it (LP infeasible or above ``size``), else the fractional point. With
+    ``node`` the LP is solved over its working rows (:class:`_NodeLP`), else on the master."""
+    lp = ctx.master if node is None else node.lp
     for _ in range(ctx.options.exact_lp_rounds):
         rem = _remaining(ctx.deadline)
         if rem is not None and rem <= 0:
             raise _OutOfTime
-        sol = ctx.master.solve(integer=False, time_limit=rem)
+        sol = lp.solve(integer=False, time_limit=rem)
         ctx.stats["lp"] += 1
         if sol.status == INFEASIBLE:
             return None
@@ -1046,11 +1103,15 @@ def _node_lp(ctx: _Target, size: int) -> np.ndarray | None:
         if sol.objective > size + EPS:
             return None
         y = np.clip(sol.x, 0.0, 1.0)
+        if node is not None and node.take_violated(y):
+            continue
         added = _separate_point(ctx, y, ctx.options.node_exact)
         if added is None:
             raise _OutOfTime
         if added:
             continue
+        if node is not None:
+            node.settled(y)
         return y
     raise _OutOfTime  # pragma: no cover - exact_lp_rounds is far above what any graph needed
 
@@ -1071,7 +1132,9 @@ def _orbital_search(ctx: _Target, size: int) -> tuple[str, np.ndarray | None, np
     empty = np.zeros(0, dtype=np.int64)
     stack: list[tuple[np.ndarray, np.ndarray]] = [(empty, empty)]
     nodes = 0
-    lex = getattr(ctx.master, "order_active", False)
+    node = _NodeLP(ctx, size) if ctx.options.node_rows and isinstance(ctx.master, CoverMaster) else None
+    lp = ctx.master if node is None else node.lp  # (the node LP has no symmetry-breaking rows)
+    lex = node is None and getattr(ctx.master, "order_active", False)
     if lex:
         ctx.master.use_order(False)
     try:
@@ -1081,8 +1144,8 @@ def _orbital_search(ctx: _Target, size: int) -> tuple[str, np.ndarray | None, np
             ctx.stats["orbital_nodes"] = ctx.stats.get("orbital_nodes", 0) + 1
             if nodes > ctx.options.orbital_nodes:
                 return "gave_up", None, None
-            ctx.master.set_fixings(ones, zeros)
-            y = _node_lp(ctx, size)
+            lp.set_fixings(ones, zeros)
+            y = _node_lp(ctx, size, node)
             if y is None:
                 continue
             frac = (y > EPS) & (y < 1 - EPS)
@@ -1100,7 +1163,7 @@ def _orbital_search(ctx: _Target, size: int) -> tuple[str, np.ndarray | None, np
             stack.append((np.union1d(ones, [e]), zeros))
         return "infeasible", None, None
     finally:
-        ctx.master.set_fixings(empty, empty)
+        lp.set_fixings(empty, empty)
         if lex:
             ctx.master.use_order(True)
 

@@ -53,6 +53,9 @@ class EngineOptions:
     #: subset of rows still gives a valid bound, and an integer node is checked exactly anyway).
     #: Measured on the icosahedron, level 1: 13.8 s exact, 4.5 s heuristic.
     node_exact: bool = False
+    #: Solve the orbital nodes' LPs over a working subset of the pooled rows (levels._NodeLP)
+    #: instead of on the master with every row.
+    node_rows: bool = True
     #: Seconds HiGHS's own branch-and-bound gets on one lower bound of a target, summed over its
     #: re-solves, before the orbital one takes over (K7 level 2: 11 s before, 2.2 s with it).
     mip_first_seconds: float = 0.3
