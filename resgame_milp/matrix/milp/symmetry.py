@@ -299,7 +299,8 @@ class OrbitPool:
         self.m = m
         self.rows: list[np.ndarray] = []
         self.keys: set[bytes] = set()
-        self._inc = np.zeros((0, m))
+        self._buf = np.zeros((0, m))  # the incidence rows, with room to grow
+        self._filled = 0
         self._calls = 0
 
     def _key(self, idx: np.ndarray) -> bytes:
@@ -318,14 +319,18 @@ class OrbitPool:
         return True
 
     def incidence(self) -> np.ndarray:
-        """The rows as a 0/1 matrix (rows × M), rebuilt only when rows were added."""
-        if self._inc.shape[0] != len(self.rows):
-            old = self._inc.shape[0]
-            extra = np.zeros((len(self.rows) - old, self.m))
-            for i, r in enumerate(self.rows[old:]):
-                extra[i, r] = 1.0
-            self._inc = np.vstack([self._inc, extra])
-        return self._inc
+        """The rows as a 0/1 matrix (rows × M), a view of a buffer that doubles when full (a
+        copy of the whole matrix per added row cost hypercube:5's level 2 2.5 s in 90)."""
+        n = len(self.rows)
+        if self._filled != n:
+            if n > self._buf.shape[0]:
+                grown = np.zeros((max(2 * self._buf.shape[0], n, 64), self.m))
+                grown[: self._filled] = self._buf[: self._filled]
+                self._buf = grown
+            for i, r in enumerate(self.rows[self._filled :], start=self._filled):
+                self._buf[i, r] = 1.0
+            self._filled = n
+        return self._buf[:n]
 
     def violated(self, y: np.ndarray, tau: float, limit: int, eps: float = 1e-6) -> list[np.ndarray]:
         """Up to ``limit`` new images g(S) with y(g(S)) < τ, most violated first."""
