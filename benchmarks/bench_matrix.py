@@ -4,7 +4,8 @@ Prints n, M, λ, seconds for the MILP engine, whether the result is exact (a tim
 stop it), and for M ≤ 20 the enumeration time measured in the same run and the ratio
 enumeration / MILP. ``--against NAME=VALUE`` (repeatable) also runs the engine with those
 :class:`~resgame_milp.matrix.milp.EngineOptions` right after each default run, and prints its
-seconds, its open entries and the ratio variant / default. Usage::
+seconds, its open entries and the ratio variant / default. "open" counts the entries
+m^D ≤ m^A left with bounds. Usage::
 
     python benchmarks/bench_matrix.py [--time-limit S] [--jobs N] [--against NAME=VALUE ...] [GRAPH ...]
 """
@@ -49,8 +50,8 @@ def main() -> None:
     args = p.parse_args()
     variant = EngineOptions.with_changes(**dict(_option(a) for a in args.against)) if args.against else None
     print(f"# {platform.processor() or platform.machine()}, {platform.python_version()}, jobs={args.jobs}")
-    head = f"{'graph':24s} {'n':>4s} {'M':>4s} {'λ':>2s} {'milp s':>9s} {'exact':>6s} {'enum s':>8s} {'ratio':>8s}"
-    print(head + (f" {'variant s':>9s} {'open':>6s} {'open var':>8s} {'var/def':>7s}" if variant else ""))
+    head = f"{'graph':24s} {'n':>4s} {'M':>4s} {'λ':>2s} {'milp s':>9s} {'exact':>6s} {'open':>6s} {'enum s':>8s} {'ratio':>8s}"
+    print(head + (f" {'variant s':>9s} {'open var':>8s} {'var/def':>7s}" if variant else ""))
     for spec in args.graphs:
         net = load_graph(spec)
         t0 = time.perf_counter()
@@ -61,7 +62,7 @@ def main() -> None:
             t2 = time.perf_counter()
             other = milp_matrix(net, time_limit=args.time_limit, jobs=args.jobs, options=variant)
             t_var = time.perf_counter() - t2
-            extra = f" {t_var:9.2f} {_open(res):6d} {_open(other):8d} {t_var / t_milp:7.2f}"
+            extra = f" {t_var:9.2f} {_open(other):8d} {t_var / t_milp:7.2f}"
         enum_s = ratio = ""
         if net.m <= 20:
             t1 = time.perf_counter()
@@ -71,7 +72,7 @@ def main() -> None:
             enum_s, ratio = f"{t_enum:8.2f}", f"{t_enum / t_milp:8.1f}"
         lam = int(res.lower[0, 0])
         print(
-            f"{spec:24s} {net.n:4d} {net.m:4d} {lam:2d} {t_milp:9.2f} {str(res.is_exact):>6s} {enum_s:>8s} {ratio:>8s}"
+            f"{spec:24s} {net.n:4d} {net.m:4d} {lam:2d} {t_milp:9.2f} {str(res.is_exact):>6s} {_open(res):6d} {enum_s:>8s} {ratio:>8s}"
             + extra,
             flush=True,
         )
