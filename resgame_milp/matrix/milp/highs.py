@@ -166,12 +166,12 @@ class CoverMaster:
         if not len(positions):
             return
         rows = np.asarray(self.target_rows, dtype=np.int32)
-        gone = rows[positions]
-        self.h.deleteRows(gone.size, np.sort(gone))
+        gone = np.sort(rows[positions])
+        self.h.deleteRows(gone.size, gone)
         keep = np.delete(rows, positions)
-        shift = np.searchsorted(np.sort(gone), keep)  # rows deleted before each kept one
-        self.target_rows = (keep - shift).tolist()
-        self.order_rows = self.order_rows - np.searchsorted(np.sort(gone), self.order_rows)
+        # every row index moves down by the number of deleted rows before it
+        self.target_rows = (keep - np.searchsorted(gone, keep)).tolist()
+        self.order_rows = self.order_rows - np.searchsorted(gone, self.order_rows)
         self.n_rows -= gone.size
 
     def set_fixings(self, ones: np.ndarray, zeros: np.ndarray) -> None:

@@ -54,7 +54,8 @@ class EngineOptions:
     #: Measured on the icosahedron, level 1: 13.8 s exact, 4.5 s heuristic.
     node_exact: bool = False
     #: Solve the orbital nodes' LPs over a working subset of the pooled rows (levels._NodeLP)
-    #: instead of on the master with every row.
+    #: instead of on the master with every row: same bounds, and a HiGHS re-solve costs time in
+    #: proportion to its rows (icosahedron 60.0 → 28.7 s; docs/design.md, item 5).
     node_rows: bool = True
     #: Seconds HiGHS's own branch-and-bound gets on one lower bound of a target, summed over its
     #: re-solves, before the orbital one takes over (K7 level 2: 11 s before, 2.2 s with it).
