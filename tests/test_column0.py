@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from resgame_milp.graphs import load_graph
+from resgame_milp.graphs import as_network, load_graph
 from resgame_milp.matrix.enumeration import enumerate_matrix
 from resgame_milp.matrix.milp.column0_dp import column0_by_dp
 from resgame_milp.matrix.milp.graphops import EdgeGraph
@@ -850,6 +850,45 @@ def test_kernel_partition_milp_equals_enumeration():
                 assert int(cut.sum()) == truth[k - 2] and np.array_equal(sol.x.astype(bool), cut)
                 assert eg.components(~cut)[0] >= k
             assert round(plain.objective) == truth[k - 2]
+
+
+def test_partition_milp_from_a_worse_start_returns_an_optimal_partition():
+    """Starts that are not optimal (random partitions) and lower bounds up to λ_k, kernel and
+    plain model: the labels always cut exactly λ_k edges into at least k parts. HiGHS 1.16 once
+    returned such a start itself with the optimum's objective (9 edges reported as 8, on the
+    2-core of the first graph below, found by a random check), which solve_kcut now catches."""
+    from resgame_milp.matrix.milp.highs import OPTIMAL, solve_kcut
+    from resgame_milp.matrix.milp.reductions import chain_kernel
+
+    found = as_network([(0, 3), (0, 5), (1, 2), (1, 3), (1, 5), (1, 6), (2, 7), (3, 7), (4, 5), (4, 6)])
+    eg = EdgeGraph(found)
+    kern = chain_kernel(found.n, found.edges)
+    sol, labels = solve_kcut(found.n, np.array(found.edges), 6, 8, np.array([0, 1, 2, 3, 2, 1, 6, 7]), kernel=kern)
+    assert round(sol.objective) == 8 == int(np.sum(labels[eg.u] != labels[eg.v]))  # the start cuts 9
+    rng = np.random.default_rng(5)
+    for net in [found, *CHAIN_NETS[:12]]:
+        eg = EdgeGraph(net)
+        edges = np.array(net.edges)
+        truth = min_kcuts_from_enumeration(net)
+        for kern in (chain_kernel(net.n, net.edges), None):
+            for k in range(2, net.n + 1):
+                for _ in range(4):
+                    part = rng.integers(0, net.n, size=net.n)
+                    start = np.array([np.flatnonzero(part == part[x])[0] for x in range(net.n)])
+                    lower = int(rng.integers(0, truth[k - 2] + 1))
+                    sol, labels = solve_kcut(net.n, edges, k, lower, start, kernel=kern)
+                    cut = labels[eg.u] != labels[eg.v]
+                    assert sol.status == OPTIMAL and round(sol.objective) == truth[k - 2], (net.edges, k)
+                    assert int(cut.sum()) == truth[k - 2] and eg.components(~cut)[0] >= k, (net.edges, k)
+    # the whole matrix of the graph the check found (its 2-core is the graph above plus three
+    # pendant edges), with column 0 through the partition MILP
+    from resgame_milp.matrix.milp import milp_matrix
+
+    net = as_network(
+        [(0, 8), (0, 4), (1, 4), (2, 9), (2, 3), (2, 8), (2, 4), (3, 6), (3, 10), (4, 10), (5, 9), (5, 8), (7, 10)]
+    )
+    res = milp_matrix(net, options=EngineOptions(use_dp=False))
+    assert np.array_equal(res.values, enumerate_matrix(net).values)
 
 
 def test_column0_through_the_kernel_milp_equals_enumeration():

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import os
 import sys
+import time
 from dataclasses import dataclass
 
 import highspy
@@ -328,6 +329,7 @@ def solve_kcut(
     """
     from scipy.sparse import coo_matrix
 
+    began = time.perf_counter()
     m = len(edges)
     nk, links, cap = kcut_links(n, edges, kernel)
     nl = len(links)
@@ -400,6 +402,18 @@ def solve_kcut(
     st = _status(h)
     info = h.getInfo()
     x = np.asarray(h.getSolution().col_value) if st in (OPTIMAL, TIME_LIMIT) else np.zeros(nv)
+    if st == OPTIMAL and abs(float(cost @ x) - info.objective_function_value) > 0.5:
+        # HiGHS 1.16 can return the MIP start itself, with the optimum's objective, when its
+        # presolve maps the start to a better point of the reduced model (its log: "MIP start
+        # solution is feasible: objective value is 9 / ... in the reduced space: objective value
+        # is 8"; found by a random check). Solve again without the start; if the solution still
+        # disagrees with its objective, report it as a failure, so only proven bounds are kept.
+        if start is not None:
+            rest = None if time_limit is None else time_limit - (time.perf_counter() - began)
+            if rest is None or rest > 0:
+                return solve_kcut(n, edges, k, lower, None, rest, kernel)
+            return Solve(TIME_LIMIT, np.inf, info.mip_dual_bound, np.zeros(m)), np.zeros(n, dtype=np.int64)
+        return Solve("inconsistent solution", np.inf, info.mip_dual_bound, np.zeros(m)), np.zeros(n, dtype=np.int64)
     labels = np.zeros(nk, dtype=np.int64)
     if st in (OPTIMAL, TIME_LIMIT):
         for v in range(nk):
