@@ -1048,7 +1048,6 @@ class _NodeLP:
         self.ctx = ctx
         self.lp = CoverMaster(ctx.eg.m)
         self.lp.set_targets(ctx.tau, size)
-        self.inside = np.zeros(0, dtype=bool)  # which rows of ctx.orbit are in self.lp
         self.order = np.zeros(0, dtype=np.int64)  # the orbit row of each LP certificate row
         self.age = np.zeros(0, dtype=np.int64)
 
@@ -1064,21 +1063,18 @@ class _NodeLP:
         if old.size:
             self.ctx.stats["node_rows_dropped"] = self.ctx.stats.get("node_rows_dropped", 0) + int(old.size)
             self.lp.drop(old)
-            self.inside[self.order[old]] = False
             self.order = np.delete(self.order, old)
             self.age = np.delete(self.age, old)
 
     def take_violated(self, y: np.ndarray) -> bool:
         """Add the pooled rows that y violates (up to CHUNK); True if there were any."""
         inc = self.ctx.orbit.incidence()
-        if self.inside.size < inc.shape[0]:
-            self.inside = np.r_[self.inside, np.zeros(inc.shape[0] - self.inside.size, dtype=bool)]
         value = inc @ y
-        bad = np.flatnonzero((value < self.ctx.tau - EPS) & ~self.inside)
+        value[self.order] = np.inf  # rows already in the LP
+        bad = np.flatnonzero(value < self.ctx.tau - EPS)
         if not bad.size:
             return False
         bad = bad[np.argsort(value[bad], kind="stable")[: self.CHUNK]]
-        self.inside[bad] = True
         self.order = np.r_[self.order, bad]
         self.age = np.r_[self.age, np.zeros(bad.size, dtype=np.int64)]
         self.lp.add([self.ctx.orbit.rows[i] for i in bad.tolist()])
