@@ -1,4 +1,5 @@
-"""Thin HiGHS (highspy) layer: the two MILPs of the exact scheme, built in bulk from arrays.
+"""Thin HiGHS (highspy) layer: the MILPs of the exact scheme (written once in :mod:`.arrays`),
+passed to HiGHS in bulk.
 
 * :class:`CoverMaster` — the attacker's master problem for one connectivity level t:
   minimise Σ_e y_e subject to Σ_{e ∈ S} y_e ≥ τ for every pooled certificate S and
@@ -22,6 +23,7 @@ from dataclasses import dataclass
 import highspy
 import numpy as np
 
+from .arrays import ArrayMILP, covering_model, kcut_model, kcut_partition, kcut_start
 from .cover_bb import min_cover
 from .options import DEFAULT
 from .reductions import ChainKernel
@@ -100,28 +102,36 @@ def _rows_arrays(rows: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
     return starts, index
 
 
+def highs_lp(milp: ArrayMILP) -> highspy.HighsLp:
+    """The model of :mod:`.arrays` as a HiGHS LP (column-wise, in bulk)."""
+    mat = milp.matrix.tocsc()
+    lp = highspy.HighsLp()
+    lp.num_col_ = milp.num_cols
+    lp.num_row_ = milp.num_rows
+    lp.col_cost_ = milp.cost
+    lp.col_lower_ = milp.lower
+    lp.col_upper_ = milp.upper
+    lp.row_lower_ = milp.row_lower
+    lp.row_upper_ = milp.row_upper
+    lp.a_matrix_.format_ = highspy.MatrixFormat.kColwise
+    lp.a_matrix_.num_col_ = milp.num_cols
+    lp.a_matrix_.num_row_ = milp.num_rows
+    lp.a_matrix_.start_ = mat.indptr.astype(np.int32)
+    lp.a_matrix_.index_ = mat.indices.astype(np.int32)
+    lp.a_matrix_.value_ = mat.data.astype(float)
+    kinds = (highspy.HighsVarType.kContinuous, highspy.HighsVarType.kInteger)
+    lp.integrality_ = [kinds[int(i)] for i in milp.integer]
+    return lp
+
+
 class CoverMaster:
     """min Σ y  s.t.  y(S) ≥ τ (pooled S),  Σ y ≥ lb,  y ∈ {0,1}^M."""
 
     def __init__(self, m: int):
         self.m = m
         self.h = new_highs()
-        lp = highspy.HighsLp()
-        lp.num_col_ = m
-        lp.num_row_ = 1
-        lp.col_cost_ = np.ones(m)
-        lp.col_lower_ = np.zeros(m)
-        lp.col_upper_ = np.ones(m)
-        lp.row_lower_ = np.zeros(1)
-        lp.row_upper_ = np.full(1, INF)
-        lp.a_matrix_.format_ = highspy.MatrixFormat.kRowwise
-        lp.a_matrix_.num_col_ = m
-        lp.a_matrix_.num_row_ = 1
-        lp.a_matrix_.start_ = np.array([0, m], dtype=np.int32)
-        lp.a_matrix_.index_ = np.arange(m, dtype=np.int32)
-        lp.a_matrix_.value_ = np.ones(m)
-        lp.integrality_ = [highspy.HighsVarType.kInteger] * m
-        self.h.passModel(lp)
+        # row 0 is Σ y ≥ lb; the certificate rows follow
+        self.h.passModel(highs_lp(covering_model(m, [np.arange(m)], [0.0])))
         self.n_rows = 1
         self.target_rows: list[int] = []
         self.order_rows = np.zeros(0, dtype=np.int32)
@@ -196,7 +206,8 @@ class CoverMaster:
             self.h.changeColsIntegrality(self.m, np.arange(self.m, dtype=np.int32), np.array([kind] * self.m))
             self.integer = integer
 
-    def solve(self, integer: bool, time_limit: float | None = None, start: np.ndarray | None = None) -> Solve:
+    def solve(self, integer: bool, time_limit: float | None = None) -> Solve:
+        # no MIP start: HiGHS 1.16 can hand a start back as the solution (solve_kcut)
         self._set_integer(integer)
         # HiGHS 1.16 measures the two kinds of solve differently (tools/check_highs_clock.py):
         # the simplex compares time_limit with this object's run clock, which accumulates over all
@@ -206,11 +217,6 @@ class CoverMaster:
         # (hypercube:5, --time-limit 120 --jobs 2 on a busy machine: 170.7 s)
         budget = INF if time_limit is None else max(time_limit, 1e-3)
         self.h.setOptionValue("time_limit", budget if integer else self.h.getRunTime() + budget)
-        if integer and start is not None:
-            sol = highspy.HighsSolution()
-            sol.col_value = list(map(float, start))
-            sol.value_valid = True
-            self.h.setSolution(sol)
         self.h.run()
         st = _status(self.h)
         info = self.h.getInfo()
@@ -228,7 +234,6 @@ def solve_augmentation(
     cut_rows: list[np.ndarray],
     rhs: np.ndarray,
     time_limit: float | None = None,
-    start=None,
     cost: np.ndarray | None = None,
     cutoff: float | None = None,
     small_columns: int = DEFAULT.small_cover_columns,
@@ -257,29 +262,9 @@ def solve_augmentation(
         h.setOptionValue("mip_abs_gap", 1e-7)
     if cutoff is not None:
         h.setOptionValue("objective_bound", float(cutoff))
-    lp = highspy.HighsLp()
-    lp.num_col_ = m_attacked
-    lp.num_row_ = len(cut_rows)
-    lp.col_cost_ = np.ones(m_attacked) if cost is None else np.asarray(cost, dtype=float)
-    lp.col_lower_ = np.zeros(m_attacked)
-    lp.col_upper_ = np.ones(m_attacked)
-    lp.row_lower_ = np.asarray(rhs, dtype=float)
-    lp.row_upper_ = np.full(len(cut_rows), INF)
-    starts, index = _rows_arrays(cut_rows)
-    lp.a_matrix_.format_ = highspy.MatrixFormat.kRowwise
-    lp.a_matrix_.num_col_ = m_attacked
-    lp.a_matrix_.num_row_ = len(cut_rows)
-    lp.a_matrix_.start_ = np.append(starts, index.size).astype(np.int32)
-    lp.a_matrix_.index_ = index
-    lp.a_matrix_.value_ = np.ones(index.size)
-    lp.integrality_ = [highspy.HighsVarType.kInteger] * m_attacked
+    lp = highs_lp(covering_model(m_attacked, cut_rows, rhs, cost))
     h.passModel(lp)
     h.setOptionValue("time_limit", INF if time_limit is None else max(time_limit, 1e-3))
-    if start is not None:
-        sol = highspy.HighsSolution()
-        sol.col_value = list(map(float, start))
-        sol.value_valid = True
-        h.setSolution(sol)
     h.run()
     st = _status(h)
     info = h.getInfo()
@@ -291,17 +276,6 @@ def solve_augmentation(
     return Solve(st, info.objective_function_value, info.mip_dual_bound, x)
 
 
-def kcut_links(
-    n: int, edges: np.ndarray, kernel: ChainKernel | None = None
-) -> tuple[int, list[tuple[int, int]], list[int]]:
-    """The partition MILP's nodes, links (u, w) and link capacities L: G itself (every edge a
-    link with L = 0), or its chain kernel (:func:`.reductions.chain_kernel`: one link per chain,
-    L its inner nodes)."""
-    if kernel is None:
-        return n, [(int(a), int(b)) for a, b in edges.tolist()], [0] * len(edges)
-    return len(kernel.nodes), list(kernel.ends), [len(x) for x in kernel.inner]
-
-
 def solve_kcut(
     n: int,
     edges: np.ndarray,
@@ -311,98 +285,27 @@ def solve_kcut(
     time_limit: float | None = None,
     kernel: ChainKernel | None = None,
 ) -> tuple[Solve, np.ndarray]:
-    """Minimum k-way cut λ_k (fewest edges whose removal leaves ≥ k components), as a MILP.
-
-    Partition ("representative") formulation: y_{v,r} = 1 when node v joins the part whose
-    smallest node is r (r ≤ v; y_{r,r} marks a part), x_e = 1 when edge e crosses parts:
-    Σ_r y_{v,r} = 1, y_{v,r} ≤ y_{r,r}, x_e ≥ |y_{u,r} − y_{w,r}|, Σ_r y_{r,r} ≥ k,
-    Σ_e x_e ≥ ``lower`` (λ_k is strictly increasing in k). Returns the solve and the part
-    label of every node (the smallest node of its part).
-
-    With ``kernel`` (a graph with degree-2 chains) the nodes are the kernel's and each link c
-    has, besides x_c (the chain is cut somewhere), an integer s_c ∈ [0, L_c · x_c]: the chain's
-    extra cuts, each splitting off one more segment of inner nodes. The objective and the
-    ``lower`` row count Σ x_c + s_c edges, the parts row Σ_r y_{r,r} + Σ_c s_c components
-    (docs/theory.md, "Degree-2 chains: the kernel model of column 0", with the proof that this
-    is exact). The labels are then those of G's nodes, the extra cuts taken from each chain's
-    first end.
-    """
-    from scipy.sparse import coo_matrix
-
+    """Minimum k-way cut λ_k by the partition MILP of :func:`.arrays.kcut_model` (on G, or on
+    its chain ``kernel``), started from ``start`` (a part label per node of G) when given.
+    Returns the solve, with the cut as a 0/1 vector over G's edges, and the part label of
+    every node of G (the smallest node of its part)."""
     began = time.perf_counter()
     m = len(edges)
-    nk, links, cap = kcut_links(n, edges, kernel)
-    nl = len(links)
-    sid = {c: nl + i for i, c in enumerate(c for c in range(nl) if cap[c] > 0)}
-    pairs = [(v, r) for v in range(nk) for r in range(v + 1)]
-    yid = {p: nl + len(sid) + i for i, p in enumerate(pairs)}
-    nv = nl + len(sid) + len(pairs)
-    rows: list[int] = []
-    cols: list[int] = []
-    vals: list[float] = []
-    lo: list[float] = []
-    hi: list[float] = []
-
-    def row(entries: list[tuple[int, float]], lb: float, ub: float) -> None:
-        i = len(lo)
-        for c, a in entries:
-            rows.append(i)
-            cols.append(c)
-            vals.append(a)
-        lo.append(lb)
-        hi.append(ub)
-
-    for v in range(nk):
-        row([(yid[v, r], 1.0) for r in range(v + 1)], 1.0, 1.0)
-        for r in range(v):
-            row([(yid[v, r], 1.0), (yid[r, r], -1.0)], -INF, 0.0)
-    for e, (a, b) in enumerate(links):
-        u, w = min(a, b), max(a, b)
-        if e in sid:  # extra cuts only on a chain that is cut
-            row([(sid[e], 1.0), (e, -float(cap[e]))], -INF, 0.0)
-        if u == w:  # a chain hanging at one node: no part boundary to cross
-            continue
-        for r in range(u + 1):
-            row([(e, 1.0), (yid[u, r], -1.0), (yid[w, r], 1.0)], 0.0, INF)
-            row([(e, 1.0), (yid[u, r], 1.0), (yid[w, r], -1.0)], 0.0, INF)
-        for r in range(u + 1, w + 1):
-            row([(e, 1.0), (yid[w, r], -1.0)], 0.0, INF)
-    row([(yid[r, r], 1.0) for r in range(nk)] + [(c, 1.0) for c in sid.values()], float(k), INF)
-    row([(e, 1.0) for e in range(nl + len(sid))], float(lower), INF)
-    mat = coo_matrix((vals, (rows, cols)), shape=(len(lo), nv)).tocsc()
-    lp = highspy.HighsLp()
-    lp.num_col_ = nv
-    lp.num_row_ = len(lo)
-    cost = np.zeros(nv)
-    cost[: nl + len(sid)] = 1.0
-    lp.col_cost_ = cost
-    lp.col_lower_ = np.zeros(nv)
-    upper = np.ones(nv)
-    for c, j in sid.items():
-        upper[j] = cap[c]
-    lp.col_upper_ = upper
-    lp.row_lower_ = np.asarray(lo)
-    lp.row_upper_ = np.asarray(hi)
-    lp.a_matrix_.format_ = highspy.MatrixFormat.kColwise
-    lp.a_matrix_.num_col_ = nv
-    lp.a_matrix_.num_row_ = len(lo)
-    lp.a_matrix_.start_ = mat.indptr.astype(np.int32)
-    lp.a_matrix_.index_ = mat.indices.astype(np.int32)
-    lp.a_matrix_.value_ = mat.data
-    lp.integrality_ = [highspy.HighsVarType.kInteger] * nv
+    model = kcut_model(n, edges, k, lower, kernel)
+    nv = model.milp.num_cols
     h = new_highs()
-    h.passModel(lp)
+    h.passModel(highs_lp(model.milp))
     h.setOptionValue("time_limit", INF if time_limit is None else max(time_limit, 1e-3))
-    if start is not None:  # start = part label (smallest node) per node of G
+    if start is not None:
         sol = highspy.HighsSolution()
-        sol.col_value = list(_kcut_start(np.asarray(start), edges, nv, sid, yid, kernel))
+        sol.col_value = list(kcut_start(model, np.asarray(start), edges, kernel))
         sol.value_valid = True
         h.setSolution(sol)
     h.run()
     st = _status(h)
     info = h.getInfo()
     x = np.asarray(h.getSolution().col_value) if st in (OPTIMAL, TIME_LIMIT) else np.zeros(nv)
-    if st == OPTIMAL and abs(float(cost @ x) - info.objective_function_value) > 0.5:
+    if st == OPTIMAL and abs(float(model.milp.cost @ x) - info.objective_function_value) > 0.5:
         # HiGHS 1.16 can return the MIP start itself, with the optimum's objective, when its
         # presolve maps the start to a better point of the reduced model (its log: "MIP start
         # solution is feasible: objective value is 9 / ... in the reduced space: objective value
@@ -414,60 +317,7 @@ def solve_kcut(
                 return solve_kcut(n, edges, k, lower, None, rest, kernel)
             return Solve(TIME_LIMIT, np.inf, info.mip_dual_bound, np.zeros(m)), np.zeros(n, dtype=np.int64)
         return Solve("inconsistent solution", np.inf, info.mip_dual_bound, np.zeros(m)), np.zeros(n, dtype=np.int64)
-    labels = np.zeros(nk, dtype=np.int64)
-    if st in (OPTIMAL, TIME_LIMIT):
-        for v in range(nk):
-            labels[v] = max(range(v + 1), key=lambda r: x[yid[v, r]])
-    if kernel is None:
-        return Solve(st, info.objective_function_value, info.mip_dual_bound, x[:m]), labels
-    full = _labels_from_kernel(n, kernel, labels, x, sid)
-    cut = (full[edges[:, 0]] != full[edges[:, 1]]).astype(float)
-    return Solve(st, info.objective_function_value, info.mip_dual_bound, cut), full
-
-
-def _kcut_start(
-    lab: np.ndarray,
-    edges: np.ndarray,
-    nv: int,
-    sid: dict[int, int],
-    yid: dict[tuple[int, int], int],
-    kernel: ChainKernel | None,
-) -> np.ndarray:
-    """The MILP point of a partition of G (a part label per node): with a kernel, a chain cut
-    j ≥ 1 times has x_c = 1 and s_c = j − 1 (its inner segments), and a kernel node joins the
-    part of the smallest kernel node with its label."""
-    x0 = np.zeros(nv)
-    crossing = lab[edges[:, 0]] != lab[edges[:, 1]]
-    if kernel is None:
-        x0[: len(edges)] = crossing
-        nodes = list(range(len(lab)))
-    else:
-        nodes = list(kernel.nodes)
-        for c, path in enumerate(kernel.path):
-            j = int(crossing[list(path)].sum())
-            x0[c] = float(j > 0)
-            if c in sid:
-                x0[sid[c]] = float(min(max(j - 1, 0), len(kernel.inner[c])))
-    first: dict[int, int] = {}
-    for i, v in enumerate(nodes):
-        r = first.setdefault(int(lab[v]), i)
-        x0[yid[i, r]] = 1.0
-    return x0
-
-
-def _labels_from_kernel(
-    n: int, kernel: ChainKernel, labels: np.ndarray, x: np.ndarray, sid: dict[int, int]
-) -> np.ndarray:
-    """A part label for every node of G from a kernel solution: kernel nodes take the G id of
-    their part's smallest kernel node; on a cut chain with s_c extra cuts the first s_c inner
-    nodes (from its first end) are parts of their own and the rest join the far end's part; an
-    uncut chain joins its ends' part (both ends are in one part: x_c ≥ the crossing)."""
-    full = np.full(n, -1, dtype=np.int64)
-    for i, v in enumerate(kernel.nodes):
-        full[v] = kernel.nodes[int(labels[i])]
-    for c, inner in enumerate(kernel.inner):
-        far = full[kernel.nodes[kernel.ends[c][1]]]
-        alone = int(round(x[sid[c]])) if c in sid and x[c] > 0.5 else 0
-        for i, v in enumerate(inner):
-            full[v] = v if i < alone else far
-    return full
+    if st not in (OPTIMAL, TIME_LIMIT):
+        return Solve(st, info.objective_function_value, info.mip_dual_bound, np.zeros(m)), np.zeros(n, dtype=np.int64)
+    cut, labels = kcut_partition(model, n, edges, kernel, x)
+    return Solve(st, info.objective_function_value, info.mip_dual_bound, cut), labels

@@ -1,4 +1,5 @@
-"""The same three MILPs as :mod:`.highs`, as Pyomo models, for any solver Pyomo drives.
+"""The same three MILPs as :mod:`.highs` (written once in :mod:`.arrays`), as Pyomo models, for
+any solver Pyomo drives.
 
 ``--solver gurobi`` (or cplex, scip, cbc, glpk, highs, appsi_highs, ...) builds each model
 with Pyomo and hands it to ``SolverFactory(name)``. It is slower than the default highspy path
@@ -9,10 +10,12 @@ commercial solver run the exact scheme unchanged. Needs the ``pyomo`` extra.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
 
+from .arrays import ArrayMILP, covering_model, kcut_model, kcut_partition
 from .highs import INFEASIBLE, OPTIMAL, TIME_LIMIT, Solve
 
 _TIME_OPTION = {"gurobi": "TimeLimit", "cplex": "timelimit", "cbc": "sec", "glpk": "tmlim", "scip": "limits/time"}
@@ -64,14 +67,42 @@ def _run(name: str, model: Any, time_limit: float | None) -> tuple[str, float, f
     return TIME_LIMIT, math.nan, -math.inf
 
 
-def _binary_model(n_vars: int):
+def _model(milp: ArrayMILP) -> tuple[Any, Any]:
+    """The model of :mod:`.arrays` as a Pyomo ConcreteModel with variables ``x[j]``."""
     import pyomo.environ as pyo
 
     mdl = pyo.ConcreteModel()
-    mdl.I = pyo.RangeSet(0, n_vars - 1)
-    mdl.x = pyo.Var(mdl.I, domain=pyo.Binary)
+    mdl.I = pyo.RangeSet(0, milp.num_cols - 1)
+
+    def domain(_: Any, j: int) -> Any:
+        if not milp.integer[j]:
+            return pyo.Reals
+        return pyo.Binary if (milp.lower[j], milp.upper[j]) == (0.0, 1.0) else pyo.Integers
+
+    mdl.x = pyo.Var(mdl.I, domain=domain, bounds=lambda _, j: (float(milp.lower[j]), float(milp.upper[j])))
     mdl.rows = pyo.ConstraintList()
+    a = milp.matrix
+    for i in range(milp.num_rows):
+        lo, hi = a.indptr[i], a.indptr[i + 1]
+        expr = sum(float(v) * mdl.x[int(j)] for j, v in zip(a.indices[lo:hi], a.data[lo:hi], strict=True))
+        low, up = float(milp.row_lower[i]), float(milp.row_upper[i])
+        if low == up:
+            mdl.rows.add(expr == low)
+        else:
+            if math.isfinite(low):
+                mdl.rows.add(expr >= low)
+            if math.isfinite(up):
+                mdl.rows.add(expr <= up)
+    mdl.obj = pyo.Objective(expr=sum(float(c) * mdl.x[j] for j, c in enumerate(milp.cost) if c), sense=pyo.minimize)
     return pyo, mdl
+
+
+def _solve(name: str, milp: ArrayMILP, time_limit: float | None) -> tuple[str, float, float, np.ndarray]:
+    """Build, solve and read back: (status, objective, bound, x)."""
+    pyo, mdl = _model(milp)
+    status, obj, bound = _run(name, mdl, time_limit)
+    x = np.array([pyo.value(mdl.x[j]) or 0.0 for j in mdl.I]) if status == OPTIMAL else np.zeros(milp.num_cols)
+    return status, obj, bound, x
 
 
 class PyomoCoverMaster:
@@ -88,18 +119,11 @@ class PyomoCoverMaster:
     def set_targets(self, tau: float, lb: float) -> None:
         self.tau, self.lb = float(tau), float(lb)
 
-    def solve(self, integer: bool, time_limit: float | None = None, start: np.ndarray | None = None) -> Solve:
-        pyo, mdl = _binary_model(self.m)
+    def solve(self, integer: bool, time_limit: float | None = None) -> Solve:
+        milp = covering_model(self.m, [np.arange(self.m), *self.rows], [self.lb] + [self.tau] * len(self.rows))
         if not integer:
-            for i in mdl.I:
-                mdl.x[i].domain = pyo.UnitInterval
-        mdl.obj = pyo.Objective(expr=sum(mdl.x[i] for i in mdl.I), sense=pyo.minimize)
-        mdl.rows.add(sum(mdl.x[i] for i in mdl.I) >= self.lb)
-        for r in self.rows:
-            mdl.rows.add(sum(mdl.x[int(i)] for i in r) >= self.tau)
-        status, obj, bound = _run(self.solver, mdl, time_limit)
-        x = np.array([pyo.value(mdl.x[i]) or 0.0 for i in mdl.I]) if status == OPTIMAL else np.zeros(self.m)
-        return Solve(status, obj, bound, x)
+            milp = replace(milp, integer=np.zeros(self.m, dtype=bool))
+        return Solve(*_solve(self.solver, milp, time_limit))
 
 
 def make_pyomo_master(solver: str):
@@ -113,79 +137,30 @@ def make_pyomo_master(solver: str):
 
 def make_pyomo_augmentation(solver: str):
     def solve(
-        m_attacked: int,
-        cut_rows: list[np.ndarray],
-        rhs: np.ndarray,
-        time_limit=None,
-        start=None,
-        cost=None,
-        cutoff=None,
+        m_attacked: int, cut_rows: list[np.ndarray], rhs: np.ndarray, time_limit=None, cost=None, cutoff=None
     ) -> Solve:
-        pyo, mdl = _binary_model(max(m_attacked, 1))
-        c = np.ones(max(m_attacked, 1)) if cost is None else np.append(np.asarray(cost, dtype=float), 0.0)
-        mdl.obj = pyo.Objective(expr=sum(float(c[i]) * mdl.x[i] for i in mdl.I), sense=pyo.minimize)
-        for r, b in zip(cut_rows, rhs, strict=True):
-            mdl.rows.add(sum(mdl.x[int(i)] for i in r) >= float(b))
-        status, obj, bound = _run(solver, mdl, time_limit)
+        """:func:`.highs.solve_augmentation` through Pyomo (a cutoff is applied after the solve)."""
+        if not cut_rows:
+            return Solve(OPTIMAL if cutoff is None or cutoff > 0 else INFEASIBLE, 0.0, 0.0, np.zeros(m_attacked))
+        if m_attacked == 0:
+            return Solve(INFEASIBLE, np.inf, np.inf, np.zeros(0))
+        status, obj, bound, x = _solve(solver, covering_model(m_attacked, cut_rows, rhs, cost), time_limit)
         if cutoff is not None and status == OPTIMAL and obj >= cutoff:
             status = INFEASIBLE  # the cheapest is not below the cutoff: none is
-        x = (
-            np.array([pyo.value(mdl.x[i]) or 0.0 for i in mdl.I])[:m_attacked]
-            if status == OPTIMAL
-            else np.zeros(m_attacked)
-        )
-        return Solve(status, obj, bound, x)
+        return Solve(status, obj, bound, x if status == OPTIMAL else np.zeros(m_attacked))
 
     return solve
 
 
 def make_pyomo_kcut(solver: str):
     def solve(n: int, edges: np.ndarray, k: int, lower: int, start=None, time_limit=None, kernel=None):
-        """The partition MILP of :func:`.highs.solve_kcut` (the same model, kernel included)."""
-        import pyomo.environ as pyo
-
-        from .highs import _labels_from_kernel, kcut_links
-
-        nk, links, cap = kcut_links(n, edges, kernel)
-        chains = [c for c in range(len(links)) if cap[c] > 0]
-        mdl = pyo.ConcreteModel()
-        pairs = [(v, r) for v in range(nk) for r in range(v + 1)]
-        mdl.x = pyo.Var(range(len(links)), domain=pyo.Binary)
-        mdl.s = pyo.Var(chains, domain=pyo.NonNegativeIntegers)
-        mdl.y = pyo.Var(pairs, domain=pyo.Binary)
-        mdl.c = pyo.ConstraintList()
-        for v in range(nk):
-            mdl.c.add(sum(mdl.y[v, r] for r in range(v + 1)) == 1)
-            for r in range(v):
-                mdl.c.add(mdl.y[v, r] <= mdl.y[r, r])
-        for c in chains:
-            mdl.c.add(mdl.s[c] <= cap[c] * mdl.x[c])
-        for e, (a, b) in enumerate(links):
-            u, w = min(a, b), max(a, b)
-            if u == w:
-                continue
-            for r in range(u + 1):
-                mdl.c.add(mdl.x[e] >= mdl.y[u, r] - mdl.y[w, r])
-                mdl.c.add(mdl.x[e] >= mdl.y[w, r] - mdl.y[u, r])
-            for r in range(u + 1, w + 1):
-                mdl.c.add(mdl.x[e] >= mdl.y[w, r])
-        mdl.c.add(sum(mdl.y[r, r] for r in range(nk)) + sum(mdl.s[c] for c in chains) >= k)
-        total = sum(mdl.x[e] for e in range(len(links))) + sum(mdl.s[c] for c in chains)
-        mdl.c.add(total >= lower)
-        mdl.obj = pyo.Objective(expr=total, sense=pyo.minimize)
-        status, obj, bound = _run(solver, mdl, time_limit)
-        labels = np.zeros(nk, dtype=np.int64)
-        x = np.zeros(len(links) + len(chains))
-        if status == OPTIMAL:
-            x[: len(links)] = [pyo.value(mdl.x[e]) or 0.0 for e in range(len(links))]
-            for i, c in enumerate(chains):
-                x[len(links) + i] = pyo.value(mdl.s[c]) or 0.0
-            for v in range(nk):
-                labels[v] = max(range(v + 1), key=lambda r: pyo.value(mdl.y[v, r]) or 0.0)
-        if kernel is None:
-            return Solve(status, obj, bound, x), labels
-        sid = {c: len(links) + i for i, c in enumerate(chains)}
-        full = _labels_from_kernel(n, kernel, labels, x, sid)
-        return Solve(status, obj, bound, (full[edges[:, 0]] != full[edges[:, 1]]).astype(float)), full
+        """:func:`.highs.solve_kcut` through Pyomo: the same model (:func:`.arrays.kcut_model`),
+        without the start (solver-specific in Pyomo)."""
+        model = kcut_model(n, edges, k, lower, kernel)
+        status, obj, bound, x = _solve(solver, model.milp, time_limit)
+        if status != OPTIMAL:
+            return Solve(status, obj, bound, np.zeros(len(edges))), np.zeros(n, dtype=np.int64)
+        cut, labels = kcut_partition(model, n, edges, kernel, x)
+        return Solve(status, obj, bound, cut), labels
 
     return solve
