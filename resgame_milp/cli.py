@@ -33,7 +33,8 @@ class _Parser(argparse.ArgumentParser):
     """argparse with a one-line error (argparse prints its usage block otherwise)."""
 
     def error(self, message: str) -> NoReturn:
-        sys.stderr.write(f"resgame: error: {self.prog.removeprefix('resgame').strip() or 'resgame'}: {message}\n")
+        where = self.prog.removeprefix("resgame").strip()
+        sys.stderr.write(f"resgame: error: {where + ': ' if where else ''}{message}\n")
         raise SystemExit(EXIT_INPUT)
 
 
@@ -1027,7 +1028,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     stdout = sys.stdout
     sys.stdout = _GuardedStdout(stdout)
     try:
-        args = build_parser().parse_args(argv)
+        parser = build_parser()
+        args, extra = parser.parse_known_args(argv)
+        if extra:  # name the command whose options these are not
+            parser.error(f"{args.command}: unrecognized arguments: {' '.join(extra)}")
         _check_common(args)
         code = COMMANDS[args.command](args)
         sys.stdout.flush()

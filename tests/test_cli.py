@@ -102,6 +102,19 @@ def test_argparse_errors_exit_2(capsys):
     assert "--beta-a must be > 0" in capsys.readouterr().err
 
 
+def test_argparse_errors_name_the_command_once(capsys):
+    """An unknown option is reported on one line naming the command it was given to."""
+    for argv, want in (
+        (["matrix", "petersen", "--bogus", "x"], "resgame: error: matrix: unrecognized arguments: --bogus x"),
+        (["matrix"], "resgame: error: matrix: the following arguments are required: graph"),
+        ([], "resgame: error: the following arguments are required: command"),
+    ):
+        with pytest.raises(SystemExit) as exc:
+            main(argv)
+        assert exc.value.code == 2
+        assert capsys.readouterr().err.strip() == want
+
+
 def test_no_partial_files_on_error(tmp_path, capsys):
     bad = tmp_path / "bad.toml"
     bad.write_text('graph = "paper-fig1"\nepsilon = -1\nx0 = [1,2,3,4]\n')
