@@ -27,6 +27,7 @@ from __future__ import annotations
 import hashlib
 import json
 import shlex
+import sys
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from functools import cached_property
@@ -356,6 +357,19 @@ def _node_link(path: Path) -> nx.Graph:
     return nx.node_link_graph(data, edges=key)
 
 
+def _gml(path: Path) -> nx.Graph:
+    """GML, its nodes named by their ``label``; by their ``id`` when some label is missing or
+    repeated (as in many Internet Topology Zoo files), with a warning on stderr."""
+    try:
+        return nx.read_gml(path, label="label")
+    except nx.NetworkXError as exc:
+        if "label" not in str(exc):
+            raise
+        g = nx.read_gml(path, label="id")
+        print(f"resgame: warning: graph file {str(path)!r}: {exc}; nodes are named by their GML ids", file=sys.stderr)
+        return g
+
+
 def load_graph(spec: str | Path | nx.Graph | Network) -> Network:
     """Load a graph from a networkx graph, a named-graph spec or a file, and validate it.
 
@@ -376,7 +390,7 @@ def load_graph(spec: str | Path | nx.Graph | Network) -> Network:
             if suffix == ".graphml":
                 g: Any = nx.read_graphml(path)
             elif suffix == ".gml":
-                g = nx.read_gml(path, label="label")
+                g = _gml(path)
             elif suffix == ".json":
                 g = _node_link(path)
             else:
