@@ -357,6 +357,9 @@ def _node_link(path: Path) -> nx.Graph:
     return nx.node_link_graph(data, edges=key)
 
 
+_GML_WARNED: set[str] = set()
+
+
 def _gml(path: Path) -> nx.Graph:
     """GML, its nodes named by their ``label``; by their ``id`` when some label is missing or
     repeated (as in many Internet Topology Zoo files), with a warning on stderr."""
@@ -366,7 +369,11 @@ def _gml(path: Path) -> nx.Graph:
         if "label" not in str(exc):
             raise
         g = nx.read_gml(path, label="id")
-        print(f"resgame: warning: graph file {str(path)!r}: {exc}; nodes are named by their GML ids", file=sys.stderr)
+        if str(path) not in _GML_WARNED:  # once per file: commands such as compare load a graph twice
+            _GML_WARNED.add(str(path))
+            print(
+                f"resgame: warning: graph file {str(path)!r}: {exc}; nodes are named by their GML ids", file=sys.stderr
+            )
         return g
 
 

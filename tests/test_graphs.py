@@ -52,14 +52,16 @@ def test_files_round_trip(tmp_path):
 def test_gml_with_repeated_or_missing_labels_is_read_by_ids(tmp_path, capsys):
     edges = ["edge [ source 0 target 1 ]", "edge [ source 1 target 2 ]", "edge [ source 2 target 0 ]"]
     edges.append("edge [ source 2 target 3 ]")
-    path = tmp_path / "zoo.gml"
     for labels, why in (("abac", "label 'a' is duplicated"), ("abc", "#3 has no 'label'")):
         nodes = [f'node [ id {i} label "{x}" ]' for i, x in enumerate(labels)]
         nodes += [f"node [ id {i} ]" for i in range(len(labels), 4)]
+        path = tmp_path / f"zoo-{labels}.gml"
         path.write_text("graph [\n" + "\n".join(nodes + edges) + "\n]\n")
-        net = load_graph(path)
-        assert net.labels == (0, 1, 2, 3) and net.m == 4
-        assert why in capsys.readouterr().err
+        for _ in range(2):
+            net = load_graph(path)
+            assert net.labels == (0, 1, 2, 3) and net.m == 4
+        assert capsys.readouterr().err.count(why) == 1  # once per file
+    path = tmp_path / "petersen.gml"
     nx.write_gml(nx.petersen_graph(), path)  # unique labels: named by them, no warning
     assert load_graph(path).n == 10 and capsys.readouterr().err == ""
 
