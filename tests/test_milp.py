@@ -385,3 +385,49 @@ def test_pool_turns_give_each_level_its_share_at_submission(monkeypatch):
     shares.clear()
     list(engine._run_in_pool(AtOnce(), 2, net, [2, 1], False, states, run_args))
     assert shares == [(2, None), (1, None)]
+
+
+def test_local_candidate_meets_every_pooled_row_or_gives_none():
+    """levels._local_candidate proposes only attacks of exactly lb edges that meet every pooled
+    row τ times, and None when no set of lb edges does (brute force over all sets); it finds
+    most of the feasible ones."""
+    from itertools import combinations
+    from types import SimpleNamespace
+
+    from resgame_milp.matrix.milp.levels import _local_candidate
+    from resgame_milp.matrix.milp.symmetry import OrbitPool
+
+    rng = random.Random(5)
+    found = feasible = 0
+    for _ in range(150):
+        m = rng.randint(6, 11)
+        pool = OrbitPool(np.arange(m)[None, :], m)
+        for _ in range(rng.randint(1, 12)):
+            pool.add(np.array(sorted(rng.sample(range(m), rng.randint(2, m))), dtype=np.int32))
+        tau, lb = rng.randint(1, 3), rng.randint(1, m - 1)
+        ctx = SimpleNamespace(eg=SimpleNamespace(m=m), orbit=pool, k=2, tau=tau)
+        inc = pool.incidence()
+        exists = any((inc[:, list(c)].sum(axis=1) >= tau).all() for c in combinations(range(m), lb))
+        start = None if rng.random() < 0.5 else np.array([rng.random() < 0.5 for _ in range(m)])
+        y = _local_candidate(ctx, lb, start, 200)
+        feasible += exists
+        if y is None:
+            continue
+        assert exists and int(y.sum()) == lb and (inc @ y >= tau).all()
+        found += 1
+    assert feasible > 30 and found >= 0.8 * feasible, (found, feasible)
+
+
+def test_local_search_settles_targets_and_the_matrix_stays_exact():
+    """With the HiGHS master path (no bitmask master), the local search proposes candidates on
+    these graphs, and every matrix equals enumeration."""
+    opts = EngineOptions(small_master_edges=0)
+    used = 0
+    nets = small_networks(91, 30, max_nodes=8, max_edges=14)
+    nets += [load_graph(s) for s in ["petersen", "grid:3x4", "complete:5", "hypercube:3"]]
+    for net in nets:
+        res = milp_matrix(net, options=opts)
+        assert (res.values == enumerate_matrix(net).values).all(), net.edges
+        validate_matrix(res, require_witnesses=True)
+        used += sum(level["local"] for level in res.stats["levels"])
+    assert used > 0

@@ -190,6 +190,11 @@ VARIANTS = [
     {"more_minimal": False},
     {"small_master_edges": 64},  # the bitmask master (the default on these graphs)
     {"small_master_edges": 64, "small_master_nodes": 3},  # gives up almost at once
+    # every candidate from the integer master (no local search), also with orbital B&B; and a
+    # local search of one move, which mostly misses
+    {"local_steps": 0},
+    {"local_steps": 0, "orbital_min_group": 2, "mip_first_seconds": 0.0},
+    {"local_steps": 1},
 ]
 
 
@@ -263,7 +268,8 @@ def test_no_time_gives_the_identity_only():
 
 
 def test_orbital_search_is_exercised():
-    opts = EngineOptions(small_master_edges=0, orbital_min_group=2, mip_first_seconds=0.0)
+    # (without the local search, which would settle most of these targets before a master)
+    opts = EngineOptions(small_master_edges=0, orbital_min_group=2, mip_first_seconds=0.0, local_steps=0)
     total = dropped = 0
     for spec in ["petersen", "hypercube:3", "complete:5", "cycle:8", "grid:3x3"]:
         net = load_graph(spec)

@@ -515,7 +515,7 @@ def _run_stats(
         {k: st["stats"][k] for k in ("master", "lp", "separations", "augment", "seconds")}
         | {
             k: st["stats"].get(k, 0)
-            for k in ("exact_lp", "extensions", "automorphisms", "orbital_nodes", "small_master")
+            for k in ("exact_lp", "extensions", "automorphisms", "orbital_nodes", "small_master", "local")
         }
         | {"alpha": list(st["alpha"]), "done": st["done"], "certificates": len(st["pool"])}
         | {"column0": st["stats"].get("column0", "partition" if st["t"] == 0 else "")}

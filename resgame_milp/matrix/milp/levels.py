@@ -1030,6 +1030,54 @@ def _extend_previous(ctx: _Target, lb: int, tries: int = 6) -> str | None:
     return None
 
 
+def _local_candidate(ctx: _Target, lb: int, start: np.ndarray | None, steps: int) -> np.ndarray | None:
+    """An attack of exactly lb edges that meets every pooled row τ times, found by a swap local
+    search, or None. α_t(τ) ≥ lb is proven, so such an attack is an optimal solution of the
+    integer master (any subset of size lb that is feasible for the pooled rows is one): it is
+    checked exactly like a master solution, at a fraction of a HiGHS solve's cost. The search
+    only ever proposes; a None sends the target to the master, which decides.
+
+    Moves swap one attacked edge i for one unattacked edge j. With s_r = τ − (row r's hits), the
+    total deficit Σ_r max(0, s_r) changes by P_i − Q_j − T_ij, where P_i counts the rows through
+    i with s_r ≥ 0 (they lose a hit they need), Q_j those through j with s_r ≥ 1 (they gain one
+    they need) and T_ij the rows with s_r = 0 through both (they lose and gain). The best move
+    not undoing one of the last few is taken (min-conflicts with a short tabu list).
+    """
+    m = ctx.eg.m
+    if not ctx.orbit.rows or not 0 < lb < m:
+        return None
+    inc = ctx.orbit.incidence()
+    rng = np.random.default_rng(1_000_003 * ctx.k + ctx.tau + 7919 * lb)
+    y = np.zeros(m, dtype=bool)
+    if start is not None:
+        y[np.flatnonzero(start)[:lb]] = True
+    while y.sum() < lb:  # fill up with the edges on the most rows short of τ
+        short = (inc @ y) < ctx.tau
+        score = inc[short].sum(axis=0) + rng.random(m) * 0.5
+        score[y] = -np.inf
+        y[int(np.argmax(score))] = True
+    tabu = np.full(m, -1)
+    for step in range(steps):
+        slack = ctx.tau - inc @ y
+        if slack.max() <= 0:
+            return y
+        need, short, tight = slack >= 0, slack >= 1, slack == 0
+        inside, outside = np.flatnonzero(y), np.flatnonzero(~y)
+        p_i = need @ inc[:, inside]
+        q_j = short @ inc[:, outside]
+        t_ij = inc[tight][:, inside].T @ inc[tight][:, outside]
+        delta = p_i[:, None] - q_j[None, :] - t_ij + rng.random(t_ij.shape) * 0.01
+        delta[tabu[inside] > step, :] = np.inf
+        delta[:, tabu[outside] > step] = np.inf
+        if not np.isfinite(delta).any():
+            return None
+        a, b = np.unravel_index(int(np.argmin(delta)), delta.shape)
+        i, j = int(inside[a]), int(outside[b])
+        y[i], y[j] = False, True
+        tabu[i] = tabu[j] = step + 3
+    return None
+
+
 class _NodeLP:
     """The master LP of the orbital search over a working subset of the pooled rows.
 
@@ -1201,6 +1249,9 @@ def _solve_tau(
     use_orbital = False
     # HiGHS's seconds on the current lb, and the lb at which orbital B&B gave up (if any)
     mip_spent, mip_lb, gave_up_lb = 0.0, lb, -1
+    # the local search's start (the last candidate that failed) and its misses on this lb
+    last: np.ndarray | None = None
+    local_misses = 0
     while True:
         if lb > m:
             state["done"] = True
@@ -1208,7 +1259,7 @@ def _solve_tau(
         if lb > limit:
             return _pause(state, tau, lb)
         if lb != mip_lb:
-            mip_spent, mip_lb = 0.0, lb
+            mip_spent, mip_lb, local_misses = 0.0, lb, 0
         master.set_targets(tau, lb)
         if not tried_extend:
             tried_extend = True
@@ -1237,6 +1288,21 @@ def _solve_tau(
                     return ctx.accept_hint()
                 continue
             gave_up_lb = lb
+        if options.local_steps and exact_done and local_misses < 2:
+            # a cheap proposal first: most master solves only find a candidate that then fails
+            cand = _local_candidate(ctx, lb, last, options.local_steps)
+            if cand is None:
+                local_misses += 1
+            else:
+                stats["local"] = stats.get("local", 0) + 1
+                try:
+                    restore = _check_attack(ctx, cand, extra=True)
+                except _OutOfTime:
+                    return _pause(state, tau, lb)
+                if restore is not None:
+                    return _accept(state, np.flatnonzero(cand).tolist(), np.flatnonzero(restore).tolist(), m)
+                last = cand
+                continue
         # HiGHS first, for options.mip_first_seconds in all on this lb (one long solve or many short
         # re-solves that each find a candidate that fails); then a symmetric proof goes to
         # orbital B&B
@@ -1269,6 +1335,7 @@ def _solve_tau(
             return _pause(state, tau, lb)
         if restore is not None:
             return _accept(state, np.flatnonzero(attacked).tolist(), np.flatnonzero(restore).tolist(), m)
+        last, local_misses = attacked, 0
         use_orbital = out_of_budget and size == lb
         if not exact_done:
             # the master's first candidate failed: α_t(τ) may exceed lb, so tighten the LP first
