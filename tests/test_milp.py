@@ -388,32 +388,30 @@ def test_pool_turns_give_each_level_its_share_at_submission(monkeypatch):
 
 
 def test_local_candidate_meets_every_pooled_row_or_gives_none():
-    """levels._local_candidate proposes only attacks of exactly lb edges that meet every pooled
+    """levels.local_candidate proposes only attacks of exactly lb edges that meet every pooled
     row τ times, and None when no set of lb edges does (brute force over all sets); it finds
     most of the feasible ones."""
     from itertools import combinations
-    from types import SimpleNamespace
 
-    from resgame_milp.matrix.milp.levels import _local_candidate
-    from resgame_milp.matrix.milp.symmetry import OrbitPool
+    from resgame_milp.matrix.milp.levels import local_candidate
 
     rng = random.Random(5)
     found = feasible = 0
     for _ in range(150):
         m = rng.randint(6, 11)
-        pool = OrbitPool(np.arange(m)[None, :], m)
-        for _ in range(rng.randint(1, 12)):
-            pool.add(np.array(sorted(rng.sample(range(m), rng.randint(2, m))), dtype=np.int32))
+        inc = np.zeros((rng.randint(1, 12), m))
+        for row in inc:
+            row[rng.sample(range(m), rng.randint(2, m))] = 1.0
+        allowed = np.array([rng.random() < 0.85 for _ in range(m)])  # protected edges: never attacked
         tau, lb = rng.randint(1, 3), rng.randint(1, m - 1)
-        ctx = SimpleNamespace(eg=SimpleNamespace(m=m), orbit=pool, k=2, tau=tau)
-        inc = pool.incidence()
-        exists = any((inc[:, list(c)].sum(axis=1) >= tau).all() for c in combinations(range(m), lb))
+        sets = combinations(np.flatnonzero(allowed).tolist(), lb)
+        exists = any((inc[:, list(c)].sum(axis=1) >= tau).all() for c in sets)
         start = None if rng.random() < 0.5 else np.array([rng.random() < 0.5 for _ in range(m)])
-        y = _local_candidate(ctx, lb, start, 200)
+        y = local_candidate(inc, tau, lb, start, 200, seed=rng.randrange(100), allowed=allowed)
         feasible += exists
         if y is None:
             continue
-        assert exists and int(y.sum()) == lb and (inc @ y >= tau).all()
+        assert exists and int(y.sum()) == lb and (inc @ y >= tau).all() and not (y & ~allowed).any()
         found += 1
     assert feasible > 30 and found >= 0.8 * feasible, (found, feasible)
 

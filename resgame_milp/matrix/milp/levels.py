@@ -1030,12 +1030,22 @@ def _extend_previous(ctx: _Target, lb: int, tries: int = 6) -> str | None:
     return None
 
 
-def _local_candidate(ctx: _Target, lb: int, start: np.ndarray | None, steps: int) -> np.ndarray | None:
-    """An attack of exactly lb edges that meets every pooled row τ times, found by a swap local
-    search, or None. α_t(τ) ≥ lb is proven, so such an attack is an optimal solution of the
-    integer master (any subset of size lb that is feasible for the pooled rows is one): it is
-    checked exactly like a master solution, at a fraction of a HiGHS solve's cost. The search
-    only ever proposes; a None sends the target to the master, which decides.
+def local_candidate(
+    inc: np.ndarray,
+    tau: int,
+    lb: int,
+    start: np.ndarray | None,
+    steps: int,
+    seed: int,
+    allowed: np.ndarray | None = None,
+) -> np.ndarray | None:
+    """An attack of exactly lb edges (among the ``allowed`` ones) that meets every row of the
+    0/1 matrix ``inc`` (the pooled certificates) τ times, found by a swap local search, or None.
+
+    When α_t(τ) ≥ lb is proven, such an attack is an optimal solution of the integer master (any
+    set of lb edges feasible for the pooled rows is one), so it is checked exactly like a master
+    solution, at a fraction of a HiGHS solve's cost. The search only ever proposes; a None sends
+    the target to the master, which decides.
 
     Moves swap one attacked edge i for one unattacked edge j. With s_r = τ − (row r's hits), the
     total deficit Σ_r max(0, s_r) changes by P_i − Q_j − T_ij, where P_i counts the rows through
@@ -1043,26 +1053,28 @@ def _local_candidate(ctx: _Target, lb: int, start: np.ndarray | None, steps: int
     they need) and T_ij the rows with s_r = 0 through both (they lose and gain). The best move
     not undoing one of the last few is taken (min-conflicts with a short tabu list).
     """
-    m = ctx.eg.m
-    if not ctx.orbit.rows or not 0 < lb < m:
+    m = inc.shape[1]
+    ok = np.ones(m, dtype=bool) if allowed is None else np.asarray(allowed, dtype=bool)
+    if not inc.shape[0] or not 0 < lb < int(ok.sum()):
         return None
-    inc = ctx.orbit.incidence()
-    rng = np.random.default_rng(1_000_003 * ctx.k + ctx.tau + 7919 * lb)
+    rng = np.random.default_rng(seed)
     y = np.zeros(m, dtype=bool)
     if start is not None:
-        y[np.flatnonzero(start)[:lb]] = True
+        y[np.flatnonzero(np.asarray(start, dtype=bool) & ok)[:lb]] = True
     while y.sum() < lb:  # fill up with the edges on the most rows short of τ
-        short = (inc @ y) < ctx.tau
+        short = (inc @ y) < tau
         score = inc[short].sum(axis=0) + rng.random(m) * 0.5
-        score[y] = -np.inf
+        score[y | ~ok] = -np.inf
         y[int(np.argmax(score))] = True
     tabu = np.full(m, -1)
     for step in range(steps):
-        slack = ctx.tau - inc @ y
+        slack = tau - inc @ y
         if slack.max() <= 0:
             return y
         need, short, tight = slack >= 0, slack >= 1, slack == 0
-        inside, outside = np.flatnonzero(y), np.flatnonzero(~y)
+        inside, outside = np.flatnonzero(y), np.flatnonzero(~y & ok)
+        if not outside.size:
+            return None
         p_i = need @ inc[:, inside]
         q_j = short @ inc[:, outside]
         t_ij = inc[tight][:, inside].T @ inc[tight][:, outside]
@@ -1290,7 +1302,8 @@ def _solve_tau(
             gave_up_lb = lb
         if options.local_steps and exact_done and local_misses < 2:
             # a cheap proposal first: most master solves only find a candidate that then fails
-            cand = _local_candidate(ctx, lb, last, options.local_steps)
+            seed = 1_000_003 * k + tau + 7919 * lb
+            cand = local_candidate(orbit.incidence(), tau, lb, last, options.local_steps, seed)
             if cand is None:
                 local_misses += 1
             else:

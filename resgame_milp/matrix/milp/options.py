@@ -61,7 +61,7 @@ class EngineOptions:
     #: re-solves, before the orbital one takes over (K7 level 2: 11 s before, 2.2 s with it).
     mip_first_seconds: float = 0.3
     #: Before an integer master solve, look for an attack of lb edges that meets every pooled
-    #: row by a swap local search of at most this many moves (levels._local_candidate; 0 = off).
+    #: row by a swap local search of at most this many moves (levels.local_candidate; 0 = off).
     #: It is checked exactly like a master solution; after two misses on one lb the master decides.
     local_steps: int = 200
     #: Run that exact LP phase before the first integer master when the primal heuristic fails.
