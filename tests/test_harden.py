@@ -17,6 +17,7 @@ from resgame_milp.graphs import as_network, load_graph
 from resgame_milp.harden import _add_upper, _coarse_upper, _protect_upper, harden, profile_of
 from resgame_milp.matrix import lambda_hat_matrix, protected_lambda_hat_matrix
 from resgame_milp.matrix.enumeration import enumerate_matrix
+from resgame_milp.matrix.milp import EngineOptions
 from resgame_milp.matrix.milp.protected import protected_matrix
 from resgame_milp.matrix.result import from_json, validate_matrix
 from resgame_milp.scenarios import MODELS_DIR, load_scenario
@@ -57,13 +58,17 @@ def test_protected_enumeration_is_the_definition():
         assert np.array_equal(got.values, definition_matrix(net, p)), (net.edges, p)
 
 
-def test_protected_milp_equals_enumeration_on_random_graphs():
-    """Trees, cycles, complete graphs, bridged blocks and G(n, m), random protected sets."""
+@pytest.mark.parametrize("local_steps", [EngineOptions().local_steps, 0])
+def test_protected_milp_equals_enumeration_on_random_graphs(local_steps):
+    """Trees, cycles, complete graphs, bridged blocks and G(n, m), random protected sets; with
+    the local search before the master (the default) and without it."""
     seen = set()
+    local = 0
     for net, p in _random_cases(5, 70, 12):
         seen.add("tree" if net.m == net.n - 1 else "other")
         want = enumerate_matrix(net, protected=p)
-        got = protected_matrix(net, p)
+        got = protected_matrix(net, p, options=EngineOptions(local_steps=local_steps))
+        local += sum(level["local"] for level in got.stats["levels"])
         validate_matrix(got, require_witnesses=True)
         assert got.is_exact and got.max_attack == net.m - len(p)
         assert np.array_equal(got.values, want.values), (net.edges, p)
@@ -71,6 +76,7 @@ def test_protected_milp_equals_enumeration_on_random_graphs():
             for d in range(a + 1):
                 assert not set(got.witness(a, d)[0]) & set(p)
     assert seen == {"tree", "other"}
+    assert (local > 0) == (local_steps > 0)
 
 
 def test_protected_milp_reusing_the_parent_staircases_equals_enumeration():

@@ -30,7 +30,9 @@ from ...graphs import Network
 from ..result import OPTIMAL, LambdaHatMatrix
 from .graphops import EdgeGraph
 from .highs import INFEASIBLE, CoverMaster
-from .levels import _remaining, exact_restore, fill_column0, minimalise, new_level_state
+from .levels import _remaining, exact_restore, fill_column0, local_candidate, minimalise, new_level_state
+from .options import DEFAULT, EngineOptions
+from .symmetry import OrbitPool
 
 
 def column0_contracted(eg: EdgeGraph, shield: np.ndarray, state: dict[str, Any]) -> bool:
@@ -111,6 +113,7 @@ def solve_protected_level(
     deadline: float | None,
     parent: list[tuple[int, tuple[int, ...] | None]] | None = None,
     perms: np.ndarray | None = None,
+    local_steps: int = DEFAULT.local_steps,
 ) -> None:
     """Level t with the edges in ``shield`` unattackable (mutates ``state``, the format of
     :func:`.levels.new_level_state`; "pending" keeps a proven lower bound when time runs out).
@@ -134,6 +137,9 @@ def solve_protected_level(
         return
     master = CoverMaster(eg.m)
     master.set_fixings(np.zeros(0, dtype=np.int64), np.flatnonzero(shield))
+    rows = OrbitPool(np.arange(eg.m)[None, :], eg.m)  # the pooled rows as a 0/1 matrix, for the local search
+    for cert in state["pool"]:
+        rows.add(np.asarray(cert, dtype=np.int32))
     try:
         while len(state["alpha"]) < tau_max:
             tau = len(state["alpha"]) + 1
@@ -164,28 +170,42 @@ def solve_protected_level(
                         stats["reused"] = stats.get("reused", 0) + 1
                         continue
             master.set_targets(tau, lb)
+            last: np.ndarray | None = None  # the last candidate that failed, and local misses on lb
+            misses = 0
             while True:
                 rem = _remaining(deadline)
                 if rem is not None and rem <= 0:
                     state["pending"] = {"tau": tau, "lower": lb}
                     return
-                sol = master.solve(True, rem)
-                stats["master"] += 1
-                if sol.status == INFEASIBLE:  # cannot happen for τ ≤ τ_max: a bug, never a silent value
-                    raise RuntimeError(
-                        f"protected level {t}: no attack forces {tau} restorations, but τ_max = {tau_max}"
-                    )
-                if sol.status != OPTIMAL:
-                    bound = sol.bound if math.isfinite(sol.bound) else lb
-                    state["pending"] = {"tau": tau, "lower": max(lb, math.ceil(bound - 1e-6))}
-                    return
-                attacked = (sol.x > 0.5) & free
+                attacked = None
+                if local_steps and misses < 2:
+                    # lb is proven, so lb free edges meeting every pooled row are an optimal
+                    # master solution (levels.local_candidate); checked exactly below
+                    seed = 1_000_003 * k + tau + 7919 * lb
+                    attacked = local_candidate(rows.incidence(), tau, lb, last, local_steps, seed, allowed=free)
+                    misses += attacked is None
+                    stats["local"] = stats.get("local", 0) + (attacked is not None)
+                if attacked is None:
+                    sol = master.solve(True, rem)
+                    stats["master"] += 1
+                    if sol.status == INFEASIBLE:  # cannot happen for τ ≤ τ_max: a bug, never a silent value
+                        raise RuntimeError(
+                            f"protected level {t}: no attack forces {tau} restorations, but τ_max = {tau_max}"
+                        )
+                    if sol.status != OPTIMAL:
+                        bound = sol.bound if math.isfinite(sol.bound) else lb
+                        state["pending"] = {"tau": tau, "lower": max(lb, math.ceil(bound - 1e-6))}
+                        return
+                    attacked = (sol.x > 0.5) & free
+                    if int(attacked.sum()) > lb:  # the master's optimum is a proven lower bound
+                        lb = int(attacked.sum())
+                    misses = 0
                 status, rho, rmask, _ = exact_restore(eg, attacked, k, state["cuts"], deadline, stats)
                 stats["separations"] += 1
                 if status != OPTIMAL:
-                    state["pending"] = {"tau": tau, "lower": max(lb, round(sol.objective))}
+                    state["pending"] = {"tau": tau, "lower": lb}
                     return
-                if rho >= tau:  # the master is a relaxation, so its optimum is α_t^P(τ)
+                if rho >= tau:  # of lb edges, and lb is proven: α_t^P(τ)
                     att = np.flatnonzero(attacked).tolist()
                     state["alpha"], state["attack"], state["restore"] = (
                         [*state["alpha"], len(att)],
@@ -195,19 +215,26 @@ def solve_protected_level(
                     state["pending"] = None
                     break
                 # (E \ A) ∪ R is a k-certificate meeting A in ρ < τ edges: a violated row
-                cert = minimalise(eg, ~attacked | rmask, k, attacked)
-                state["pool"].append(np.flatnonzero(cert).tolist())
-                master.add([np.flatnonzero(cert).astype(np.int32)])
+                cert = np.flatnonzero(minimalise(eg, ~attacked | rmask, k, attacked)).astype(np.int32)
+                state["pool"].append(cert.tolist())
+                master.add([cert])
+                rows.add(cert)
+                last = attacked
         state["done"] = True
     finally:
         stats["seconds"] = stats.get("seconds", 0.0) + time.perf_counter() - t0
 
 
 def protected_matrix(
-    net: Network, protected: tuple[int, ...], time_limit: float | None = None, base: LambdaHatMatrix | None = None
+    net: Network,
+    protected: tuple[int, ...],
+    time_limit: float | None = None,
+    base: LambdaHatMatrix | None = None,
+    options: EngineOptions = DEFAULT,
 ) -> LambdaHatMatrix:
     """Exact λ̂_G with the edges ``protected`` unattackable, rows m^A = 0..|E| − |P|, witnesses
-    for every exact entry (their attacks avoid P); bounds and status "time_limit" otherwise."""
+    for every exact entry (their attacks avoid P); bounds and status "time_limit" otherwise.
+    Of ``options`` only ``local_steps`` applies here."""
     from . import assemble
 
     t0 = time.perf_counter()
@@ -228,7 +255,7 @@ def protected_matrix(
     for t in range(lam):
         st = new_level_state(t)
         parent = parent_staircase(base, t) if use_base and t > 0 else None  # level 0: the DP is faster
-        solve_protected_level(eg, t, shield, st, deadline, parent, perms)
+        solve_protected_level(eg, t, shield, st, deadline, parent, perms, options.local_steps)
         states.append(st)
     lower, upper, status, table, _, skipped = assemble(net, states, lam, top + 1, deadline, avoid=set(protected))
     stats = {
@@ -239,6 +266,7 @@ def protected_matrix(
                 "alpha": list(st["alpha"]),
                 "done": st["done"],
                 "master": st["stats"]["master"],
+                "local": st["stats"].get("local", 0),
                 "reused": st["stats"].get("reused", 0),
             }
             for st in states
