@@ -1038,9 +1038,11 @@ def local_candidate(
     steps: int,
     seed: int,
     allowed: np.ndarray | None = None,
+    deadline: float | None = None,
 ) -> np.ndarray | None:
     """An attack of exactly lb edges (among the ``allowed`` ones) that meets every row of the
-    0/1 matrix ``inc`` (the pooled certificates) τ times, found by a swap local search, or None.
+    0/1 matrix ``inc`` (the pooled certificates) τ times, found by a swap local search, or None
+    (also once ``deadline`` has passed: a move costs rows × M, milliseconds on large graphs).
 
     When α_t(τ) ≥ lb is proven, such an attack is an optimal solution of the integer master (any
     set of lb edges feasible for the pooled rows is one), so it is checked exactly like a master
@@ -1071,6 +1073,8 @@ def local_candidate(
         slack = tau - inc @ y
         if slack.max() <= 0:
             return y
+        if deadline is not None and time.time() > deadline:
+            return None
         need, short, tight = slack >= 0, slack >= 1, slack == 0
         inside, outside = np.flatnonzero(y), np.flatnonzero(~y & ok)
         if not outside.size:
@@ -1303,7 +1307,7 @@ def _solve_tau(
         if options.local_steps and exact_done and local_misses < 2:
             # a cheap proposal first: most master solves only find a candidate that then fails
             seed = 1_000_003 * k + tau + 7919 * lb
-            cand = local_candidate(orbit.incidence(), tau, lb, last, options.local_steps, seed)
+            cand = local_candidate(orbit.incidence(), tau, lb, last, options.local_steps, seed, deadline=deadline)
             if cand is None:
                 local_misses += 1
             else:

@@ -182,7 +182,8 @@ def solve_protected_level(
                     # lb is proven, so lb free edges meeting every pooled row are an optimal
                     # master solution (levels.local_candidate); checked exactly below
                     seed = 1_000_003 * k + tau + 7919 * lb
-                    attacked = local_candidate(rows.incidence(), tau, lb, last, local_steps, seed, allowed=free)
+                    inc = rows.incidence()
+                    attacked = local_candidate(inc, tau, lb, last, local_steps, seed, allowed=free, deadline=deadline)
                     misses += attacked is None
                     stats["local"] = stats.get("local", 0) + (attacked is not None)
                 if attacked is None:
