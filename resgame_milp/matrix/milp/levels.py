@@ -1251,7 +1251,8 @@ def _solve_tau(
     ctx = _Target(eg, k, tau, state, master, orbit, deadline, stats, augment, hint_ub, hint["attack"], options, limit)
     if lb >= hint_ub:
         return ctx.accept_hint()
-    # (highspy only: with --solver NAME every master goes to that solver, as asked)
+    # (highspy only: with --solver NAME every master goes to that solver, as asked; the local
+    # search below only proposes candidates, which are checked exactly either way)
     if m <= options.small_master_edges and isinstance(master, CoverMaster) and not stats.get("small_master_gave_up"):
         stop, lb = _small_master(ctx, lb)
         if stop is not None:
