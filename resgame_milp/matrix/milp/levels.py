@@ -934,6 +934,19 @@ def _check_attack(ctx: _Target, attacked: np.ndarray, extra: bool = False) -> np
     return None
 
 
+def _settle(ctx: _Target, attacked: np.ndarray, lb: int) -> str | None:
+    """Check a candidate of lb edges (lb proven) exactly: "optimal" when it forces τ
+    restorations (then α_t(τ) = lb, recorded), "time_limit" at the deadline (lb kept), None
+    when it fails (its violated rows are pooled)."""
+    try:
+        restore = _check_attack(ctx, attacked, extra=True)
+    except _OutOfTime:
+        return _pause(ctx.state, ctx.tau, lb)
+    if restore is None:
+        return None
+    return _accept(ctx.state, np.flatnonzero(attacked).tolist(), np.flatnonzero(restore).tolist(), ctx.eg.m)
+
+
 def _more_minimal(ctx: _Target, superset: np.ndarray, attacked: np.ndarray) -> None:
     """Pool up to options.extra_certs more minimal certificates inside ``superset``, a certificate that
     the attack meets fewer than τ times: every subset of it is violated by the attack too,
@@ -1313,12 +1326,9 @@ def _solve_tau(
                 local_misses += 1
             else:
                 stats["local"] = stats.get("local", 0) + 1
-                try:
-                    restore = _check_attack(ctx, cand, extra=True)
-                except _OutOfTime:
-                    return _pause(state, tau, lb)
-                if restore is not None:
-                    return _accept(state, np.flatnonzero(cand).tolist(), np.flatnonzero(restore).tolist(), m)
+                stop = _settle(ctx, cand, lb)
+                if stop is not None:
+                    return stop
                 last = cand
                 continue
         # HiGHS first, for options.mip_first_seconds in all on this lb (one long solve or many short
@@ -1347,12 +1357,9 @@ def _solve_tau(
         lb = max(lb, size)
         if lb >= hint_ub:
             return ctx.accept_hint()
-        try:
-            restore = _check_attack(ctx, attacked, extra=True)
-        except _OutOfTime:
-            return _pause(state, tau, lb)
-        if restore is not None:
-            return _accept(state, np.flatnonzero(attacked).tolist(), np.flatnonzero(restore).tolist(), m)
+        stop = _settle(ctx, attacked, lb)
+        if stop is not None:
+            return stop
         last, local_misses = attacked, 0
         use_orbital = out_of_budget and size == lb
         if not exact_done:
