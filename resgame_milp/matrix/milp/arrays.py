@@ -48,21 +48,24 @@ class ArrayMILP:
         return int(self.row_lower.size)
 
 
+def row_matrix(m: int, rows: Sequence[np.ndarray]) -> csr_matrix:
+    """The 0/1 matrix (len(rows) × m) with row j's ones at the indices ``rows[j]``."""
+    indptr = np.zeros(len(rows) + 1, dtype=np.int64)
+    np.cumsum([len(r) for r in rows], out=indptr[1:])
+    index = np.concatenate([np.asarray(r, dtype=np.int64) for r in rows]) if rows else np.zeros(0, dtype=np.int64)
+    return csr_matrix((np.ones(index.size), index, indptr), shape=(len(rows), m))
+
+
 def covering_model(
     m: int, rows: Sequence[np.ndarray], rhs: Sequence[float] | np.ndarray, cost: np.ndarray | None = None
 ) -> ArrayMILP:
     """min Σ c_i x_i  s.t.  Σ_{i ∈ rows[j]} x_i ≥ rhs[j],  x ∈ {0, 1}^m (c = 1 unless ``cost``)."""
-    lengths = np.array([len(r) for r in rows], dtype=np.int64)
-    indptr = np.zeros(len(rows) + 1, dtype=np.int64)
-    np.cumsum(lengths, out=indptr[1:])
-    index = np.concatenate([np.asarray(r, dtype=np.int64) for r in rows]) if rows else np.zeros(0, dtype=np.int64)
-    matrix = csr_matrix((np.ones(index.size), index, indptr), shape=(len(rows), m))
     return ArrayMILP(
         cost=np.ones(m) if cost is None else np.asarray(cost, dtype=float),
         lower=np.zeros(m),
         upper=np.ones(m),
         integer=np.ones(m, dtype=bool),
-        matrix=matrix,
+        matrix=row_matrix(m, rows),
         row_lower=np.asarray(rhs, dtype=float),
         row_upper=np.full(len(rows), INF),
     )

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import highspy
 import numpy as np
 
-from .arrays import ArrayMILP, covering_model, kcut_model, kcut_partition, kcut_start
+from .arrays import ArrayMILP, covering_model, kcut_model, kcut_partition, kcut_start, row_matrix
 from .cover_bb import min_cover
 from .options import DEFAULT
 from .reductions import ChainKernel
@@ -92,16 +92,6 @@ class Solve:
     x: np.ndarray
 
 
-def _rows_arrays(rows: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
-    starts = np.zeros(len(rows), dtype=np.int32)
-    if rows:
-        starts[1:] = np.cumsum([len(r) for r in rows[:-1]])
-        index = np.concatenate(rows).astype(np.int32)
-    else:
-        index = np.zeros(0, dtype=np.int32)
-    return starts, index
-
-
 def highs_lp(milp: ArrayMILP) -> highspy.HighsLp:
     """The model of :mod:`.arrays` as a HiGHS LP (column-wise, in bulk)."""
     mat = milp.matrix.tocsc()
@@ -165,9 +155,10 @@ class CoverMaster:
         """Certificate rows Σ_{e∈S} y_e ≥ τ (their right-hand side follows :meth:`set_targets`)."""
         if not rows:
             return
-        starts, index = _rows_arrays(rows)
+        a = row_matrix(self.m, rows)
         k = len(rows)
-        self.h.addRows(k, np.full(k, self.tau), np.full(k, INF), index.size, starts, index, np.ones(index.size))
+        starts, index = a.indptr[:-1].astype(np.int32), a.indices.astype(np.int32)
+        self.h.addRows(k, np.full(k, self.tau), np.full(k, INF), index.size, starts, index, a.data)
         self.target_rows.extend(range(self.n_rows, self.n_rows + k))
         self.n_rows += k
 

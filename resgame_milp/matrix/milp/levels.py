@@ -984,12 +984,9 @@ def _small_master(ctx: _Target, lb: int) -> tuple[str | None, int]:
         lb = max(lb, int(got.sum()))
         if lb >= ctx.hint_ub:
             return ctx.accept_hint(), lb
-        try:
-            restore = _check_attack(ctx, got, extra=True)
-        except _OutOfTime:
-            return _pause(ctx.state, ctx.tau, lb), lb
-        if restore is not None:
-            return _accept(ctx.state, np.flatnonzero(got).tolist(), np.flatnonzero(restore).tolist(), m), lb
+        stop = _settle(ctx, got, lb)
+        if stop is not None:
+            return stop, lb
 
 
 def _extension_pairs(inc: np.ndarray, base: np.ndarray, tau: int, j: int) -> list[tuple[int, ...]]:
