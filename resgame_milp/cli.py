@@ -464,12 +464,14 @@ def _games_table(sim: Any, limit: int | None = None) -> str:
 
 
 def _consensus_lines(sim: Any) -> list[str]:
+    from .simulation import bound_text
+
     t = sim.consensus_time
     reached = f"{t:.4f}" if t is not None else f"not reached by t = {sim.simulated_until:.4f}"
     return [
         f"consensus time T* (ε = {sim.epsilon:g}): {reached}",
         f"attack-free consensus time:      {sim.consensus_time_attack_free:.4f}",
-        f"Proposition 4.1 bound:           {sim.consensus_time_bound:.4f}",
+        f"Proposition 4.1 bound:           {bound_text(sim.consensus_time_bound)}",
     ]
 
 
@@ -756,6 +758,8 @@ def cmd_compare(args: argparse.Namespace) -> int:
     if args.format == "json":
         _print_json({"scenario": scen.name, "topologies": [r.to_json() for r in results]})
         return 0
+    from .simulation import bound_text
+
     print(f"players of {scen.name}: " + ", ".join(f"{k} = {v:g}" for k, v in _player_summary(scen).items()))
     print(
         f"{'graph':22s} {'n':>4s} {'|E|':>4s} {'λ':>2s}  {'min cut for k = 2,3,..':24s} {'β^A*':>7s} {'β^D*':>7s} {'β^D_resp':>8s}  {'game 1':18s} {'T*':>8s} {'free':>7s} {'bound':>8s}"
@@ -768,7 +772,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
         print(
             f"{r.spec:22s} {r.network.n:4d} {r.network.m:4d} {r.lam:2d}  {cuts:24s} {_fmt_short(r.beta_a_critical):>7s} "
             f"{_fmt_short(r.beta_d_critical):>7s} {_fmt_short(r.beta_d_response):>8s}  {g1:18s} {t} "
-            f"{r.consensus_time_attack_free:7.3f} {r.consensus_time_bound:8.1f}"
+            f"{r.consensus_time_attack_free:7.3f} {bound_text(r.consensus_time_bound, '8.1f', '> 1e308'):>8s}"
         )
     by_rule: dict[str, list[str]] = {}
     for r in results:

@@ -18,12 +18,10 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
-
 from .graphs import Network, load_graph
 from .matrix.result import LambdaHatMatrix
-from .scenarios import Scenario
-from .simulation import simulate
+from .scenarios import Scenario, uniform_state
+from .simulation import finite_or_none, simulate
 from .thresholds import attack_threshold, critical_costs
 
 
@@ -61,7 +59,7 @@ class TopologyResult:
             "first_game": self.first_game,
             "consensus_time": self.consensus_time,
             "consensus_time_attack_free": self.consensus_time_attack_free,
-            "consensus_time_bound": self.consensus_time_bound,
+            "consensus_time_bound": finite_or_none(self.consensus_time_bound),
             "games": self.games,
         }
 
@@ -71,11 +69,7 @@ def initial_state(scen: Scenario, net: Network, own: Network, seed: int) -> tupl
     if net.key == own.key:
         return list(scen.x0), "the scenario's x0"
     lo, hi = min(scen.x0), max(scen.x0)
-    rng = np.random.default_rng(seed)
-    x = rng.uniform(lo, hi, net.n)
-    x[int(np.argmin(x))] = lo
-    x[int(np.argmax(x))] = hi
-    return [float(v) for v in x], f"seeded uniform draw on [{lo:g}, {hi:g}] (seed {seed}), extremes pinned"
+    return uniform_state(net.n, lo, hi, seed), f"seeded uniform draw on [{lo:g}, {hi:g}] (seed {seed}), extremes pinned"
 
 
 def min_cuts(column0: Sequence[int], lam: int) -> list[int]:

@@ -150,15 +150,88 @@ def proposition_41_bound(
     Returns 0 when V(x0) ≤ ε (x0 already in D_ε; the proposition assumes it is not). With link
     weights L is the weighted Laplacian: the proof only uses that exp(−γ^A L) is a stochastic
     matrix applied over the attack-free γ^A of every game, which holds for any weights ≥ 0.
+
+    The proof holds with any p ∈ (0, p̲] in place of p̲ (V(Px) ≤ (1 − p̲)V(x) ≤ (1 − p)V(x)), and a
+    smaller p gives a larger bound, so p may be a proven lower bound (:func:`mixing_lower_bound`):
+    on large or long graphs p̲ is far below what ``expm`` resolves (it would return 0 or a
+    rounding error). ``math.inf`` when the bound is beyond double precision.
     """
     x0 = validate_consensus_inputs(n, x0, epsilon)
     v0 = spread(x0)
     if v0 <= epsilon:
         return 0.0
-    p = expm(-attacker.gamma * laplacian(n, edges, weights))
-    p_low = float(np.max(np.min(p, axis=0)))
-    k_star = math.ceil((math.log(epsilon) - math.log(v0)) / math.log(1.0 - p_low))
+    log_p = mixing_lower_bound(n, edges, attacker.gamma, weights)
+    gap = math.log(v0) - math.log(epsilon)  # > 0
+    # k* = ⌈gap / −ln(1 − p)⌉. Since −ln(1 − p) ≥ p, ln(gap / p) ≥ ln k*, and the two agree to
+    # double precision once they are large (p is tiny): decided in logs, where p may underflow
+    log_k = math.log(gap) - log_p
+    if log_k > 690.0:  # k* alone is beyond 1e299
+        return math.inf
+    k_real = gap / -math.log1p(-math.exp(log_p))
+    k_star = math.ceil(k_real) if k_real < 2.0**52 else k_real
     return (attacker.beta * (attacker.gamma + gamma_defend) * k_star + attacker.kappa) / (attacker.beta - attacker.rho)
+
+
+#: Above this many agents, and whenever ``expm`` gives p̲ below RELIABLE_P, Proposition 4.1 uses
+#: the path bound of :func:`mixing_lower_bound` instead of a dense matrix exponential.
+DENSE_BOUND_UP_TO = 2000
+RELIABLE_P = 1e-6
+
+
+def mixing_lower_bound(n: int, edges: Sequence[Edge], gamma: float, weights: Sequence[float] | None = None) -> float:
+    """ln p with 0 < p ≤ p̲ = max_j min_i exp(−γL)_ij (Proposition 4.1), or −inf.
+
+    ``expm`` computes P = exp(−γL) with an absolute error near 1e-16 (P is stochastic), so its p̲
+    is used when it is at least RELIABLE_P (relative error ≤ 1e-10) and n ≤ DENSE_BOUND_UP_TO.
+    Otherwise a proven bound in logs: with c the largest weighted degree, B = cI − L ≥ 0
+    entrywise and P = e^{−γc} Σ_k γ^k B^k / k!. For i at distance d from j along edges of
+    positive weight (at least w each), (B^d)_ij ≥ w^d, so P_ij ≥ e^{−γc} f(d) with
+    f(d) = (γw)^d / d!. f is log-concave, so its minimum over d = 0..ecc(j) is min(1, f(ecc(j))),
+    and p̲ ≥ e^{−γc} min(1, f(ecc(j))) for every j; j is the candidate of smallest eccentricity
+    among a double sweep's ends and midpoints and a seeded sample (a centre gives the radius).
+    (The positive-weight edges connect G: see ``simulation.check_weights``; else −inf.)
+    """
+    if n <= DENSE_BOUND_UP_TO:
+        p_low = float(np.max(np.min(expm(-gamma * laplacian(n, edges, weights)), axis=0)))
+        if p_low >= RELIABLE_P:
+            return math.log(p_low)
+    from scipy.sparse.csgraph import shortest_path
+
+    w = np.ones(len(edges)) if weights is None else np.asarray(weights, dtype=float)
+    arr = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
+    degree = np.zeros(n)
+    np.add.at(degree, arr[:, 0], w)
+    np.add.at(degree, arr[:, 1], w)
+    keep = w > 0
+    if not keep.any():
+        return -math.inf
+    pos = arr[keep]
+    adj = csr_matrix((np.ones(2 * len(pos)), (np.r_[pos[:, 0], pos[:, 1]], np.r_[pos[:, 1], pos[:, 0]])), shape=(n, n))
+    # any j gives a valid bound; the best is a centre. Candidates: a double sweep's far ends and
+    # the nodes halfway between them along a shortest path, plus a seeded sample
+    dist0 = shortest_path(adj, unweighted=True, indices=[0])[0]
+    if not np.all(np.isfinite(dist0)):
+        return -math.inf
+    a = int(np.argmax(dist0))
+    dist_a, pred = shortest_path(adj, unweighted=True, indices=[a], return_predecessors=True)
+    b = int(np.argmax(dist_a[0]))
+    path = [b]
+    while path[-1] != a:
+        path.append(int(pred[0, path[-1]]))
+    rng = np.random.default_rng(0)
+    cands = {
+        path[len(path) // 2],
+        path[(len(path) - 1) // 2],
+        0,
+        a,
+        b,
+        *rng.choice(n, size=min(n, 24), replace=False).tolist(),
+    }
+    radius = int(min(shortest_path(adj, unweighted=True, indices=sorted(cands)).max(axis=1)))
+    c = float(degree.max())
+    gw = gamma * float(w[keep].min())
+    log_f = radius * math.log(gw) - math.lgamma(radius + 1)
+    return -gamma * c + min(0.0, log_f)
 
 
 def laplacian_sparse(n: int, edges: Sequence[Edge]) -> csr_matrix:

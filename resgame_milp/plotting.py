@@ -58,6 +58,12 @@ def _pyplot():  # noqa: ANN202 - matplotlib.pyplot
     return plt
 
 
+#: Up to this many agents each state gets its own line and legend entry; above, the figure
+#: shows the band between the largest and smallest state and SAMPLED_AGENTS of the states.
+LEGEND_AGENTS = 12
+SAMPLED_AGENTS = 20
+
+
 def simulation_figure(sim: SimulationResult, title: str = "", t_max: float | None = None):  # noqa: ANN201
     """States with attack (red) and recovery (green) intervals, energies, strategies and λ̂
     against time: the paper's Figs. 3–8."""
@@ -66,8 +72,18 @@ def simulation_figure(sim: SimulationResult, title: str = "", t_max: float | Non
     fig, axes = plt.subplots(4, 1, figsize=(8, 10), sharex=True, height_ratios=[3, 1.4, 1.4, 1.4])
     ax = axes[0]
     keep = sim.times <= t_end + 1e-12
-    for i in range(sim.states.shape[1]):
-        ax.plot(sim.times[keep], sim.states[keep, i], lw=1.2, label=f"x{i + 1}")
+    n = sim.states.shape[1]
+    if n <= LEGEND_AGENTS:
+        for i in range(n):
+            ax.plot(sim.times[keep], sim.states[keep, i], lw=1.2, label=f"x{i + 1}")
+    else:  # one line per agent would be an unreadable legend: the envelope, and a sample faintly
+        tk, xs = sim.times[keep], sim.states[keep]
+        ax.fill_between(tk, xs.min(axis=1), xs.max(axis=1), color="tab:blue", alpha=0.15, lw=0)
+        ax.plot(tk, xs.max(axis=1), color="tab:blue", lw=1.2, label=f"max and min over the {n} agents")
+        ax.plot(tk, xs.min(axis=1), color="tab:blue", lw=1.2)
+        for i in np.linspace(0, n - 1, SAMPLED_AGENTS).round().astype(int):
+            ax.plot(tk, xs[:, i], color="gray", lw=0.5, alpha=0.6)
+        ax.plot([], [], color="gray", lw=0.5, label=f"{SAMPLED_AGENTS} of the agents")
     for g in sim.games:
         if g.start > t_end:
             break

@@ -16,6 +16,7 @@ from typing import Any
 
 from .graphs import load_graph
 from .scenarios import load_scenario
+from .simulation import bound_text
 
 SCENARIOS = ("paper-fig1-set1", "paper-fig1-set2", "paper-path4", "paper-complete4")
 
@@ -110,12 +111,12 @@ def reproduce(out: Path, get_matrix: Callable[[Any], Any], run: Callable[[Any], 
             )
             t = f"{sim.consensus_time:.3f}" if sim.consensus_time is not None else "not reached"
             md.append(
-                f"| {name} | {t} | {sim.consensus_time_attack_free:.3f} | {sim.consensus_time_bound:.1f} | "
+                f"| {name} | {t} | {sim.consensus_time_attack_free:.3f} | {bound_text(sim.consensus_time_bound, '.1f')} | "
                 f"{len(sim.games)} | {_strategy_counts(sim)} | {PAPER_REPORTS[name]} |"
             )
             first = sim.games[0].result
             report.append(
-                f"{name:16s} T* = {t:>8s}  attack-free = {sim.consensus_time_attack_free:.3f}  bound = {sim.consensus_time_bound:8.1f}  "
+                f"{name:16s} T* = {t:>8s}  attack-free = {sim.consensus_time_attack_free:.3f}  bound = {bound_text(sim.consensus_time_bound, '8.1f'):>8s}  "
                 f"game 1: Comb. Str. {first.strategy} (m^A = {first.m_attack}, m^D = {first.m_recover})"
             )
         md += ["", "## Strategy maps (game 1; black lines in the PNGs are exact boundaries)", ""]

@@ -7,6 +7,7 @@ Format (keys follow the paper's symbols)::
     graph = "paper-fig1"          # named graph, or a file path relative to this file
     epsilon = 0.5                 # ε of the approximate consensus set D_ε
     x0 = [1, 2, -1, -2]           # initial states, one per node in sorted node order
+    # x0 = { seed = 0, low = -1, high = 1 }   # or a seeded uniform draw (large graphs)
     horizon = 10.0                # optional: simulate until this time (default: until T*)
 
     [attacker]                    # β^A, κ^A, ρ^A, γ^A
@@ -26,6 +27,11 @@ Format (keys follow the paper's symbols)::
     "1-3" = 0.0                   # (``resgame weights`` prints such a table)
 
 Unknown keys are errors (a typo must not silently fall back to a default).
+
+``x0`` as a table ``{ seed, low, high }`` (each optional: 0, −1, 1) draws one state per node of the
+scenario's graph, uniformly on [low, high] with the smallest drawn value set to low and the largest to
+high (:func:`uniform_state`), so the spread max − min, and with it whether x0 is already in D_ε, is
+the one written; ``resgame compare`` draws x0 for other graphs by the same function.
 """
 
 from __future__ import annotations
@@ -35,6 +41,8 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from .energy import PlayerParams
 from .errors import InputError
@@ -121,6 +129,47 @@ def _player(data: Any, role: str, where: str) -> PlayerParams:
         raise InputError(f"{where}: {exc}") from None
 
 
+_DRAW_KEYS = {"seed", "low", "high"}
+
+
+def uniform_state(n: int, low: float, high: float, seed: int) -> list[float]:
+    """n states drawn uniformly on [low, high] (numpy's default generator seeded with ``seed``),
+    the smallest then set to low and the largest to high, so that max − min = high − low exactly
+    (n ≥ 2). One rule for scenario files and for ``resgame compare`` on other graphs."""
+    x = np.random.default_rng(seed).uniform(low, high, n)
+    x[int(np.argmin(x))] = low
+    x[int(np.argmax(x))] = high
+    return [float(v) for v in x]
+
+
+def _initial_state(where: str, x0: Any, graph: str) -> list[float]:
+    """x0 as written (an array), or drawn for the graph's nodes (a table; see the module docstring)."""
+    if isinstance(x0, dict):
+        unknown = set(x0) - _DRAW_KEYS
+        if unknown:
+            raise InputError(f"{where}: unknown key(s) {sorted(unknown)} in x0; allowed: {sorted(_DRAW_KEYS)}")
+        seed = x0.get("seed", 0)
+        if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**63:
+            raise InputError(f"{where}: x0.seed must be an integer in [0, 2^63), got {seed!r}")
+        low, high = (_number(where, f"x0.{k}", x0.get(k, dflt)) for k, dflt in (("low", -1.0), ("high", 1.0)))
+        if not -MAX_STATE <= low < high <= MAX_STATE:
+            raise InputError(
+                f"{where}: x0 needs -{MAX_STATE:g} <= low < high <= {MAX_STATE:g}, got low = {low:g}, high = {high:g}"
+            )
+        from .graphs import load_graph
+
+        return uniform_state(load_graph(graph).n, low, high, seed)
+    if not isinstance(x0, list) or not x0:
+        raise InputError(
+            f"{where}: x0 must be a non-empty array of numbers or a table {{ seed, low, high }}, got {_toml_type(x0)}"
+        )
+    x0v = [_number(where, f"x0[{i}]", v) for i, v in enumerate(x0)]
+    big = next((i for i, v in enumerate(x0v) if abs(v) > MAX_STATE), None)
+    if big is not None:
+        raise InputError(f"{where}: x0[{big}] must be within ±{MAX_STATE:g}, got {x0v[big]:g}")
+    return x0v
+
+
 def scenario_path(spec: str | Path) -> Path:
     """A scenario file path, or the name of a file in ``models/`` (with or without .toml)."""
     path = Path(spec)
@@ -156,13 +205,7 @@ def load_scenario(spec: str | Path) -> Scenario:
     rel = path.parent / graph
     if rel.is_file():
         graph = str(rel)
-    x0 = data["x0"]
-    if not isinstance(x0, list) or not x0:
-        raise InputError(f"{where}: x0 must be a non-empty array of numbers, got {_toml_type(x0)}")
-    x0v = [_number(where, f"x0[{i}]", v) for i, v in enumerate(x0)]
-    big = next((i for i, v in enumerate(x0v) if abs(v) > MAX_STATE), None)
-    if big is not None:
-        raise InputError(f"{where}: x0[{big}] must be within ±{MAX_STATE:g}, got {x0v[big]:g}")
+    x0v = _initial_state(where, data["x0"], graph)
     horizon = data.get("horizon")
     if horizon is not None:
         horizon = _number(where, "horizon", horizon)

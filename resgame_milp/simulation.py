@@ -81,6 +81,20 @@ def check_weights(net: Any, weights: Sequence[float]) -> list[float]:
     return vals
 
 
+def finite_or_none(x: float | None) -> float | None:
+    """JSON has no infinity: a bound beyond double precision (Proposition 4.1 on a large or long
+    graph, consensus.proposition_41_bound) is written as null."""
+    return x if x is not None and math.isfinite(x) else None
+
+
+def bound_text(x: float, spec: str = ".4f", infinite: str = "beyond double precision") -> str:
+    """The Proposition 4.1 bound for people: ``spec`` as usual, 4 significant digits in exponent
+    form from 1e7 on (a long graph's bound has dozens of digits), and words when it is infinite."""
+    if not math.isfinite(x):
+        return infinite
+    return format(x, spec) if abs(x) < 1e7 else f"{x:.4e}"
+
+
 @dataclass(frozen=True)
 class SimulationResult:
     """Games, consensus time and the trajectory samples for plotting.
@@ -116,7 +130,7 @@ class SimulationResult:
             "consensus_reached": self.reached,
             "consensus_time": self.consensus_time,
             "consensus_time_attack_free": self.consensus_time_attack_free,
-            "consensus_time_bound": self.consensus_time_bound,
+            "consensus_time_bound": finite_or_none(self.consensus_time_bound),
             "simulated_until": self.simulated_until,
             "stopped_at_game_limit": self.stopped_at_game_limit,
             "games": [g.to_json(self.matrix) for g in self.games],

@@ -177,3 +177,37 @@ def test_game_on_a_bounded_matrix_is_an_input_error(tmp_path, capsys):
     f.write_text(out)
     code, out, err = run(["game", "--matrix", str(f)], capsys)
     assert code == 2 and out == "" and "not exact" in err
+
+
+def test_simulate_a_long_graph_with_a_drawn_x0(capsys, tmp_path):
+    """A 300-node path: x0 drawn by the scenario, a truncated matrix (attacks above 3 edges cannot
+    pay at β^A = 100), Proposition 4.1's bound beyond double precision (null in JSON, words in the
+    table), and a states plot that shows the band of the 300 states instead of 300 legend entries."""
+    scen = tmp_path / "long.toml"
+    scen.write_text(
+        'graph = "path:300"\nepsilon = 0.5\nx0 = { seed = 2, low = -1, high = 1 }\n'
+        "[attacker]\nbeta = 100.0\nkappa = 500.0\nrho = 0.3\ngamma = 0.1\n"
+        "[defender]\nbeta = 0.6\nkappa = 1.0\nrho = 0.1\ngamma = 0.3\n"
+    )
+    png = tmp_path / "long.png"
+    argv = ["simulate", str(scen), "--no-cache", "--quiet", "--max-attack", "3", "--horizon", "2"]
+    code, out, err = run([*argv, "--format", "json", "--plot", str(png)], capsys)
+    assert code == 0, err
+    doc = json.loads(out, parse_constant=lambda name: pytest.fail(f"non-standard JSON {name}"))
+    assert doc["consensus_time_bound"] is None and not doc["consensus_reached"]
+    assert png.stat().st_size > 0
+    code, out, err = run(argv, capsys)
+    assert code == 0, err
+    assert "Proposition 4.1 bound:           beyond double precision" in out
+
+    from resgame_milp.matrix import lambda_hat_matrix
+    from resgame_milp.plotting import LEGEND_AGENTS, simulation_figure
+    from resgame_milp.scenarios import load_scenario
+    from resgame_milp.simulation import simulate
+
+    s = load_scenario(scen)
+    mat = lambda_hat_matrix(s.graph, use_cache=False, max_attack=3)
+    fig = simulation_figure(simulate(mat, s.attacker, s.defender, s.x0, s.epsilon, horizon=1.0))
+    labels = fig.axes[0].get_legend_handles_labels()[1]
+    assert labels == ["max and min over the 300 agents", "20 of the agents"]
+    assert mat.network.n > LEGEND_AGENTS

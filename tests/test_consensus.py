@@ -2,13 +2,22 @@
 
 from __future__ import annotations
 
+import math
 import random
 
+import networkx as nx
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from resgame_milp.consensus import Propagator, attack_free_consensus_time, laplacian, proposition_41_bound, spread
+from resgame_milp.consensus import (
+    Propagator,
+    attack_free_consensus_time,
+    laplacian,
+    mixing_lower_bound,
+    proposition_41_bound,
+    spread,
+)
 from resgame_milp.energy import PlayerParams
 from resgame_milp.graphs import load_graph
 from resgame_milp.matrix.enumeration import enumerate_matrix
@@ -119,3 +128,77 @@ def test_input_validation():
         attack_free_consensus_time(net.n, net.edges, np.zeros(4), 0)
     with pytest.raises(ValueError, match=r"x0 must have one value per agent \(n = 4\), got 3"):
         attack_free_consensus_time(net.n, net.edges, np.zeros(3), 0.5)
+
+
+def _min_column_entry_by_series(n: int, edges, gamma: float, weights) -> float:
+    """p̲ = max_j min_i exp(−γL)_ij from e^{−γc} Σ_k (γB)^k / k! with B = cI − L ≥ 0: every
+    term is nonnegative, so small entries keep their relative accuracy (unlike expm's)."""
+    lap = laplacian(n, edges, weights)
+    c = float(np.max(np.diag(lap)))
+    b = gamma * (c * np.eye(n) - lap)
+    term = np.eye(n)
+    total = np.eye(n)
+    for k in range(1, 400):
+        term = term @ b / k
+        total += term
+        if term.max() < 1e-30 * total.min():
+            break
+    return float(np.exp(-gamma * c) * np.max(np.min(total, axis=0)))
+
+
+def test_mixing_lower_bound_is_below_the_exact_minimum_entry(monkeypatch):
+    """The path bound of Proposition 4.1's p̲ (used on large or long graphs) never exceeds p̲, on
+    random graphs with and without weights (zero weights included), and expm's p̲ is the exact one."""
+    import resgame_milp.consensus as c
+
+    rng = np.random.default_rng(5)
+    checked = 0
+    while checked < 150:
+        n = int(rng.integers(2, 13))
+        g = nx.gnm_random_graph(n, int(rng.integers(n - 1, n * (n - 1) // 2 + 1)), seed=int(rng.integers(1 << 30)))
+        if rng.random() < 0.3:
+            g = nx.path_graph(n) if rng.random() < 0.5 else nx.cycle_graph(max(n, 3))
+            n = g.number_of_nodes()
+        if not nx.is_connected(g):
+            continue
+        edges = list(g.edges)
+        gamma = float(10 ** rng.uniform(-2, 0.7))
+        weights = None if rng.random() < 0.5 else [float(x) for x in rng.choice([0.0, 0.3, 1.0, 2.5], size=len(edges))]
+        if weights is not None:
+            positive = nx.Graph([e for e, w in zip(edges, weights, strict=True) if w > 0])
+            if positive.number_of_nodes() < n or not nx.is_connected(positive):
+                continue
+        exact = _min_column_entry_by_series(n, edges, gamma, weights)
+        dense = mixing_lower_bound(n, edges, gamma, weights)
+        if exact >= c.RELIABLE_P:
+            assert math.exp(dense) == pytest.approx(exact, rel=1e-8)
+        monkeypatch.setattr(c, "DENSE_BOUND_UP_TO", 0)
+        path = mixing_lower_bound(n, edges, gamma, weights)
+        monkeypatch.setattr(c, "DENSE_BOUND_UP_TO", 2000)
+        assert 0 < math.exp(path) <= exact * (1 + 1e-9)
+        checked += 1
+
+
+def test_proposition_41_bound_on_long_graphs_is_a_number_or_infinite():
+    """On long graphs p̲ is far below what a matrix exponential resolves: the bound stays a valid
+    (larger) number, or infinity when it exceeds double precision; never an error."""
+    att = PlayerParams(0.4, 0.5, 0.3, 0.1, "A")
+    for spec, finite in (("grid:20x20", True), ("path:300", False), ("cycle:2500", False)):
+        net = load_graph(spec)
+        x0 = np.linspace(-1.0, 1.0, net.n)
+        bound = proposition_41_bound(net.n, net.edges, x0, 0.5, att, 0.3)
+        assert math.isfinite(bound) == finite, spec
+        if finite:
+            assert bound > attack_free_consensus_time(net.n, net.edges, x0, 0.5)
+    # where expm still resolves p̲, the path bound (a smaller p) can only give a larger bound
+    import resgame_milp.consensus as c
+
+    net = load_graph("grid:4x4")
+    x0 = np.linspace(-1.0, 1.0, net.n)
+    dense = proposition_41_bound(net.n, net.edges, x0, 0.5, att, 0.3)
+    old = c.DENSE_BOUND_UP_TO
+    try:
+        c.DENSE_BOUND_UP_TO = 0
+        assert proposition_41_bound(net.n, net.edges, x0, 0.5, att, 0.3) >= dense
+    finally:
+        c.DENSE_BOUND_UP_TO = old

@@ -57,6 +57,12 @@ def _toml(**changes) -> str:
         ({"extra": "horizon = 1e308"}, "at most 100000 are simulated"),
         ({"extra": "horizon = -1"}, "horizon must be > 0"),
         ({"extra": "colour = 1"}, "unknown key(s) ['colour']"),
+        ({"x0": "{ seed = 1, spread = 2 }"}, "unknown key(s) ['spread'] in x0"),
+        ({"x0": "{ low = 1, high = 1 }"}, "x0 needs -1e+12 <= low < high <= 1e+12, got low = 1, high = 1"),
+        ({"x0": "{ seed = -1 }"}, "x0.seed must be an integer in [0, 2^63), got -1"),
+        ({"x0": "{ seed = true }"}, "x0.seed must be an integer"),
+        ({"x0": "{ high = 1e308 }"}, "x0 needs -1e+12 <= low < high <= 1e+12"),
+        ({"x0": '"random"'}, "x0 must be a non-empty array of numbers or a table { seed, low, high }, got a string"),
     ],
 )
 def test_scenario_values_are_checked_with_the_key_named(changes, match, tmp_path, capsys):
@@ -125,3 +131,25 @@ def test_api_types_are_checked_at_construction():
         GameInstance.from_energies(mat.values, p, p, "1", 1.0)
     with pytest.raises(InputError, match="time_limit must be > 0"):
         lambda_hat_matrix("path:3", time_limit=float("nan"), use_cache=False)
+
+
+def test_x0_drawn_for_the_scenarios_graph(tmp_path, capsys):
+    """x0 = { seed, low, high }: one state per node of the scenario's graph, uniform on [low, high]
+    with the extremes pinned (the spread is the one written), the same draw for the same seed."""
+    from resgame_milp.scenarios import load_scenario
+
+    f = tmp_path / "s.toml"
+    draws = []
+    for seed in (3, 3, 4):
+        f.write_text(_toml(graph='"grid:7x9"', x0=f"{{ seed = {seed}, low = -2.5, high = 4 }}"))
+        scen = load_scenario(f)
+        assert len(scen.x0) == 63 and min(scen.x0) == -2.5 and max(scen.x0) == 4.0
+        assert all(-2.5 <= v <= 4.0 for v in scen.x0)
+        draws.append(scen.x0)
+    assert draws[0] == draws[1] and draws[0] != draws[2]
+    f.write_text(_toml(graph='"path:5"', x0="{}"))  # every key has a default: seed 0 on [-1, 1]
+    scen = load_scenario(f)
+    assert len(scen.x0) == 5 and (min(scen.x0), max(scen.x0)) == (-1.0, 1.0)
+    code, out, err = run(["simulate", str(f), "--no-cache", "--quiet", "--format", "json"], capsys)
+    assert code == 0, err
+    assert strict_json(out)["consensus_reached"]
