@@ -441,6 +441,10 @@ def _simulate_scenario(args: argparse.Namespace, scen: Any):
     )
 
 
+#: Links listed per game in the simulation table (the rest counted; JSON has them all).
+TABLE_LINKS = 12
+
+
 def _games_table(sim: Any, limit: int | None = None) -> str:
     net = sim.matrix.network
     head = f"{'k':>4} {'t_k':>8} {'str':>4} {'m^A':>4} {'δ^A':>8} {'m^D':>4} {'δ^D':>8} {'λ̂(G^A)':>8} {'λ̂(G^D)':>8} {'E^A':>8} {'E^D':>8}  attacked / recovered"
@@ -449,10 +453,19 @@ def _games_table(sim: Any, limit: int | None = None) -> str:
     # the paper's e_12 style ("12") only when every node name is one character, so that no
     # graph mixes "78" and "9-14"
     joiner = "" if all(len(str(x)) == 1 for x in net.labels) else "-"
+
+    def links(edges: Sequence[int]) -> str:
+        # a row stays one readable line: all links, or the first few and how many more (the
+        # JSON output lists every one)
+        if len(edges) == net.m and net.m > TABLE_LINKS:
+            return f"all {net.m}"
+        shown = " ".join(f"{u}{joiner}{v}" for u, v in net.edge_labels(list(edges)[:TABLE_LINKS]))
+        return shown + (f" … (+{len(edges) - TABLE_LINKS})" if len(edges) > TABLE_LINKS else "")
+
     for g in games:
         r = g.result
-        att = " ".join(f"{u}{joiner}{v}" for u, v in net.edge_labels(g.attacked_edges))
-        rec = " ".join(f"{u}{joiner}{v}" for u, v in net.edge_labels(g.recovered_edges))
+        att = links(g.attacked_edges)
+        rec = links(g.recovered_edges)
         lines.append(
             f"{g.k:>4} {g.start:>8.4f} {r.strategy:>4} {r.m_attack:>4} {r.attack_duration:>8.4f} {r.m_recover:>4} "
             f"{r.recover_duration:>8.4f} {g.lambda_hat_attacked:>8} {g.lambda_hat_recovered:>8} "

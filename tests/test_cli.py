@@ -211,3 +211,37 @@ def test_simulate_a_long_graph_with_a_drawn_x0(capsys, tmp_path):
     labels = fig.axes[0].get_legend_handles_labels()[1]
     assert labels == ["max and min over the 300 agents", "20 of the agents"]
     assert mat.network.n > LEGEND_AGENTS
+
+
+def test_simulation_table_rows_stay_readable_on_larger_graphs(capsys, tmp_path):
+    """Each game's links: all of them by name up to 12, "all M" when every link is attacked, else
+    the first 12 and how many more (JSON lists every link)."""
+    import dataclasses
+
+    from resgame_milp.cli import TABLE_LINKS, _games_table
+
+    scen = tmp_path / "g.toml"
+    scen.write_text(
+        'graph = "grid:4x4"\nepsilon = 0.5\nx0 = { seed = 1, low = -2, high = 2 }\n'
+        "[attacker]\nbeta = 0.4\nkappa = 0.5\nrho = 0.3\ngamma = 0.1\n"
+        "[defender]\nbeta = 0.6\nkappa = 1.0\nrho = 0.1\ngamma = 0.3\n"
+    )
+    code, out, err = run(["simulate", str(scen), "--no-cache", "--quiet", "--format", "json"], capsys)
+    assert code == 0, err
+    doc = json.loads(out)
+    every = [g for g in doc["games"] if len(g["attacked_edges"]) == 24]
+    assert every  # these players attack the whole grid (Comb. Str. 2a)
+    code, out, err = run(["simulate", str(scen), "--no-cache", "--quiet"], capsys)
+    rows = out.splitlines()[2 : 2 + len(doc["games"])]
+    assert sum("all 24 / -" in r for r in rows) == len(every)
+
+    from resgame_milp.matrix import lambda_hat_matrix
+    from resgame_milp.scenarios import load_scenario
+    from resgame_milp.simulation import simulate
+
+    s = load_scenario(scen)
+    sim = simulate(lambda_hat_matrix(s.graph, use_cache=False), s.attacker, s.defender, s.x0, s.epsilon)
+    first = dataclasses.replace(sim.games[0], attacked_edges=tuple(range(15)), recovered_edges=(3, 4))
+    row = _games_table(dataclasses.replace(sim, games=[first])).splitlines()[1]
+    names = [f"{u}-{v}" for u, v in sim.matrix.network.edge_labels(list(range(15)))]
+    assert row.endswith(" ".join(names[:TABLE_LINKS]) + " … (+3) / " + " ".join(names[3:5]))
