@@ -775,7 +775,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
 
     print(f"players of {scen.name}: " + ", ".join(f"{k} = {v:g}" for k, v in _player_summary(scen).items()))
     print(
-        f"{'graph':22s} {'n':>4s} {'|E|':>4s} {'λ':>2s}  {'min cut for k = 2,3,..':24s} {'β^A*':>7s} {'β^D*':>7s} {'β^D_resp':>8s}  {'game 1':18s} {'T*':>8s} {'free':>7s} {'bound':>8s}"
+        f"{'graph':22s} {'n':>4s} {'|E|':>4s} {'λ':>2s}  {'min cut for k = 2,3,..':24s} {'β^A*':>7s} {'β^D*':>7s} {'β^D_resp':>8s}  {'game 1':18s} {'T*':>8s} {'free':>7s} {'bound':>10s}"
     )
     for r in results:
         cuts = " ".join(str(c) for c in r.cuts[:7]) + (" …" if len(r.cuts) > 7 else "")
@@ -785,7 +785,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
         print(
             f"{r.spec:22s} {r.network.n:4d} {r.network.m:4d} {r.lam:2d}  {cuts:24s} {_fmt_short(r.beta_a_critical):>7s} "
             f"{_fmt_short(r.beta_d_critical):>7s} {_fmt_short(r.beta_d_response):>8s}  {g1:18s} {t} "
-            f"{r.consensus_time_attack_free:7.3f} {bound_text(r.consensus_time_bound, '8.1f', '> 1e308'):>8s}"
+            f"{r.consensus_time_attack_free:7.3f} {bound_text(r.consensus_time_bound, '.1f', '> 1e308'):>10s}"
         )
     by_rule: dict[str, list[str]] = {}
     for r in results:
