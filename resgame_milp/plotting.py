@@ -409,6 +409,11 @@ def matrix_figure(mat: Any, entry: tuple[int, int] | None = None):  # noqa: ANN2
             ys += [row - 0.5, row + 0.5]
         ax.plot(xs, ys, color="k", lw=0.9)
     cb = fig.colorbar(im, ax=ax, shrink=0.85)
+    # λ̂ is an integer: integer ticks on each side of 0 (the two-slope norm would place 0.5 steps)
+    from matplotlib.ticker import MaxNLocator
+
+    sides = [MaxNLocator(nbins=5, integer=True).tick_values(lo, hi) for lo, hi in ((norm.vmin, 0), (0, norm.vmax))]
+    cb.set_ticks([t for t in np.unique(np.concatenate(sides)) if norm.vmin <= t <= norm.vmax])
     cb.set_label("λ̂_G(m^A, m^D)  (< 0: disconnected, > 0: connected)")
     ax.set_xlabel("m^D (restored)")
     ax.set_ylabel("m^A (attacked)")
