@@ -396,6 +396,8 @@ def cmd_game(args: argparse.Namespace) -> int:
     inst = GameInstance.from_energies(res.game_values(attacker.beta), attacker, defender, args.energy_a, args.energy_d)
     cf = solve_game_closed_form(inst)
     bi = solve_game_backward_induction(inst, durations=args.durations)
+    for r in (cf, bi):  # a truncated matrix: attacks beyond its rows stay clearly worse
+        res.check_game_tail(attacker, args.energy_a, defender.gamma, r.utility_attacker)
     agree = cf.same_outcome(bi)
     if args.format == "json":
         _print_json({"closed_form": cf.to_json(), "backward_induction": bi.to_json(), "agree": agree})

@@ -148,6 +148,7 @@ def iter_games(
         avail_d = available_energy(defender, tau_a + defender.gamma, spent_d)
         inst = GameInstance.from_energies(values, attacker, defender, avail_a, avail_d)
         res = solve(inst)
+        matrix.check_game_tail(attacker, avail_a, defender.gamma, res.utility_attacker)
         if cross_check and solver == "closed_form":
             other = solve_game_backward_induction(inst)
             assert res.same_outcome(other), f"game {k}: Theorem 3.3 {res} != backward induction {other}"

@@ -103,15 +103,18 @@ def test_truncated_rows_are_guarded() -> None:
 
 @pytest.mark.parametrize("seed", range(6))
 def test_game_on_truncated_matrix_equals_full(seed: int) -> None:
-    """docs/theory.md "Truncated matrices and the game": with K >= (n−1)/β^A the equilibrium
-    computed from rows 0..K is the equilibrium of the whole game (closed form and exhaustive
-    backward induction), and a smaller K is refused with the K that is needed."""
+    """docs/theory.md "Truncated matrices and the game": with K = game_rows(β^A) (no attack of
+    more than K edges can pay, by proven bounds on λ_k) the equilibrium computed from rows 0..K is
+    the equilibrium of the whole game (closed form and exhaustive backward induction), unless the
+    game's own check says an attack beyond K comes within the tie tolerance; a smaller K is
+    refused with the K that is needed. K never exceeds the older rule's (n − 1)/β^A."""
     rng = random.Random(seed)
-    nets = [n for n in MIXED if n.m >= 4][:12]
+    nets = [n for n in MIXED if n.m >= 4][:10] + [load_graph(s) for s in ("grid:3x4", "petersen", "hypercube:3")]
+    tighter = compared = 0
     for net in nets:
-        full = enumerate_matrix(net)
+        full = enumerate_matrix(net) if net.m <= 11 else milp_matrix(net)
         for _ in range(6):
-            beta_a = rng.choice([0.3, 0.7, 1.0, 1.6, 2.5, 4.0])
+            beta_a = rng.choice([0.3, 0.45, 0.7, 1.0, 1.6, 2.5, 4.0])
             beta_d = rng.choice([0.2, 0.5, 1.0, 2.0])
             attacker = PlayerParams(
                 beta=beta_a, kappa=rng.uniform(0.5, 3), rho=rng.uniform(0.02, min(0.9, 0.9 * beta_a)), gamma=0.1
@@ -122,18 +125,60 @@ def test_game_on_truncated_matrix_equals_full(seed: int) -> None:
                 rho=rng.uniform(0.02, min(0.9, 0.9 * beta_d)),
                 gamma=rng.uniform(0.01, 0.3),
             )
-            need = min(net.m, max(1, int(np.floor((net.n - 1) / beta_a))))
+            # the fewest rows whose truncated matrix accepts the game (it proves the rest from
+            # what it holds); a rerun with the K a refusal names is accepted
+            need = next(k for k in range(1, net.m + 1) if full.truncated(k).game_rows(beta_a) <= k)
+            old = min(net.m, max(1, int(np.floor((net.n - 1) / beta_a))))
+            assert need <= old
+            tighter += need < old
+            # every attack beyond the K rows really has a negative rate (the claim, checked exactly)
+            col = -full.values[:, 0]
+            assert all(col[m] < beta_a * m for m in range(need + 1, net.m + 1))
             cut = full.truncated(need)
-            ea, ed = rng.uniform(0.5, 8), rng.uniform(0, 8)
+            ea, ed = rng.choice([rng.uniform(0.5, 8), 1e-7]), rng.uniform(0, 8)
             whole = GameInstance.from_energies(full.game_values(beta_a), attacker, defender, ea, ed)
             part = GameInstance.from_energies(cut.game_values(beta_a), attacker, defender, ea, ed)
             for solve in (solve_game_closed_form, solve_game_backward_induction):
                 a, b = solve(whole), solve(part)
+                try:
+                    cut.check_game_tail(attacker, ea, defender.gamma, b.utility_attacker)
+                except InputError as exc:
+                    assert "tie tolerance" in str(exc)
+                    continue
+                compared += 1
                 assert (a.strategy, a.m_attack, a.m_recover) == (b.strategy, b.m_attack, b.m_recover)
                 assert a.utility_attacker == pytest.approx(b.utility_attacker)
             if need > 1:
-                with pytest.raises(InputError, match=f"--max-attack {need}"):
+                named = full.truncated(need - 1).game_rows(beta_a)
+                assert named >= need
+                with pytest.raises(InputError, match=f"--max-attack {named}"):
                     full.truncated(need - 1).game_values(beta_a)
+                full.truncated(named).game_values(beta_a)
+    assert tighter > 0 and compared > 100
+
+
+def test_kcut_floor_is_a_lower_bound_on_every_k_way_cut() -> None:
+    """kcut_floor (docs/theory.md "Truncated matrices and the game") never exceeds λ_k, the
+    fewest edges that leave k components, read off enumerated column 0 (F2)."""
+    from resgame_milp.matrix.milp.kcut_bounds import kcut_floor
+
+    rng = random.Random(17)
+    graphs = [n for n in MIXED + LEAFY]
+    while len(graphs) < 220:
+        k = rng.randint(3, 9)
+        g = nx.gnm_random_graph(k, rng.randint(k - 1, min(k * (k - 1) // 2, 16)), seed=rng.randrange(1 << 30))
+        if nx.is_connected(g):
+            graphs.append(as_network(g))
+    tight = 0
+    for net in graphs:
+        v = enumerate_matrix(net).values
+        comps = np.where(v[:, 0] <= 0, 1 - v[:, 0], 1)  # components left by the worst a-edge attack
+        floor = kcut_floor(EdgeGraph(net), int(v[0, 0]))
+        for k in range(2, net.n + 1):
+            lam_k = int(np.argmax(comps >= k))
+            assert floor[k] <= lam_k, (net.edges, k)
+            tight += floor[k] == lam_k
+    assert tight > 500
 
 
 def test_pendant_reduction_equals_enumeration() -> None:
@@ -254,3 +299,24 @@ def test_truncated_rows_equal_the_full_milp_matrix_beyond_the_small_master(spec:
         assert res.rows_exact
         assert (res.values_up_to(k) == full.values[: k + 1, : k + 1]).all(), (spec, k)
         validate_matrix(res)
+
+
+def test_entries_left_open_without_a_time_limit_say_why(capsys) -> None:
+    """Without a time limit an interval can only come from a model too large to build
+    ("size_limit", here column 0's partition MILP under a tiny kcut_max_pairs) or from a solver
+    that ends unproven; the game's refusal says which, instead of advising to drop --time-limit."""
+    net = load_graph("grid:3x4")
+    opts = EngineOptions(use_dp=False, kcut_max_pairs=10)
+    res = milp_matrix(net, options=opts)
+    ref = enumerate_matrix(net).values
+    open_ = (res.status != OPTIMAL) & np.tril(np.ones(res.status.shape, dtype=bool))
+    assert open_.any() and set(res.status[open_].tolist()) == {"size_limit"}
+    assert (res.lower <= ref).all() and (ref <= res.upper).all()
+    validate_matrix(res)
+    with pytest.raises(InputError, match="partition MILP is too large to build") as info:
+        res.values_up_to(res.max_attack)
+    assert "--time-limit" not in str(info.value)
+    timed = milp_matrix(net, options=opts, time_limit=60)
+    assert "size_limit" not in set(timed.status.ravel().tolist())
+    back = from_json(json.loads(res.dumps()))
+    assert (back.status == res.status).all()

@@ -128,9 +128,19 @@ class LambdaHatMatrix:
         st = self.status[: k + 1, : k + 1]
         if not np.all(st[tri] == OPTIMAL):
             bad = int(np.sum((st != OPTIMAL) & tri))
+            why = set(st[tri].tolist()) - {OPTIMAL}
+            advice = []
+            if why & {"time_limit", "interrupted"}:
+                advice.append("rerun without --time-limit (finished work is resumed from the cache)")
+            if "size_limit" in why:
+                advice.append(
+                    "column 0's partition MILP is too large to build on this graph (more node pairs than "
+                    "EngineOptions.kcut_max_pairs), so those entries stay proven intervals; a smaller K may be exact"
+                )
+            if "not_proven" in why:
+                advice.append("the solver ended without proving optimality")
             raise InputError(
-                f"λ̂_G is not exact: {bad} entries carry only bounds (see .lower/.upper/.status); "
-                "rerun without --time-limit (finished work is resumed from the cache)"
+                f"λ̂_G is not exact: {bad} entries carry only bounds (see .lower/.upper/.status); " + "; ".join(advice)
             )
         return self.lower[: k + 1, : k + 1].copy()
 
@@ -160,22 +170,84 @@ class LambdaHatMatrix:
             protected=self.protected,
         )
 
+    def attack_gain_bound(self) -> np.ndarray:
+        """g[m] ≥ −λ̂_G(m, 0) for every attack size m = 0..attackable (docs/theory.md, "Truncated
+        matrices and the game"): from the held rows (their proven bounds), and beyond them from
+        lower bounds on the minimum k-way cuts λ_k, since −λ̂_G(m, 0) = k*(m) − 1 with
+        k*(m) = max{k : λ_k ≤ m} (F2). Attacks on a protected graph can only do less."""
+        top = self.attackable
+        held = min(self.max_attack, top)
+        g = np.empty(top + 1, dtype=np.int64)
+        g[: held + 1] = -self.lower[: held + 1, 0]
+        if held < top:
+            from .milp.graphops import EdgeGraph
+            from .milp.kcut_bounds import kcut_floor
+
+            net = self.network
+            lam = int(self.upper[0, 0])  # row 0 is λ̂(0, 0) = λ, exact in every matrix
+            floor = kcut_floor(EdgeGraph(net), lam)
+            # the held column: λ_k > K for every k beyond what K edges can leave, and a k with
+            # λ_k ≤ K is one the held rows reach (they are exact or bound −λ̂ from above)
+            floor[g[held] + 2 :] = np.maximum(floor[g[held] + 2 :], held + 1)
+            m = np.arange(held + 1, top + 1)
+            k_star = np.searchsorted(floor, m, side="right") - 1  # largest k with floor[k] ≤ m
+            # m < λ leaves G connected with λ(G − A) ≥ λ − m (F1); beyond, k*(m) − 1 components
+            g[held + 1 :] = np.where(m < lam, m - lam, np.minimum(k_star - 1, net.n - 1))
+        return g
+
+    def game_rows(self, beta_attack: float) -> int:
+        """The fewest rows 0..K a game with attacker cost β^A needs: every attack of more than K
+        edges has a negative rate −λ̂_G(m, 0) − β^A m, proven by :meth:`attack_gain_bound`
+        (docs/theory.md, "Truncated matrices and the game"); at least 1 (a game needs M ≥ 1)."""
+        g = self.attack_gain_bound().astype(float)
+        m = np.arange(g.size, dtype=float)
+        # near-ties count as paying: the rate must be negative beyond doubt
+        pays = np.flatnonzero(g[1:] >= float(beta_attack) * m[1:] * (1 - 1e-9)) + 1
+        return int(max(1, pays.max() if pays.size else 0))
+
     def game_values(self, beta_attack: float) -> np.ndarray:
-        """The exact rows a game with attacker cost β^A needs (docs/theory.md, "Truncated
-        matrices"): all of them, or for a truncated matrix rows 0..K when every attack of more
-        than K edges has a negative rate −λ̂_G(m,0) − β^A m (guaranteed for m > (n − 1)/β^A);
-        otherwise an InputError naming the K that is needed."""
+        """The exact rows a game with attacker cost β^A needs: all of them, or for a truncated
+        matrix rows 0..K when :meth:`game_rows` shows that no attack of more than K edges can
+        pay; otherwise an InputError naming the K that is needed. (Each game also checks that
+        its energies keep those attacks clear of the tie tolerance: :meth:`check_game_tail`.)"""
         if self.is_complete:
             return self.values
-        # at least one row of attacks: a game needs M >= 1 even when no attack can pay
-        need = min(self.attackable, max(1, int(np.floor((self.network.n - 1) / float(beta_attack)))))
+        need = self.game_rows(beta_attack)
         if self.max_attack < need:
             raise InputError(
                 f"this λ̂_G holds rows m^A <= {self.max_attack}, but with β^A = {beta_attack:g} an attack of up to "
-                f"{need} edges can pay (λ̂ ≥ −(n − 1) = {1 - self.network.n}, each attacked edge costs β^A): "
-                f"the game needs --max-attack {need}" + (" (the whole matrix)" if need == self.attackable else "")
+                f"{need} edges can pay (proven bounds on how many components m edges can leave; docs/theory.md, "
+                f'"Truncated matrices and the game"): the game needs --max-attack {need}'
+                + (" (the whole matrix)" if need == self.attackable else "")
             )
         return self.values_up_to(self.max_attack)
+
+    def check_game_tail(
+        self, attacker: Any, energy_attack: float, gamma_defend: float, attacker_utility: float
+    ) -> None:
+        """For a game solved on the held rows 0..K of a truncated matrix: raise an InputError
+        unless every attack of more than K edges is worse than the equilibrium's U^A beyond the
+        tie tolerance, so that the whole game has the same equilibrium (docs/theory.md,
+        "Truncated matrices and the game"). Such an attack's utility is at most
+        (g(m) − β^A m)·δ^A, and every duration a game considers is at least min(Δ^A(m), γ^D)."""
+        if self.is_complete:
+            return
+        from ..energy import max_durations
+        from ..game.instance import TOL
+
+        g = self.attack_gain_bound().astype(float)
+        k = self.max_attack
+        if g.size <= k + 1:
+            return
+        m = np.arange(k + 1, g.size, dtype=float)
+        dur = np.minimum(max_durations(attacker, energy_attack, g.size - 1)[k + 1 :], float(gamma_defend))
+        worst = (g[k + 1 :] - float(attacker.beta) * m) * dur
+        close = worst >= -4 * TOL * (1 + abs(float(attacker_utility)))
+        if close.any():
+            raise InputError(
+                f"at these energies an attack of {int(m[np.argmax(close)])} edges comes within the tie tolerance "
+                f"of the equilibrium found on rows m^A <= {k}: the game needs the whole matrix (rerun without --max-attack)"
+            )
 
     def __getitem__(self, key: tuple[int, int]) -> int:
         a, d = key
@@ -316,7 +388,7 @@ def json_default(obj: Any) -> Any:
 
 
 #: Entry statuses an engine may write.
-STATUSES = (OPTIMAL, "time_limit", "interrupted", "not_computed")
+STATUSES = (OPTIMAL, "time_limit", "interrupted", "not_computed", "size_limit", "not_proven")
 
 
 def _only_ints(seq: list[Any]) -> bool:

@@ -106,8 +106,10 @@ def summary(mat: LambdaHatMatrix) -> str:
     bad = (mat.status != OPTIMAL) & tri
     if bad.any():
         a_idx, _ = np.nonzero(bad)
+        why = ", ".join(sorted(set(mat.status[bad].tolist())))
         lines.append(
-            f"{int(bad.sum())} entries are not exact (proven bounds only), in rows m^A = {int(a_idx.min())}..{int(a_idx.max())}"
+            f"{int(bad.sum())} entries are not exact (proven bounds only; status {why}), in rows m^A = "
+            f"{int(a_idx.min())}..{int(a_idx.max())}"
         )
     else:
         lines.append("every entry is exact")

@@ -302,6 +302,17 @@ def _witnesses(
     return build.table()
 
 
+def open_status(states: list[dict], deadline: float | None) -> str:
+    """The status of an entry left as a proven interval: "time_limit" under a time limit; without
+    one, "size_limit" when a level stopped because its exact model is too large to build (the
+    partition MILP of column 0 beyond ``EngineOptions.kcut_max_pairs``), else "not_proven" (a
+    solver that ended without proving optimality)."""
+    if deadline is not None:
+        return "time_limit"
+    sized = any(st["stats"].get("kcut_too_large") and not st["done"] for st in states)
+    return "size_limit" if sized else "not_proven"
+
+
 def assemble(
     net: Network,
     states: list[dict],
@@ -322,7 +333,7 @@ def assemble(
     # every λ̂ lies in [−(n−1), λ]: an unfinished staircase can give looser bounds
     lower = np.where(below, np.maximum(_values(d_hi, rows, lam), 1 - net.n), 0)
     upper = np.where(below, np.minimum(_values(d_lo, rows, lam), lam), 0)
-    status = np.where(lower == upper, OPTIMAL, "time_limit").astype(object)
+    status = np.where(lower == upper, OPTIMAL, open_status(states, deadline)).astype(object)
     status[~below] = ""
     exact = status == OPTIMAL
     wstats: dict[str, Any] = {"augment": 0}

@@ -506,6 +506,41 @@ def kcut_lower_bounds(conn: np.ndarray, degrees: np.ndarray, kmax: int | None = 
     return out.astype(np.int64)
 
 
+def kcut_floor(eg: EdgeGraph, lam: int) -> np.ndarray:
+    """L[k] ≤ λ_k for every k = 0..n in O(n) after the boundary profile (L[0] = L[1] = 0).
+
+    The closed form of :func:`kcut_lower_bounds` with one floor c for every part of two or more
+    nodes, for graphs where the part-size DP over all k is too large (docs/theory.md, "Truncated
+    matrices and the game"). Take an attack leaving k ≥ 3 components, its parts connected; each
+    has at most n − 2 nodes, so a part of two or more has boundary ≥ c = min β_conn(2..n−2), a
+    singleton {v} has boundary deg(v), and the cut edges are half the sum of the boundaries. With
+    j singletons (j ≥ 2k − n, as the other k − j parts need two nodes each), the sum is at least
+    S_j + (k − j)c, S_j the sum of the j smallest degrees. For k < n some part has two or more
+    nodes, so j ≤ k − 1 (k = n: all n parts are singletons, the sum is 2|E|). S_j − jc is convex
+    in j (its steps deg_(j) − c increase), so the minimum over the allowed j is at
+    j0 = #{v : deg v < c} clipped to [max(0, 2k − n), k − 1]. Also λ_k ≥ k − 1 (strict increase
+    from λ_1 = 0), λ_2 = λ, and λ_k is nondecreasing in k (a running maximum keeps it valid).
+    """
+    n = eg.n
+    out = np.zeros(n + 1, dtype=np.int64)
+    if n < 2:
+        return out
+    deg = np.sort(np.asarray(eg.degree, dtype=np.int64))
+    small = np.concatenate([[0], np.cumsum(deg)])
+    conn, _ = boundary_profile(eg, lam)
+    mid = conn[2 : n - 1]
+    c = float(mid.min()) if mid.size and np.isfinite(mid).all() else float(lam)
+    c = max(c, float(lam))
+    k = np.arange(n + 1)
+    j = np.clip(int(np.searchsorted(deg, c, side="left")), np.maximum(0, 2 * k - n), np.maximum(k - 1, 0))
+    j[n] = n
+    total = small[j] + (k - j) * c
+    out = np.maximum(np.ceil(total / 2 - 1e-9).astype(np.int64), k - 1)
+    out[:2] = 0
+    out[2] = lam
+    return np.maximum.accumulate(out)
+
+
 def _multi_part_bounds(conn: np.ndarray, pmax: int) -> np.ndarray:
     """multi[p, total] = min Σ conn[s_i] over p part sizes s_i ≥ 2 summing to ``total``, p ≤ pmax.
 
