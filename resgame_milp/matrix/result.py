@@ -14,6 +14,7 @@ witness; anything else (``"time_limit"``, ``"interrupted"``) carries proven boun
 from __future__ import annotations
 
 import dataclasses
+import functools
 import json
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -175,6 +176,11 @@ class LambdaHatMatrix:
         matrices and the game"): from the held rows (their proven bounds), and beyond them from
         lower bounds on the minimum k-way cuts λ_k, since −λ̂_G(m, 0) = k*(m) − 1 with
         k*(m) = max{k : λ_k ≤ m} (F2). Attacks on a protected graph can only do less."""
+        return self._gain.copy()
+
+    @functools.cached_property
+    def _gain(self) -> np.ndarray:
+        # computed once per matrix: every game of a simulation checks its tail with it
         top = self.attackable
         held = min(self.max_attack, top)
         g = np.empty(top + 1, dtype=np.int64)
@@ -184,11 +190,14 @@ class LambdaHatMatrix:
             from .milp.kcut_bounds import kcut_floor
 
             net = self.network
-            lam = int(self.upper[0, 0])  # row 0 is λ̂(0, 0) = λ, exact in every matrix
+            # row 0 is λ̂(0, 0) = λ; its lower bound (λ itself unless a deadline came first) keeps
+            # both uses below valid: m − λ_lo ≥ m − λ, and kcut_floor needs λ_2 = λ ≥ λ_lo
+            lam = int(self.lower[0, 0])
             floor = kcut_floor(EdgeGraph(net), lam)
-            # the held column: λ_k > K for every k beyond what K edges can leave, and a k with
-            # λ_k ≤ K is one the held rows reach (they are exact or bound −λ̂ from above)
-            floor[g[held] + 2 :] = np.maximum(floor[g[held] + 2 :], held + 1)
+            # the held column: row K leaves at most g[K] + 1 components, so λ_k > K for every
+            # k ≥ g[K] + 2 (a k with λ_k ≤ K would be reached by row K)
+            first = max(2, int(g[held]) + 2)
+            floor[first:] = np.maximum(floor[first:], held + 1)
             m = np.arange(held + 1, top + 1)
             k_star = np.searchsorted(floor, m, side="right") - 1  # largest k with floor[k] ≤ m
             # m < λ leaves G connected with λ(G − A) ≥ λ − m (F1); beyond, k*(m) − 1 components
