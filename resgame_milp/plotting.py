@@ -74,8 +74,10 @@ def simulation_figure(sim: SimulationResult, title: str = "", t_max: float | Non
     keep = sim.times <= t_end + 1e-12
     n = sim.states.shape[1]
     if n <= LEGEND_AGENTS:
-        for i in range(n):
-            ax.plot(sim.times[keep], sim.states[keep, i], lw=1.2, label=f"x{i + 1}")
+        # named by the graph's own node names (x1..x4 on the paper's Fig. 1 graph, x[bus A] in a file)
+        for i, name in enumerate(sim.matrix.network.labels):
+            tag = f"x{name}" if str(name).isdigit() else f"x[{name}]"
+            ax.plot(sim.times[keep], sim.states[keep, i], lw=1.2, label=tag)
     else:  # one line per agent would be an unreadable legend: the envelope, and a sample faintly
         tk, xs = sim.times[keep], sim.states[keep]
         ax.fill_between(tk, xs.min(axis=1), xs.max(axis=1), color="tab:blue", alpha=0.15, lw=0)
