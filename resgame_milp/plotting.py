@@ -74,9 +74,12 @@ def simulation_figure(sim: SimulationResult, title: str = "", t_max: float | Non
     keep = sim.times <= t_end + 1e-12
     n = sim.states.shape[1]
     if n <= LEGEND_AGENTS:
-        # named by the graph's own node names (x1..x4 on the paper's Fig. 1 graph, x[bus A] in a file)
-        for i, name in enumerate(sim.matrix.network.labels):
-            tag = f"x{name}" if str(name).isdigit() else f"x[{name}]"
+        # named by the graph's own node names: x1..x4 on the paper's Fig. 1 graph (nodes 1..n),
+        # else in brackets (x[0] of path:4 is node 0, not the initial state x0; x[bus A] in a file)
+        labels = sim.matrix.network.labels
+        paper_style = [str(x) for x in labels] == [str(i) for i in range(1, n + 1)]
+        for i, name in enumerate(labels):
+            tag = f"x{name}" if paper_style else f"x[{name}]"
             ax.plot(sim.times[keep], sim.states[keep, i], lw=1.2, label=tag)
     else:  # one line per agent would be an unreadable legend: the envelope, and a sample faintly
         tk, xs = sim.times[keep], sim.states[keep]

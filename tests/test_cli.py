@@ -245,3 +245,19 @@ def test_simulation_table_rows_stay_readable_on_larger_graphs(capsys, tmp_path):
     row = _games_table(dataclasses.replace(sim, games=[first])).splitlines()[1]
     names = [f"{u}-{v}" for u, v in sim.matrix.network.edge_labels(list(range(15)))]
     assert row.endswith(" ".join(names[:TABLE_LINKS]) + " … (+3) / " + " ".join(names[3:5]))
+
+
+def test_states_legend_names_the_nodes():
+    """Each state is named by its node: x1..x4 where the nodes are 1..n (the paper's Fig. 1),
+    in brackets otherwise (x[0] is node 0 of path:4, not the initial state x0)."""
+    from resgame_milp.energy import PlayerParams
+    from resgame_milp.matrix import lambda_hat_matrix
+    from resgame_milp.plotting import simulation_figure
+    from resgame_milp.simulation import simulate
+
+    att = PlayerParams(0.4, 0.5, 0.3, 0.1, "A")
+    de = PlayerParams(0.6, 1.0, 0.1, 0.3, "D")
+    for spec, names in (("paper-fig1", ["x1", "x2", "x3", "x4"]), ("path:4", ["x[0]", "x[1]", "x[2]", "x[3]"])):
+        mat = lambda_hat_matrix(spec, use_cache=False)
+        fig = simulation_figure(simulate(mat, att, de, [1, 2, -1, -2], 0.5))
+        assert fig.axes[0].get_legend_handles_labels()[1][:4] == names
