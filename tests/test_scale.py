@@ -163,7 +163,7 @@ def test_kcut_floor_is_a_lower_bound_on_every_k_way_cut() -> None:
     from resgame_milp.matrix.milp.kcut_bounds import kcut_floor
 
     rng = random.Random(17)
-    graphs = [n for n in MIXED + LEAFY]
+    graphs = list(MIXED + LEAFY)
     while len(graphs) < 220:
         k = rng.randint(3, 9)
         g = nx.gnm_random_graph(k, rng.randint(k - 1, min(k * (k - 1) // 2, 16)), seed=rng.randrange(1 << 30))
@@ -301,7 +301,7 @@ def test_truncated_rows_equal_the_full_milp_matrix_beyond_the_small_master(spec:
         validate_matrix(res)
 
 
-def test_entries_left_open_without_a_time_limit_say_why(capsys) -> None:
+def test_entries_left_open_without_a_time_limit_say_why() -> None:
     """Without a time limit an interval can only come from a model too large to build
     ("size_limit", here column 0's partition MILP under a tiny kcut_max_pairs) or from a solver
     that ends unproven; the game's refusal says which, instead of advising to drop --time-limit."""
