@@ -24,6 +24,7 @@ from scipy.optimize import brentq
 from scipy.sparse import csr_matrix, diags
 from scipy.sparse.linalg import expm_multiply
 
+from .connectivity import _adjacency
 from .energy import PlayerParams
 from .errors import InputError
 
@@ -205,8 +206,7 @@ def mixing_lower_bound(n: int, edges: Sequence[Edge], gamma: float, weights: Seq
     keep = w > 0
     if not keep.any():
         return -math.inf
-    pos = arr[keep]
-    adj = csr_matrix((np.ones(2 * len(pos)), (np.r_[pos[:, 0], pos[:, 1]], np.r_[pos[:, 1], pos[:, 0]])), shape=(n, n))
+    adj = _adjacency(n, arr[keep])
     # any j gives a valid bound; the best is a centre. Candidates: a double sweep's far ends and
     # the nodes halfway between them along a shortest path, plus a seeded sample
     dist0 = shortest_path(adj, unweighted=True, indices=[0])[0]
@@ -236,6 +236,5 @@ def mixing_lower_bound(n: int, edges: Sequence[Edge], gamma: float, weights: Seq
 
 def laplacian_sparse(n: int, edges: Sequence[Edge]) -> csr_matrix:
     """Sparse L (for users with large graphs)."""
-    arr = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
-    adj = csr_matrix((np.ones(2 * len(arr)), (np.r_[arr[:, 0], arr[:, 1]], np.r_[arr[:, 1], arr[:, 0]])), shape=(n, n))
+    adj = _adjacency(n, edges).astype(float)
     return diags(np.asarray(adj.sum(axis=1)).ravel()) - adj

@@ -1040,6 +1040,12 @@ def _extend_previous(ctx: _Target, lb: int, tries: int = 6) -> str | None:
     return None
 
 
+def local_seed(k: int, tau: int, lb: int) -> int:
+    """The local search's seed for target τ of a level (k = t + 1) at lower bound lb: fixed per
+    target and bound, so a run repeats itself (plain and protected levels alike)."""
+    return 1_000_003 * k + tau + 7919 * lb
+
+
 def local_candidate(
     inc: np.ndarray,
     tau: int,
@@ -1317,7 +1323,7 @@ def _solve_tau(
             gave_up_lb = lb
         if options.local_steps and exact_done and local_misses < 2:
             # a cheap proposal first: most master solves only find a candidate that then fails
-            seed = 1_000_003 * k + tau + 7919 * lb
+            seed = local_seed(k, tau, lb)
             cand = local_candidate(orbit.incidence(), tau, lb, last, options.local_steps, seed, deadline=deadline)
             if cand is None:
                 local_misses += 1

@@ -30,7 +30,7 @@ from ...graphs import Network
 from ..result import OPTIMAL, LambdaHatMatrix
 from .graphops import EdgeGraph
 from .highs import INFEASIBLE, CoverMaster
-from .levels import _remaining, exact_restore, fill_column0, local_candidate, minimalise, new_level_state
+from .levels import _remaining, exact_restore, fill_column0, local_candidate, local_seed, minimalise, new_level_state
 from .options import DEFAULT, EngineOptions
 from .symmetry import OrbitPool
 
@@ -181,8 +181,8 @@ def solve_protected_level(
                 if local_steps and misses < 2:
                     # lb is proven, so lb free edges meeting every pooled row are an optimal
                     # master solution (levels.local_candidate); checked exactly below
-                    seed = 1_000_003 * k + tau + 7919 * lb
                     inc = rows.incidence()
+                    seed = local_seed(k, tau, lb)
                     attacked = local_candidate(inc, tau, lb, last, local_steps, seed, allowed=free, deadline=deadline)
                     misses += attacked is None
                     stats["local"] = stats.get("local", 0) + (attacked is not None)
@@ -234,7 +234,8 @@ def protected_matrix(
     options: EngineOptions = DEFAULT,
 ) -> LambdaHatMatrix:
     """Exact λ̂_G with the edges ``protected`` unattackable, rows m^A = 0..|E| − |P|, witnesses
-    for every exact entry (their attacks avoid P); bounds and status "time_limit" otherwise.
+    for every exact entry (their attacks avoid P); bounds otherwise, with the status of
+    ``milp.open_status`` ("time_limit" under a time limit).
     Of ``options`` only ``local_steps`` applies here."""
     from . import assemble
 
