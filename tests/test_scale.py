@@ -320,3 +320,13 @@ def test_entries_left_open_without_a_time_limit_say_why() -> None:
     assert "size_limit" not in set(timed.status.ravel().tolist())
     back = from_json(json.loads(res.dumps()))
     assert (back.status == res.status).all()
+    # with pendant vertices column 0 runs on the 2-core in a nested level state; its size limit
+    # must still be named (it was reported as "not_proven")
+    g = nx.grid_2d_graph(3, 4)
+    g.add_edge((0, 0), "leaf")
+    leafy = as_network(g)
+    res = milp_matrix(leafy, options=opts)
+    open_ = (res.status != OPTIMAL) & np.tril(np.ones(res.status.shape, dtype=bool))
+    assert open_.any() and set(res.status[open_].tolist()) == {"size_limit"}
+    ref = enumerate_matrix(leafy).values
+    assert (res.lower <= ref).all() and (ref <= res.upper).all()

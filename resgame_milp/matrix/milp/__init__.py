@@ -309,7 +309,12 @@ def open_status(states: list[dict], deadline: float | None) -> str:
     solver that ended without proving optimality)."""
     if deadline is not None:
         return "time_limit"
-    sized = any(st["stats"].get("kcut_too_large") and not st["done"] for st in states)
+
+    def too_large(st: dict) -> bool:
+        # column 0 of a graph with pendant vertices runs on its 2-core, in a nested state
+        return bool(st["stats"].get("kcut_too_large")) or (st.get("core") is not None and too_large(st["core"]))
+
+    sized = any(too_large(st) and not st["done"] for st in states)
     return "size_limit" if sized else "not_proven"
 
 
