@@ -647,7 +647,8 @@ def _print_sweep(res: Any, scen: Any) -> None:
 
     st = res.state
     e_a, e_d = available_energies(res.params, st)
-    print(f"sweep of game {st.game} of {scen.name} (graph {res.matrix.network.name}, |E| = {res.matrix.size})")
+    rows = "" if res.matrix.is_complete else f"; λ̂_G rows m^A <= {res.matrix.max_attack}, which decide every cell"
+    print(f"sweep of game {st.game} of {scen.name} (graph {res.matrix.network.name}, |E| = {res.matrix.size}{rows})")
     axes = [res.x] + ([res.y] if res.y is not None else [])
     print(
         "axes: "
@@ -718,18 +719,38 @@ def _fmt_opt(x: float | None) -> str:
     return "none" if x is None else f"{x:.10g}"
 
 
+#: How many attack sizes at the best rate ``thresholds`` names (JSON lists them all).
+SHOWN_ENTRIES = 4
+
+
 def _print_thresholds(rep: Any, scen: Any) -> None:
     from .game.params import SYMBOLS
 
     print(f"thresholds for game {rep.state.game} of {scen.name} (graph {rep.graph})")
     print(f"energy available: E^A = {rep.energy_attack:.6g} at τ^A, E^D = {rep.energy_defend:.6g} at τ^A + γ^D")
+    if rep.max_attack is not None:
+        print(
+            f"λ̂_G holds rows m^A <= {rep.max_attack}: every line lies where no larger attack can pay "
+            '(docs/theory.md, "Truncated matrices over a box of parameters"); the defender\'s response '
+            "threshold is over those rows"
+        )
     for cc, who, verb in ((rep.attacker, "attacker", "attacks"), (rep.defender, "defender", "recovers")):
         fixed = ", ".join(f"{SYMBOLS[k]} = {v:g}" for k, v in cc.fixed.items())
         sym = SYMBOLS[cc.name]
         print(f"{who}: critical {sym} = {_fmt_opt(cc.critical)}  ({fixed})   corollary bound: {cc.corollary_bound:g}")
         if cc.name == "beta_a":
-            ent = ", ".join(f"λ̂_G({e['m_attack']},0) = {e['lambda_hat']}" for e in cc.closed_form_entries)
-            print(f"  closed form max_m −λ̂_G(m,0)/m = {_fmt_opt(cc.closed_form)} ({ent}); the same for every β^D")
+            shown = cc.closed_form_entries[:SHOWN_ENTRIES]
+            ent = ", ".join(f"λ̂_G({e['m_attack']},0) = {e['lambda_hat']}" for e in shown)
+            if len(cc.closed_form_entries) > len(shown):
+                ent += f", … (+{len(cc.closed_form_entries) - len(shown)} more attack sizes at that rate)"
+            if cc.closed_form_range is not None:
+                lo, hi = cc.closed_form_range
+                print(
+                    f"  closed form max_m −λ̂_G(m,0)/m lies in [{lo:.10g}, {hi:.10g}] (held rows: {ent}; larger "
+                    "attacks: proven bounds only); the same for every β^D"
+                )
+            else:
+                print(f"  closed form max_m −λ̂_G(m,0)/m = {_fmt_opt(cc.closed_form)} ({ent}); the same for every β^D")
         else:
             ent = ", ".join(
                 f"λ̂_G({e['m_attack']},{e['m_recover']}) = {e['lambda_hat']}, λ̂_G({e['m_attack']},0) = {e['lambda_hat_attacked']}"
@@ -742,6 +763,11 @@ def _print_thresholds(rep: Any, scen: Any) -> None:
         if cc.acting_intervals:
             iv = ", ".join(f"({a:.10g}, {b:.10g}]" for a, b in cc.acting_intervals)
             print(f"  the {who} {verb} in equilibrium for {sym} in {iv}")
+        if rep.max_attack is not None and cc.name == "beta_a" and cc.line.lo > rep.params["rho_a"] + 1e-6:
+            print(
+                f"  the line starts at β^A = {cc.line.lo:.10g}: below it attacks of more than {rep.max_attack} edges "
+                "may pay, which the held rows cannot weigh"
+            )
         if cc.threat_intervals:
             iv = ", ".join(f"({a:.10g}, {b:.10g}]" for a, b in cc.threat_intervals)
             print(f"  its threat alone cuts the attack short (Comb. Str. 2b) for {sym} in {iv}")

@@ -13,6 +13,10 @@ strategy, m^A, m^D) differs between neighbouring cells, the exact crossing on th
 found by the piecewise analysis of :mod:`~resgame_milp.game.piecewise`, and the crossings are
 joined into boundary polylines (marching squares on exact points).
 
+A truncated λ̂_G (rows m^A = 0..K) serves when those rows decide every game of the box spanned by
+the parameters' ranges (:mod:`.game.truncated`); otherwise the sweep is refused, naming the K it
+needs.
+
 >>> from resgame_milp.matrix import lambda_hat_matrix
 >>> from resgame_milp.scenarios import load_scenario
 >>> scen = load_scenario("paper-fig1-set1")
@@ -36,6 +40,7 @@ from .energy import PlayerParams
 from .errors import InputError
 from .game.params import AXES, SYMBOLS, EnergyState, make_grid, player_parameters
 from .game.piecewise import Label, ParameterLine, Piece, PieceSearch, pieces_along
+from .game.truncated import box_of, box_values
 from .game.vectorized import STRATEGIES, GridResult, solve_grid_backward_induction, solve_grid_closed_form
 from .matrix.result import LambdaHatMatrix
 
@@ -174,6 +179,7 @@ class SweepResult:
         code = self._grid(self.result.strategy)
         doc: dict[str, Any] = {
             "graph": self.matrix.network.name,
+            "max_attack": None if self.matrix.is_complete else self.matrix.max_attack,
             "game": self.state.game,
             "energy_state": self.state.to_json(),
             "parameters": dict(self.params),
@@ -270,10 +276,12 @@ def sweep(
     if solver not in ("closed_form", "backward_induction"):
         raise InputError(f"solver must be 'closed_form' or 'backward_induction', got {solver!r}")
     check_axes(x, y)
-    values = exact_values(matrix, "sweep")
     state = energy_state_of(matrix, attacker, defender, game)
     base = player_parameters(attacker, defender)
     p = _cell_parameters(base, x, y)
+    # a truncated matrix serves when its rows decide every game of the box (game/truncated.py);
+    # the box holds the cells and every line the boundary search walks between them
+    values = box_values(require_exact_rows(matrix, "sweep"), box_of(p), state, "the sweep")
     grid, valid, broken = make_grid(values, p, state)
     if not valid.any():
         rules = "; ".join(f"{rule} ({k} cells)" for rule, k in broken.items())
@@ -319,14 +327,15 @@ def sweep(
     )
 
 
-def exact_values(matrix: LambdaHatMatrix, what: str) -> np.ndarray:
-    """λ̂_G as floats, refusing a matrix that is not exact."""
-    if not matrix.is_exact:
-        raise InputError(
-            f"{what} needs the exact λ̂_G, but this matrix has entries with bounds only "
-            "(computed under a time limit); rerun without --time-limit (finished work is resumed)"
-        )
-    return matrix.values.astype(float)
+def require_exact_rows(matrix: LambdaHatMatrix, what: str) -> LambdaHatMatrix:
+    """``matrix`` if every row it holds is exact; otherwise an InputError that says why
+    (:meth:`~resgame_milp.matrix.result.LambdaHatMatrix.values_up_to` names the status)."""
+    if not matrix.rows_exact:
+        try:
+            matrix.values_up_to(matrix.max_attack)
+        except InputError as err:
+            raise InputError(f"{what} needs exact rows: {err}") from None
+    return matrix
 
 
 def _subsample(n: int, k: int) -> np.ndarray:
@@ -360,8 +369,17 @@ def _crossings_on_line(
     for i in range(coords.size - 1):
         if (labels[i] == labels[i + 1]).all():
             continue
-        pieces = line.pieces(float(coords[i]), float(coords[i + 1]), stats)
-        out[i] = [(a.hi, a.label, b.label) for a, b in zip(pieces, pieces[1:], strict=False)]
+        lo_i, hi_i = float(coords[i]), float(coords[i + 1])
+        pieces = line.pieces(lo_i, hi_i, stats)
+        found = [(a.hi, a.label, b.label) for a, b in zip(pieces, pieces[1:], strict=False)]
+        # a crossing within rounding of a grid point can fall just outside the segment the
+        # traced game sees (one piece with the far end's label): it lies at that end
+        first, last = _label_of(labels[i]), _label_of(labels[i + 1])
+        if pieces and pieces[0].label != first:
+            found.insert(0, (lo_i, first, pieces[0].label))
+        if pieces and pieces[-1].label != last:
+            found.append((hi_i, pieces[-1].label, last))
+        out[i] = found
     return out
 
 

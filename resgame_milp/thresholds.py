@@ -25,6 +25,9 @@ Two kinds of value are reported (``docs/theory.md``, "Exact critical costs", has
   β^D_resp: the attacker may avoid attacks the defender would answer.
 
 Every interval is checked against the vectorised solver at its ends and middle (``verified``).
+
+A truncated λ̂_G (rows m^A = 0..K) serves where those rows decide every game of a line
+(:mod:`.game.truncated`; :func:`critical_costs` says what changes).
 """
 
 from __future__ import annotations
@@ -36,11 +39,13 @@ from typing import Any
 import numpy as np
 
 from .energy import PlayerParams
+from .errors import InputError
 from .game.params import SYMBOLS, EnergyState, available_energies, make_grid, player_parameters
 from .game.piecewise import Label, Piece, PieceSearch, pieces_along
+from .game.truncated import box_of, box_values, lowest_beta, tail_rate
 from .game.vectorized import STRATEGIES, solve_grid_closed_form
 from .matrix.result import LambdaHatMatrix
-from .sweeps import energy_state_of, exact_values
+from .sweeps import energy_state_of, require_exact_rows
 
 #: Corollary 3.6 (attacker) and Corollary 3.5 (defender).
 COROLLARY_BOUND = {"beta_a": 1.0, "beta_d": 2.0}
@@ -89,6 +94,8 @@ class CriticalCost:
     #: where the defender's threat alone shapes the attack (Comb. Str. 2b: the attacker
     #: stops at τ^D because the defender would recover); empty for the attacker
     threat_intervals: list[tuple[float, float]] = field(default_factory=list)
+    #: on a truncated matrix whose rows cannot decide the closed form: its proven range
+    closed_form_range: tuple[float, float] | None = None
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -99,6 +106,7 @@ class CriticalCost:
             "acting_intervals": [list(a) for a in self.acting_intervals],
             "threat_intervals": [list(a) for a in self.threat_intervals],
             "closed_form": self.closed_form,
+            "closed_form_range": None if self.closed_form_range is None else list(self.closed_form_range),
             "closed_form_entries": self.closed_form_entries,
             "corollary_bound": self.corollary_bound,
             "determined_by": self.determined_by,
@@ -116,10 +124,13 @@ class ThresholdReport:
     attacker: CriticalCost
     defender: CriticalCost
     extra: list[LineAnalysis] = field(default_factory=list)
+    #: K for a truncated matrix (rows m^A = 0..K), None for the whole matrix
+    max_attack: int | None = None
 
     def to_json(self) -> dict[str, Any]:
         return {
             "graph": self.graph,
+            "max_attack": self.max_attack,
             "game": self.state.game,
             "energy_state": self.state.to_json(),
             "parameters": dict(self.params),
@@ -159,22 +170,36 @@ def response_threshold(values: np.ndarray, answerable: np.ndarray) -> tuple[floa
 def analyse_line(
     values: np.ndarray, params: Mapping[str, float], state: EnergyState, name: str, lo: float, hi: float
 ) -> LineAnalysis:
-    """Exact pieces along ``name`` ∈ [lo, hi], each checked by the vectorised solver."""
+    """Exact pieces along ``name`` ∈ [lo, hi], each checked by the vectorised solver.
+
+    A piece is checked at its middle and near both ends. Within about TOL/(slope) of a
+    breakpoint the solver's tie rule (utilities within TOL count as equal, ties go to more
+    edges) may already pick the neighbour's label, and near a critical cost every utility is
+    within TOL of 0; so an end is checked at 10⁻⁶, 10⁻⁴ and 10⁻² of the piece's width inside it
+    and passes when one of them shows the piece's label. The middle must always match.
+    """
     stats = PieceSearch()
     pieces = pieces_along(values, params, state, name, lo, hi, stats)
-    probes, expect = [], []
+    offsets = (1e-6, 1e-4, 1e-2)
+    probes = []
     for q in pieces:
         w = q.hi - q.lo
-        for t in (q.lo + 1e-6 * w, 0.5 * (q.lo + q.hi), q.hi - 1e-6 * w):
-            probes.append(t)
-            expect.append(q.label)
+        probes.append(0.5 * (q.lo + q.hi))
+        probes.extend(q.lo + f * w for f in offsets)
+        probes.extend(q.hi - f * w for f in offsets)
     grid, ok, _ = make_grid(values, {**params, name: np.asarray(probes)}, state)
     res = solve_grid_closed_form(grid)
     got = [
         Label(STRATEGIES[int(c)], int(a), int(d)) if v else Label(None, 0, 0)
         for c, a, d, v in zip(res.strategy, res.m_attack, res.m_recover, ok, strict=True)
     ]
-    return LineAnalysis(name, lo, hi, pieces, got == expect, stats.evaluations)
+    k = len(offsets)
+    verified = True
+    for i, q in enumerate(pieces):
+        at = got[i * (2 * k + 1) : (i + 1) * (2 * k + 1)]
+        middle, near_lo, near_hi = at[0], at[1 : k + 1], at[k + 1 :]
+        verified &= middle == q.label and q.label in near_lo and q.label in near_hi
+    return LineAnalysis(name, lo, hi, pieces, verified, stats.evaluations)
 
 
 def _just_above(x: float) -> float:
@@ -191,6 +216,26 @@ def _merge(intervals: list[Piece]) -> list[tuple[float, float]]:
     return out
 
 
+def _attacker_line_start(
+    matrix: LambdaHatMatrix, p: Mapping[str, float], state: EnergyState, start: float, hi: float
+) -> float:
+    """Where the attacker's line on a truncated matrix starts: at ``start`` (just above ρ^A, or
+    β^A_K when that is larger) or a little above it, so that the attacks beyond the held rows keep
+    a margin above the tie tolerance (:mod:`.game.truncated`); the first of the relative steps
+    0, 1e-6, 1e-4, 1e-2, 1e-1 whose box passes."""
+    err: InputError | None = None
+    for step in (0.0, 1e-6, 1e-4, 1e-2, 1e-1):
+        lo = start * (1 + step)
+        try:
+            box_values(matrix, box_of({**p, "beta_a": np.array([lo, max(hi, lo)])}), state, "the attacker's line")
+        except InputError as e:
+            err = e
+            continue
+        return lo
+    assert err is not None
+    raise err
+
+
 def critical_costs(
     matrix: LambdaHatMatrix,
     attacker: PlayerParams,
@@ -198,21 +243,49 @@ def critical_costs(
     game: int = 1,
     along: list[tuple[str, float, float]] | None = None,
 ) -> ThresholdReport:
-    """Critical β^A and β^D for game ``game`` of a scenario (module docstring)."""
-    values = exact_values(matrix, "thresholds")
+    """Critical β^A and β^D for game ``game`` of a scenario (module docstring).
+
+    On a truncated matrix (rows m^A = 0..K) every line must lie where those rows decide the game
+    (:mod:`.game.truncated`): the defender's line and ``along`` at the scenario's β^A, the
+    attacker's line from just above β^A_K = :func:`~.game.truncated.lowest_beta` (or ρ^A). The
+    closed form max_m −λ̂_G(m,0)/m is then exact when the held rows' best rate beats every proven
+    bound on the rates of larger attacks, and otherwise given as a proven range.
+    """
+    require_exact_rows(matrix, "thresholds")
     state = energy_state_of(matrix, attacker, defender, game)
     p = player_parameters(attacker, defender)
     e_a, e_d = available_energies(p, state)
-    v = values
-    # attacker: β^A over (ρ^A, max(1, β^A*) + 1/4]
+    truncated = not matrix.is_complete
+    # the defender's line runs at the scenario's β^A: its box decides whether the rows serve
+    v = box_values(matrix, box_of(p), state, "thresholds (the defender's line runs at the scenario's β^A)")
+    # attacker: β^A over (ρ^A, max(1, β^A*) + 1/4], on a truncated matrix from above β^A_K
     beta_star, ms = attack_threshold(v)
+    beta_k = lowest_beta(matrix)
     lo_a = _just_above(p["rho_a"])
     hi_a = max(COROLLARY_BOUND["beta_a"], beta_star) + 0.25
+    if truncated:
+        lo_a = _attacker_line_start(matrix, p, state, max(lo_a, beta_k), hi_a)
     line_a = analyse_line(v, p, state, "beta_a", lo_a, hi_a)
     att = line_a.acting("attacker")
     crit_a = att[-1].hi if att else None
     entries_a = [{"m_attack": m, "m_recover": 0, "lambda_hat": int(v[m, 0])} for m in ms]
-    if crit_a is None:
+    # attacks larger than the held rows have rates at most tail_rate: the closed form is the held
+    # rows' best rate when that is no smaller, else it lies in [held best, tail_rate]
+    cf_range = None
+    top_rate = tail_rate(matrix)
+    if truncated and beta_star < top_rate:
+        cf_range = (max(beta_star, p["rho_a"]), top_rate)
+    if truncated and crit_a is None and cf_range is None and beta_star > p["rho_a"]:
+        # Theorem 3.3 point 1: the attacker attacks iff β^A ≤ max_m −λ̂_G(m,0)/m, which the held
+        # rows decide here; it lies at or just below the line's start
+        crit_a = beta_star
+    if crit_a is None and cf_range is not None:
+        how_a = (
+            f"never attacks for β^A > {lo_a:.10g}; below that the held rows m^A <= {matrix.max_attack} cannot tell "
+            f"(attacks of more edges may pay up to β^A = {top_rate:.6g}): the critical β^A lies in "
+            f"[{cf_range[0]:.6g}, {cf_range[1]:.6g}]"
+        )
+    elif crit_a is None:
         how_a = (
             f"never attacks for β^A > ρ^A = {p['rho_a']:g}: the best rate −λ̂_G(m,0)/m is {beta_star:.6g} (m = {ms[0]})"
         )
@@ -226,11 +299,12 @@ def critical_costs(
         {"beta_d": p["beta_d"]},
         crit_a,
         line_a,
-        beta_star if beta_star > p["rho_a"] else None,
+        beta_star if (beta_star > p["rho_a"] and cf_range is None) else None,
         entries_a,
         COROLLARY_BOUND["beta_a"],
         how_a,
         _merge(att),
+        closed_form_range=cf_range,
     )
     # defender: β^D over (ρ^D, max(2, β^D_resp) + 1/2]
     size = v.shape[0] - 1
@@ -278,5 +352,19 @@ def critical_costs(
         _merge(rec),
         _merge([q for q in line_d.pieces if q.label.strategy == "2b"]),
     )
-    extra = [analyse_line(v, p, state, name, lo, hi) for name, lo, hi in (along or [])]
-    return ThresholdReport(matrix.network.name, state, p, float(e_a), float(e_d), crit_att, crit_def, extra)
+    extra = []
+    for name, lo, hi in along or []:
+        if truncated:
+            box_values(matrix, box_of({**p, name: np.array([lo, hi])}), state, f"the line along {name}")
+        extra.append(analyse_line(v, p, state, name, lo, hi))
+    return ThresholdReport(
+        matrix.network.name,
+        state,
+        p,
+        float(e_a),
+        float(e_d),
+        crit_att,
+        crit_def,
+        extra,
+        None if not truncated else matrix.max_attack,
+    )

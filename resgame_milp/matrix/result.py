@@ -33,6 +33,32 @@ OPTIMAL = "optimal"
 WITNESS_FORMS = ("compact", "full", "none")
 
 
+def _pendant_gain(net: Network, held: int, reach: int, m: np.ndarray) -> np.ndarray:
+    """Upper bounds on the components minus one that m edges can leave, from the pendant
+    reduction (docs/theory.md, "Reductions: pendant vertices"): with p peeled edges,
+    α_0(τ) = τ for τ ≤ p and p + α_0^C(τ − p) beyond, so m ≥ p edges leave at most
+    p + k*_C(m − p) − 1 components more than one, k*_C from lower bounds on the core's k-way cuts.
+    ``reach`` bounds what row ``held`` reaches (α_0(τ) > held for τ > reach). Without leaves: n − 1."""
+    from .milp.graphops import EdgeGraph
+    from .milp.kcut_bounds import kcut_floor
+    from .milp.reductions import peel_leaves
+
+    peel = peel_leaves(net)
+    p = len(peel.peeled)
+    if p == 0:
+        return np.full(m.shape, net.n - 1, dtype=np.int64)
+    if peel.core is None:  # a tree: every edge is peeled, m edges leave at most m + 1 components
+        return np.minimum(m, net.n - 1)
+    core = EdgeGraph(peel.core)
+    floor = kcut_floor(core, core.edge_connectivity())
+    # α_0^C(σ) = α_0(σ + p) − p > held − p for σ > reach − p: raise λ^C_k for k ≥ reach − p + 2
+    first = max(2, reach - p + 2)
+    if first < floor.size:
+        floor[first:] = np.maximum(floor[first:], held - p + 1)
+    kc = np.searchsorted(floor, np.maximum(m - p, 0), side="right") - 1
+    return np.where(m <= p, m, p + np.minimum(kc - 1, peel.core.n - 1))
+
+
 @dataclass(frozen=True)
 class LambdaHatMatrix:
     """λ̂_G with per-entry bounds, status and witnesses.
@@ -201,7 +227,8 @@ class LambdaHatMatrix:
             m = np.arange(held + 1, top + 1)
             k_star = np.searchsorted(floor, m, side="right") - 1  # largest k with floor[k] ≤ m
             # m < λ leaves G connected with λ(G − A) ≥ λ − m (F1); beyond, k*(m) − 1 components
-            g[held + 1 :] = np.where(m < lam, m - lam, np.minimum(k_star - 1, net.n - 1))
+            tail = np.where(m < lam, m - lam, np.minimum(k_star - 1, net.n - 1))
+            g[held + 1 :] = np.minimum(tail, _pendant_gain(net, held, int(g[held]), m))
         return g
 
     def game_rows(self, beta_attack: float) -> int:
