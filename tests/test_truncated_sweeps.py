@@ -76,8 +76,17 @@ def _maps_equal(a, b) -> None:
     ok = a.valid
     for name in ("attack_duration", "recover_duration", "utility_attacker", "utility_defender"):
         assert np.array_equal(getattr(a.result, name)[ok], getattr(b.result, name)[ok])
-    assert [(x.between, x.points) for x in a.boundaries] == [(x.between, x.points) for x in b.boundaries]
-    assert [p.to_json() for p in a.breakpoints] == [p.to_json() for p in b.breakpoints]
+    # the exact crossings come from root finding on fewer candidates: equal up to rounding
+    assert [x.between for x in a.boundaries] == [x.between for x in b.boundaries]
+    for x, y in zip(a.boundaries, b.boundaries, strict=True):
+        assert np.allclose(x.points, y.points, rtol=1e-12, atol=1e-12)
+    _same_pieces(a.breakpoints, b.breakpoints)
+
+
+def _same_pieces(a, b) -> None:
+    assert [p.label for p in a] == [q.label for q in b]
+    for p, q in zip(a, b, strict=True):
+        assert p.lo == pytest.approx(q.lo, rel=1e-12, abs=1e-12) and p.hi == pytest.approx(q.hi, rel=1e-12, abs=1e-12)
 
 
 def test_sweep_on_truncated_matrix_equals_full() -> None:
@@ -133,14 +142,17 @@ def test_thresholds_on_truncated_matrix_equals_full() -> None:
             b = critical_costs(full, att, DEFENDER, along=along)
             assert a.max_attack == k and b.max_attack is None
             for line_a, line_b in [(a.defender.line, b.defender.line), *zip(a.extra, b.extra, strict=True)]:
-                assert [q.to_json() for q in line_a.pieces] == [q.to_json() for q in line_b.pieces]
+                _same_pieces(line_a.pieces, line_b.pieces)
                 assert line_a.verified and line_b.verified
-            assert a.defender.critical == b.defender.critical
+            if b.defender.critical is None:
+                assert a.defender.critical is None
+            else:
+                assert a.defender.critical == pytest.approx(b.defender.critical, rel=1e-12, abs=1e-12)
             assert a.attacker.line.lo > lb
             ref = analyse_line(
                 full.values.astype(float), a.params, a.state, "beta_a", a.attacker.line.lo, a.attacker.line.hi
             )
-            assert [q.to_json() for q in a.attacker.line.pieces] == [q.to_json() for q in ref.pieces]
+            _same_pieces(a.attacker.line.pieces, ref.pieces)
             assert a.attacker.line.verified and b.attacker.line.verified
             exact = b.attacker.closed_form
             if a.attacker.closed_form_range is None:
