@@ -815,6 +815,11 @@ def cmd_compare(args: argparse.Namespace) -> int:
             f"{_fmt_short(r.beta_d_critical):>7s} {_fmt_short(r.beta_d_response):>8s}  {g1:18s} {t} "
             f"{r.consensus_time_attack_free:7.3f} {bound_text(r.consensus_time_bound, '.1f', '> 1e308'):>10s}"
         )
+    for r in results:
+        if r.max_attack is not None:
+            rng = r.beta_a_closed_form_range
+            where = "" if rng is None else f"; β^A* lies in [{rng[0]:.4g}, {rng[1]:.4g}], the line starts above it"
+            print(f"{r.spec}: λ̂_G rows m^A <= {r.max_attack} only (min cuts as far as they reach{where})")
     by_rule: dict[str, list[str]] = {}
     for r in results:
         by_rule.setdefault(r.x0_rule, []).append(r.spec)

@@ -22,6 +22,7 @@ from .graphs import Network, load_graph
 from .matrix.result import LambdaHatMatrix
 from .scenarios import Scenario, uniform_state
 from .simulation import finite_or_none, simulate
+from .sweeps import require_exact_rows
 from .thresholds import attack_threshold, critical_costs
 
 
@@ -42,10 +43,15 @@ class TopologyResult:
     consensus_time_attack_free: float
     consensus_time_bound: float
     games: int
+    #: K when only rows m^A = 0..K of λ̂_G were computed (column0 and cuts then stop there)
+    max_attack: int | None = None
+    #: with a truncated matrix whose rows cannot decide β^A* = max_m −λ̂_G(m,0)/m: its proven range
+    beta_a_closed_form_range: tuple[float, float] | None = None
 
     def to_json(self) -> dict[str, Any]:
         return {
             "graph": self.spec,
+            "max_attack": self.max_attack,
             "n": self.network.n,
             "edges": self.network.m,
             "lambda": self.lam,
@@ -61,6 +67,9 @@ class TopologyResult:
             "consensus_time_attack_free": self.consensus_time_attack_free,
             "consensus_time_bound": finite_or_none(self.consensus_time_bound),
             "games": self.games,
+            "beta_a_closed_form_range": None
+            if self.beta_a_closed_form_range is None
+            else list(self.beta_a_closed_form_range),
         }
 
 
@@ -89,19 +98,28 @@ def compare(
     get_matrix: Callable[[Network], LambdaHatMatrix],
     seed: int = 0,
 ) -> list[TopologyResult]:
-    """One :class:`TopologyResult` per graph spec (module docstring)."""
+    """One :class:`TopologyResult` per graph spec (module docstring).
+
+    A truncated matrix (rows m^A = 0..K, ``--max-attack``) serves where its rows decide the
+    scenario's games and critical costs (:mod:`.game.truncated`); column 0 and the minimum
+    k-way cuts are then reported as far as row K reaches, and β^A* exactly or as a proven range.
+    """
     own = load_graph(scen.graph)
     nets = [load_graph(s) for s in specs]  # every graph validated before any work
     out = []
     for spec, net in zip(specs, nets, strict=True):
         mat = get_matrix(net)
-        v = mat.values
+        v = mat.values if mat.is_complete else require_exact_rows(mat, "compare").values_up_to(mat.max_attack)
         lam = int(v[0, 0])
         x0, rule = initial_state(scen, net, own, seed)
         report = critical_costs(mat, scen.attacker, scen.defender)
         sim = simulate(mat, scen.attacker, scen.defender, x0, scen.epsilon)
         g = sim.games[0].result
-        beta_star, _ = attack_threshold(v.astype(float))
+        # the held rows' best rate; on a truncated matrix it is β^A* only when no larger attack
+        # can beat it (thresholds decides, else gives a range)
+        beta_star: float | None = attack_threshold(v.astype(float))[0]
+        if report.attacker.closed_form_range is not None:
+            beta_star = None
         out.append(
             TopologyResult(
                 spec=spec,
@@ -126,6 +144,8 @@ def compare(
                 consensus_time_attack_free=sim.consensus_time_attack_free,
                 consensus_time_bound=sim.consensus_time_bound,
                 games=len(sim.games),
+                max_attack=None if mat.is_complete else mat.max_attack,
+                beta_a_closed_form_range=report.attacker.closed_form_range,
             )
         )
     return out

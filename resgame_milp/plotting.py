@@ -317,8 +317,9 @@ def compare_figure(results: list[Any], title: str = ""):  # noqa: ANN201 - a mat
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.8))
     ax = axes[0]
     for r in results:
-        m = len(r.column0) - 1
-        ax.step(np.arange(m + 1) / max(m, 1), r.column0, where="post", label=f"{r.spec} (λ = {r.lam})")
+        m = r.network.m  # a truncated column (rows 0..K) stops at K/|E|
+        rows = "" if r.max_attack is None else f", rows ≤ {r.max_attack}"
+        ax.step(np.arange(len(r.column0)) / max(m, 1), r.column0, where="post", label=f"{r.spec} (λ = {r.lam}{rows})")
     ax.axhline(0, color="gray", lw=0.5)
     ax.set_xlabel("attacked fraction m^A / |E|")
     ax.set_ylabel("λ̂_G(m^A, 0)")

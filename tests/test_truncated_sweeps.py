@@ -229,6 +229,9 @@ def test_cli_sweep_and_thresholds_on_a_truncated_matrix(capsys, tmp_path) -> Non
     code, out, err = run(["thresholds", str(scen), *common], capsys)
     assert code == 0, err
     assert f"λ̂_G holds rows m^A <= {k}" in out and "NOT VERIFIED" not in out
+    code, out, err = run(["compare", str(graph), "--scenario", str(scen), *common], capsys)
+    assert code == 0, err
+    assert f"{graph}: λ̂_G rows m^A <= {k} only" in out
 
 
 def test_every_label_change_between_cells_has_its_boundary() -> None:
@@ -253,3 +256,27 @@ def test_every_label_change_between_cells_has_its_boundary() -> None:
         got = {frozenset((CODE[a.strategy], a.m_attack, a.m_recover) for a in b.between) for b in res.boundaries}
         assert want <= got, want - got
         assert len(want) >= 3
+
+
+def test_compare_on_truncated_matrices_equals_full(tmp_path) -> None:
+    """compare with rows 0..K: the same games, consensus times and critical costs as with the
+    whole matrix, column 0 and the minimum k-way cuts as far as row K reaches."""
+    from resgame_milp.compare import compare
+    from resgame_milp.scenarios import load_scenario
+
+    files = []
+    for seed in (2, 5):
+        f = tmp_path / f"leafy{seed}.edges"
+        f.write_text("".join(f"{a} {b}\n" for a, b in _leafy(seed, 8, 4).edges()))
+        files.append(str(f))
+    scen = dataclasses.replace(load_scenario("paper-fig1-set1"), attacker=dataclasses.replace(ATTACKER, beta=0.97))
+    k = 6
+    full = compare(files, scen, lambda net: lambda_hat_matrix(net, use_cache=False))
+    part = compare(files, scen, lambda net: lambda_hat_matrix(net, use_cache=False, max_attack=k))
+    for a, b in zip(part, full, strict=True):
+        assert a.max_attack == k and b.max_attack is None
+        assert a.column0 == b.column0[: k + 1] and a.cuts == b.cuts[: len(a.cuts)] and len(a.cuts) >= 2
+        assert a.first_game == b.first_game and a.games == b.games
+        assert a.consensus_time == b.consensus_time and a.consensus_time_bound == b.consensus_time_bound
+        assert a.beta_a_critical == pytest.approx(b.beta_a_critical, abs=1e-9)
+        assert a.beta_d_critical == b.beta_d_critical and a.beta_d_response == b.beta_d_response
