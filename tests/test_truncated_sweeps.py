@@ -93,34 +93,36 @@ def test_sweep_on_truncated_matrix_equals_full() -> None:
     """Maps (cells, exact boundaries, 1-D breakpoints) on rows 0..K equal those on the whole
     matrix wherever the rows decide the box; below that the sweep is refused naming a K."""
     regions = refused = compared = 0
-    for i, net in enumerate(_cases(12, 7, 30)):
+    for i, (full, k, tr, lb) in enumerate(_truncations(_cases(12, 7, 30), range(2, 8))):
+        x = Axis.parse(f"beta_a:{lb * 1.001}:1.15:13")
+        y = Axis.parse("beta_d:0.3:2.5:12", "--y")
+        game = 1 + i % 2  # game 2 starts from the energy state of a first game
+        # the games before game K are played at the scenario's β^A, which the rows must decide too
+        att = ATTACKER if lb < ATTACKER.beta else dataclasses.replace(ATTACKER, beta=1.2)
+        a, b = (sweep(m, att, DEFENDER, x, y, game=game) for m in (tr, full))
+        _maps_equal(a, b)
+        assert a.agrees is not None and a.agrees[a.valid].all()
+        assert a.to_json()["max_attack"] == k and b.to_json()["max_attack"] is None
+        _maps_equal(sweep(tr, att, DEFENDER, x), sweep(full, att, DEFENDER, x))
+        compared += 1
+        regions += int(len({tuple(r) for r in a.labels().reshape(-1, 3).tolist()}) >= 3)
+        low = Axis.parse(f"beta_a:{max(0.31, lb * 0.5)}:1.15:5")
+        if tr.game_rows(float(low.values[0])) > k:
+            with pytest.raises(InputError, match=r"--max-attack \d+"):
+                sweep(tr, att, DEFENDER, low)
+            refused += 1
+    assert compared >= 20 and regions >= 5 and refused >= 5, (compared, regions, refused)
+
+
+def _truncations(nets, ks):
+    """(whole matrix, K, rows 0..K, β^A_K) for each graph and K whose rows decide some β^A < 1."""
+    for net in nets:
         full = lambda_hat_matrix(net, use_cache=False)
-        for k in range(2, 8):
+        for k in ks:
             tr = full.truncated(k)
             lb = lowest_beta(tr)
-            if lb >= 1.0:
-                continue
-            x = Axis.parse(f"beta_a:{lb * 1.001}:1.15:13")
-            y = Axis.parse("beta_d:0.3:2.5:12", "--y")
-            game = 1 + i % 2  # game 2 starts from the energy state of a first game
-            a = sweep(tr, ATTACKER if lb < 0.9 else dataclasses.replace(ATTACKER, beta=1.2), DEFENDER, x, y, game=game)
-            b = sweep(
-                full, ATTACKER if lb < 0.9 else dataclasses.replace(ATTACKER, beta=1.2), DEFENDER, x, y, game=game
-            )
-            _maps_equal(a, b)
-            assert a.agrees is not None and a.agrees[a.valid].all()
-            assert a.to_json()["max_attack"] == k and b.to_json()["max_attack"] is None
-            a1 = sweep(tr, ATTACKER if lb < 0.9 else dataclasses.replace(ATTACKER, beta=1.2), DEFENDER, x)
-            b1 = sweep(full, ATTACKER if lb < 0.9 else dataclasses.replace(ATTACKER, beta=1.2), DEFENDER, x)
-            _maps_equal(a1, b1)
-            compared += 1
-            regions += int(len({tuple(r) for r in a.labels().reshape(-1, 3).tolist()}) >= 3)
-            low = Axis.parse(f"beta_a:{max(0.31, lb * 0.5)}:1.15:5")
-            if tr.game_rows(float(low.values[0])) > k:
-                with pytest.raises(InputError, match=r"--max-attack \d+"):
-                    sweep(tr, dataclasses.replace(ATTACKER, beta=1.2), DEFENDER, low)
-                refused += 1
-    assert compared >= 20 and regions >= 5 and refused >= 5, (compared, regions, refused)
+            if lb < 1.0:
+                yield full, k, tr, lb
 
 
 def test_thresholds_on_truncated_matrix_equals_full() -> None:
@@ -129,41 +131,35 @@ def test_thresholds_on_truncated_matrix_equals_full() -> None:
     compared = ranges = 0
     # without leaves the best rate is often the whole graph's (n − 1)/M, out of the held rows' reach
     leafless = [nx.grid_2d_graph(4, 4), nx.random_regular_graph(3, 10, seed=1), nx.circular_ladder_graph(6)]
-    for net in _cases(10, 11, 30) + [as_network(g) for g in leafless]:
-        full = lambda_hat_matrix(net, use_cache=False)
-        for k in range(1, 7):
-            tr = full.truncated(k)
-            lb = lowest_beta(tr)
-            if lb >= 1.0:
-                continue
-            att = dataclasses.replace(ATTACKER, beta=min(lb * 1.05 + 0.01, 1.3))
-            along = [("kappa_a", 0.2, 2.0), ("gamma_d", 0.05, 1.0)]
-            a = critical_costs(tr, att, DEFENDER, along=along)
-            b = critical_costs(full, att, DEFENDER, along=along)
-            assert a.max_attack == k and b.max_attack is None
-            for line_a, line_b in [(a.defender.line, b.defender.line), *zip(a.extra, b.extra, strict=True)]:
-                _same_pieces(line_a.pieces, line_b.pieces)
-                assert line_a.verified and line_b.verified
-            if b.defender.critical is None:
-                assert a.defender.critical is None
-            else:
-                assert a.defender.critical == pytest.approx(b.defender.critical, rel=1e-12, abs=1e-12)
-            assert a.attacker.line.lo > lb
-            ref = analyse_line(
-                full.values.astype(float), a.params, a.state, "beta_a", a.attacker.line.lo, a.attacker.line.hi
-            )
-            _same_pieces(a.attacker.line.pieces, ref.pieces)
-            assert a.attacker.line.verified and b.attacker.line.verified
-            exact = b.attacker.closed_form
-            if a.attacker.closed_form_range is None:
-                assert a.attacker.closed_form == pytest.approx(exact, abs=1e-12)
-                assert a.attacker.critical == pytest.approx(b.attacker.critical, abs=1e-9)
-            else:
-                lo, hi = a.attacker.closed_form_range
-                assert lo - 1e-12 <= exact <= hi + 1e-12 and hi == tail_rate(tr)
-                assert a.attacker.closed_form is None and a.attacker.critical is None
-                ranges += 1
-            compared += 1
+    for full, k, tr, lb in _truncations(_cases(10, 11, 30) + [as_network(g) for g in leafless], range(1, 7)):
+        att = dataclasses.replace(ATTACKER, beta=min(lb * 1.05 + 0.01, 1.3))
+        along = [("kappa_a", 0.2, 2.0), ("gamma_d", 0.05, 1.0)]
+        a = critical_costs(tr, att, DEFENDER, along=along)
+        b = critical_costs(full, att, DEFENDER, along=along)
+        assert a.max_attack == k and b.max_attack is None
+        for line_a, line_b in [(a.defender.line, b.defender.line), *zip(a.extra, b.extra, strict=True)]:
+            _same_pieces(line_a.pieces, line_b.pieces)
+            assert line_a.verified and line_b.verified
+        if b.defender.critical is None:
+            assert a.defender.critical is None
+        else:
+            assert a.defender.critical == pytest.approx(b.defender.critical, rel=1e-12, abs=1e-12)
+        assert a.attacker.line.lo > lb
+        ref = analyse_line(
+            full.values.astype(float), a.params, a.state, "beta_a", a.attacker.line.lo, a.attacker.line.hi
+        )
+        _same_pieces(a.attacker.line.pieces, ref.pieces)
+        assert a.attacker.line.verified and b.attacker.line.verified
+        exact = b.attacker.closed_form
+        if a.attacker.closed_form_range is None:
+            assert a.attacker.closed_form == pytest.approx(exact, abs=1e-12)
+            assert a.attacker.critical == pytest.approx(b.attacker.critical, abs=1e-9)
+        else:
+            lo, hi = a.attacker.closed_form_range
+            assert lo - 1e-12 <= exact <= hi + 1e-12 and hi == tail_rate(tr)
+            assert a.attacker.closed_form is None and a.attacker.critical is None
+            ranges += 1
+        compared += 1
     assert compared >= 20 and ranges >= 1, (compared, ranges)
 
 
