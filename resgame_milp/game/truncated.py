@@ -11,8 +11,8 @@ check here is made once, for every point of the *box* spanned by the parameters'
 * its utility is at most B(m) = −(β^A m − g(m))·min(Δ^A(m), γ^D), and a lower bound on
   (β^A m − g(m))·min(Δ^A(m), γ^D) over the box comes from the ranges alone (interval
   arithmetic: each factor is monotone in each parameter it depends on);
-* that bound must exceed 4·TOL, which keeps every such attack out of the tie tolerance of an
-  equilibrium U* ≥ 0 whatever U* is.
+* that bound must exceed 4·TOL, which keeps every such attack out of the tie tolerance of the
+  equilibrium U*, whatever U* is (U* ≥ −TOL: the attacker attacks only when that beats or ties 0).
 
 The proof is in docs/theory.md, "Truncated matrices over a box of parameters".
 
