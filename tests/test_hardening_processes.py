@@ -93,3 +93,46 @@ def test_library_is_silent_and_stdout_stays_json():
     assert proc.returncode == 0 and proc.stdout == "" and proc.stderr == ""  # no HiGHS banner anywhere
     res = run_process(["matrix", "grid:4x4", "--method", "milp", "--no-cache", "--format", "json"])
     assert res.returncode == 0 and res.stderr == "" and res.stdout.startswith("{")
+
+
+_LONG_MIP = r"""
+import os, signal, sys, threading
+import numpy as np, highspy
+from resgame_milp.matrix.milp.highs import new_highs, run
+
+# a market-split instance (Cornuéjols–Dawande): hard for branch and bound, it runs far longer
+# than the interruption below takes to arrive (HiGHS's own limit keeps a failure finite)
+rng = np.random.default_rng(1)
+m, n = 4, 40
+a = rng.integers(0, 100, size=(m, n))
+b = a.sum(axis=1) // 2
+h = new_highs(time_limit=600)
+for j in range(n):
+    h.addVar(0, 1)
+    h.changeColIntegrality(j, highspy.HighsVarType.kInteger)
+for i in range(m):
+    h.addVar(0, highspy.kHighsInf)
+    h.addVar(0, highspy.kHighsInf)
+for i in range(m):
+    idx = np.array(list(range(n)) + [n + 2 * i, n + 2 * i + 1], dtype=np.int32)
+    h.addRow(float(b[i]), float(b[i]), len(idx), idx, np.array([*map(float, a[i]), 1.0, -1.0]))
+h.changeColsCost(2 * m, np.arange(n, n + 2 * m, dtype=np.int32), np.ones(2 * m))
+threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+try:
+    run(h)
+except KeyboardInterrupt:
+    print("interrupted", h.getModelStatus())
+    sys.exit(0)
+print("finished", h.getModelStatus())
+sys.exit(1)
+"""
+
+
+def test_ctrl_c_reaches_a_long_highs_solve():
+    """A Ctrl-C during a long MIP is raised at once, not when HiGHS returns (highs.run: the solve
+    runs in a helper thread and is cancelled through HiGHS's interrupt callbacks); the process
+    then exits normally (HiGHS's per-thread scheduler is released: no abort at exit)."""
+    proc = subprocess.run([sys.executable, "-c", _LONG_MIP], capture_output=True, text=True, timeout=900)
+    assert proc.returncode == 0, (proc.returncode, proc.stdout, proc.stderr)
+    assert proc.stdout.startswith("interrupted"), proc.stdout
+    assert "terminate called" not in proc.stderr

@@ -17,8 +17,10 @@ from __future__ import annotations
 
 import os
 import sys
+import threading
 import time
 from dataclasses import dataclass
+from typing import Any
 
 import highspy
 import numpy as np
@@ -71,6 +73,66 @@ def new_highs(time_limit: float | None = None) -> highspy.Highs:
     if time_limit is not None:
         h.setOptionValue("time_limit", max(float(time_limit), 1e-3))
     return h
+
+
+def run(h: highspy.Highs) -> None:
+    """``h.run()``, but a Ctrl-C or SIGTERM during a long solve is not held back until it ends.
+
+    Python runs signal handlers in the main thread between bytecodes, and inside ``h.run()`` that
+    thread is in C++: an interruption waited for the solve to finish (a hard MIP, in
+    ``tests/test_hardening_processes.py``, ran on past its Ctrl-C until the test's timeout; the
+    engine's MIPs are usually short, but a master MIP near a gap-of-one proof need not be). So in
+    the main thread the solve runs in a helper thread (highspy releases the GIL while
+    HiGHS works) and the main thread waits in short slices; an exception raised there (the
+    KeyboardInterrupt, or the CLI's SIGTERM exception) asks HiGHS to stop through its interrupt
+    callbacks, waits for it, and is raised again. Elsewhere no signal can arrive: plain ``run``.
+
+    The thread and the callbacks cost about 1 ms per solve (measured on 300 small LPs: 0.4–0.7 ms
+    plain, 1.2–2.2 ms here), so the engine uses it for its MIPs — the level masters and the
+    partition MILP of column 0, few and possibly long — and keeps the plain call for the many
+    short LPs and separation problems.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        h.run()
+        return
+    stop = threading.Event()
+    done = threading.Event()
+
+    def poll(event: Any) -> None:  # HiGHS asks at every simplex iteration and MIP node
+        if stop.is_set():
+            event.interrupt()
+
+    def solve() -> None:
+        try:
+            h.run()
+        finally:
+            # HiGHS keeps a task scheduler per thread: release this one's before the thread ends
+            # (as highspy's own threaded solve does)
+            highspy.Highs.resetThreadScheduler(False)
+            done.set()
+
+    h.cbSimplexInterrupt += poll
+    h.cbMipInterrupt += poll
+    h.cbIpmInterrupt += poll
+    try:
+        threading.Thread(target=solve, name="highs-solve", daemon=True).start()
+        # an Event, not Thread.join: a KeyboardInterrupt inside join can leave the thread marked
+        # as stopped while it still runs (CPython 3.11), and the process then aborted at exit
+        while not done.wait(0.05):
+            pass
+    except BaseException:
+        stop.set()
+        while True:  # HiGHS stops at its next callback; a second Ctrl-C must not cut this short
+            try:
+                done.wait()
+                break
+            except KeyboardInterrupt:
+                continue
+        raise
+    finally:
+        h.cbSimplexInterrupt -= poll
+        h.cbMipInterrupt -= poll
+        h.cbIpmInterrupt -= poll
 
 
 def _status(h: highspy.Highs) -> str:
@@ -208,7 +270,10 @@ class CoverMaster:
         # (hypercube:5, --time-limit 120 --jobs 2 on a busy machine: 170.7 s)
         budget = INF if time_limit is None else max(time_limit, 1e-3)
         self.h.setOptionValue("time_limit", budget if integer else self.h.getRunTime() + budget)
-        self.h.run()
+        if integer:  # the few long solves; the many short LPs keep the plain call (run: ~1 ms more each)
+            run(self.h)
+        else:
+            self.h.run()
         st = _status(self.h)
         info = self.h.getInfo()
         x = (
@@ -256,7 +321,7 @@ def solve_augmentation(
     lp = highs_lp(covering_model(m_attacked, cut_rows, rhs, cost))
     h.passModel(lp)
     h.setOptionValue("time_limit", INF if time_limit is None else max(time_limit, 1e-3))
-    h.run()
+    h.run()  # one per separation, small: the plain call (see run)
     st = _status(h)
     info = h.getInfo()
     if cutoff is not None and st != TIME_LIMIT:
@@ -292,7 +357,7 @@ def solve_kcut(
         sol.col_value = list(kcut_start(model, np.asarray(start), edges, kernel))
         sol.value_valid = True
         h.setSolution(sol)
-    h.run()
+    run(h)
     st = _status(h)
     info = h.getInfo()
     x = np.asarray(h.getSolution().col_value) if st in (OPTIMAL, TIME_LIMIT) else np.zeros(nv)
