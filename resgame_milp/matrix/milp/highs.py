@@ -97,6 +97,7 @@ def run(h: highspy.Highs) -> None:
         return
     stop = threading.Event()
     done = threading.Event()
+    failed: list[BaseException] = []  # an error inside the helper thread, raised here
 
     def poll(event: Any) -> None:  # HiGHS asks at every simplex iteration and MIP node
         if stop.is_set():
@@ -105,6 +106,8 @@ def run(h: highspy.Highs) -> None:
     def solve() -> None:
         try:
             h.run()
+        except BaseException as exc:  # pragma: no cover - highspy reports through the status
+            failed.append(exc)
         finally:
             # HiGHS keeps a task scheduler per thread: release this one's before the thread ends
             # (as highspy's own threaded solve does)
@@ -120,6 +123,8 @@ def run(h: highspy.Highs) -> None:
         # as stopped while it still runs (CPython 3.11), and the process then aborted at exit
         while not done.wait(0.05):
             pass
+        if failed:  # pragma: no cover
+            raise failed[0]
     except BaseException:
         stop.set()
         while True:  # HiGHS stops at its next callback; a second Ctrl-C must not cut this short
