@@ -33,12 +33,9 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
+from ..matrix.result import RATE_MARGIN
 from .instance import TOL
 from .params import EnergyState
-
-#: Margin factor on the relative near-tie rule of ``game_rows``: a rate counts as negative only
-#: when g(m) < β^A m (1 − 1e-9).
-_RATE_MARGIN = 1e-9
 
 
 def box_of(p: Mapping[str, Any]) -> dict[str, tuple[float, float]]:
@@ -67,16 +64,13 @@ def lowest_beta(matrix: Any) -> float:
     """The β^A above which the held rows 0..K decide every game: beyond K no attack can pay,
     g(m) < β^A m (1 − 1e-9) for all m > K (the near-tie rule of ``game_rows``). 0 for a complete
     matrix."""
-    return tail_rate(matrix) / (1 - _RATE_MARGIN)
+    return tail_rate(matrix) / (1 - RATE_MARGIN)
 
 
 def tail_margin(matrix: Any, box: Mapping[str, tuple[float, float]], state: EnergyState) -> np.ndarray:
     """A lower bound, over every point of ``box``, on (β^A m − g(m))·min(Δ^A(m), γ^D) for each
     attack size m = K + 1..|E| that the held rows leave out (module docstring). A value ≤ 0
     means no bound."""
-    g = matrix.attack_gain_bound().astype(float)
-    k = matrix.max_attack
-    m = np.arange(k + 1, g.size, dtype=float)
     b_lo, b_hi = box["beta_a"]
     r_lo, r_hi = box["rho_a"]
     if "delta_a" in box:
@@ -85,13 +79,7 @@ def tail_margin(matrix: Any, box: Mapping[str, tuple[float, float]], state: Ener
     else:
         # E^A = κ^A + ρ^A (t_k + γ^A) − spent: increasing in κ^A, ρ^A and γ^A (t_k ≥ 0)
         e_lo = box["kappa_a"][0] + r_lo * (state.start + box["gamma_a"][0]) - state.spent_attacker
-    e_lo = max(e_lo, 0.0)
-    # Δ^A(m) = E^A / (β^A m − ρ^A) ≥ E_lo / (β_hi m − ρ_lo); the denominator is positive because
-    # β_hi ≥ β^A > ρ^A ≥ ρ_lo at any valid point
-    with np.errstate(divide="ignore", invalid="ignore"):
-        dur = np.where(b_hi * m - r_lo > 0, e_lo / (b_hi * m - r_lo), 0.0)
-    dur = np.minimum(dur, box["gamma_d"][0])
-    return (b_lo * m - g[k + 1 :]) * dur
+    return matrix.tail_margin(b_lo, b_hi, r_lo, e_lo, box["gamma_d"][0])
 
 
 def box_values(matrix: Any, box: Mapping[str, tuple[float, float]], state: EnergyState, what: str) -> np.ndarray:

@@ -33,6 +33,20 @@ OPTIMAL = "optimal"
 WITNESS_FORMS = ("compact", "full", "none")
 
 
+#: A rate −λ̂_G(m,0)/m counts as below β^A only when g(m) < β^A m (1 − RATE_MARGIN): near-ties pay.
+RATE_MARGIN = 1e-9
+
+
+def _reach(floor: np.ndarray, held: int, reach: int, m: np.ndarray) -> np.ndarray:
+    """max{k : floor[k] ≤ m} − 1 for each m: how many components beyond the first m edges can
+    leave, from lower bounds floor[k] ≤ λ_k (F2). Row ``held`` leaves at most reach + 1
+    components, so λ_k > held for every k ≥ reach + 2 (a k with λ_k ≤ held would be reached by
+    that row): ``floor`` is raised there first (in place)."""
+    first = max(2, reach + 2)
+    floor[first:] = np.maximum(floor[first:], held + 1)
+    return np.searchsorted(floor, m, side="right") - 2
+
+
 def _pendant_gain(net: Network, held: int, reach: int, m: np.ndarray) -> np.ndarray:
     """Upper bounds on the components minus one that m edges can leave, from the pendant
     reduction (docs/theory.md, "Reductions: pendant vertices"): with p peeled edges,
@@ -51,12 +65,9 @@ def _pendant_gain(net: Network, held: int, reach: int, m: np.ndarray) -> np.ndar
         return np.minimum(m, net.n - 1)
     core = EdgeGraph(peel.core)
     floor = kcut_floor(core, core.edge_connectivity())
-    # α_0^C(σ) = α_0(σ + p) − p > held − p for σ > reach − p: raise λ^C_k for k ≥ reach − p + 2
-    first = max(2, reach - p + 2)
-    if first < floor.size:
-        floor[first:] = np.maximum(floor[first:], held - p + 1)
-    kc = np.searchsorted(floor, np.maximum(m - p, 0), side="right") - 1
-    return np.where(m <= p, m, p + np.minimum(kc - 1, peel.core.n - 1))
+    # on the core everything is shifted by the p peeled edges: α_0^C(σ) = α_0(σ + p) − p
+    beyond = _reach(floor, held - p, reach - p, np.maximum(m - p, 0))
+    return np.where(m <= p, m, p + np.minimum(beyond, peel.core.n - 1))
 
 
 @dataclass(frozen=True)
@@ -220,14 +231,10 @@ class LambdaHatMatrix:
             # both uses below valid: m − λ_lo ≥ m − λ, and kcut_floor needs λ_2 = λ ≥ λ_lo
             lam = int(self.lower[0, 0])
             floor = kcut_floor(EdgeGraph(net), lam)
-            # the held column: row K leaves at most g[K] + 1 components, so λ_k > K for every
-            # k ≥ g[K] + 2 (a k with λ_k ≤ K would be reached by row K)
-            first = max(2, int(g[held]) + 2)
-            floor[first:] = np.maximum(floor[first:], held + 1)
             m = np.arange(held + 1, top + 1)
-            k_star = np.searchsorted(floor, m, side="right") - 1  # largest k with floor[k] ≤ m
+            beyond = _reach(floor, held, int(g[held]), m)  # k*(m) − 1 from the held column and floor
             # m < λ leaves G connected with λ(G − A) ≥ λ − m (F1); beyond, k*(m) − 1 components
-            tail = np.where(m < lam, m - lam, np.minimum(k_star - 1, net.n - 1))
+            tail = np.where(m < lam, m - lam, np.minimum(beyond, net.n - 1))
             g[held + 1 :] = np.minimum(tail, _pendant_gain(net, held, int(g[held]), m))
         return g
 
@@ -238,7 +245,7 @@ class LambdaHatMatrix:
         g = self.attack_gain_bound().astype(float)
         m = np.arange(g.size, dtype=float)
         # near-ties count as paying: the rate must be negative beyond doubt
-        pays = np.flatnonzero(g[1:] >= float(beta_attack) * m[1:] * (1 - 1e-9)) + 1
+        pays = np.flatnonzero(g[1:] >= float(beta_attack) * m[1:] * (1 - RATE_MARGIN)) + 1
         return int(max(1, pays.max() if pays.size else 0))
 
     def game_values(self, beta_attack: float) -> np.ndarray:
@@ -268,22 +275,34 @@ class LambdaHatMatrix:
         (g(m) − β^A m)·δ^A, and every duration a game considers is at least min(Δ^A(m), γ^D)."""
         if self.is_complete:
             return
-        from ..energy import max_durations
         from ..game.instance import TOL
 
-        g = self.attack_gain_bound().astype(float)
-        k = self.max_attack
-        if g.size <= k + 1:
-            return
-        m = np.arange(k + 1, g.size, dtype=float)
-        dur = np.minimum(max_durations(attacker, energy_attack, g.size - 1)[k + 1 :], float(gamma_defend))
-        worst = (g[k + 1 :] - float(attacker.beta) * m) * dur
-        close = worst >= -4 * TOL * (1 + abs(float(attacker_utility)))
+        b, r = float(attacker.beta), float(attacker.rho)
+        margin = self.tail_margin(b, b, r, float(energy_attack), float(gamma_defend))
+        close = margin <= 4 * TOL * (1 + abs(float(attacker_utility)))
         if close.any():
             raise InputError(
-                f"at these energies an attack of {int(m[np.argmax(close)])} edges comes within the tie tolerance "
-                f"of the equilibrium found on rows m^A <= {k}: the game needs the whole matrix (rerun without --max-attack)"
+                f"at these energies an attack of {self.max_attack + 1 + int(np.argmax(close))} edges comes within "
+                f"the tie tolerance of the equilibrium found on rows m^A <= {self.max_attack}: the game needs the "
+                "whole matrix (rerun without --max-attack)"
             )
+
+    def tail_margin(
+        self, beta_lo: float, beta_hi: float, rho_lo: float, energy_lo: float, gamma_defend_lo: float
+    ) -> np.ndarray:
+        """A lower bound on (β^A m − g(m))·min(Δ^A(m), γ^D) for each attack size m = K + 1..top
+        left out of the held rows, at every β^A in [beta_lo, beta_hi] with ρ^A ≥ rho_lo, an
+        energy E^A ≥ energy_lo and γ^D ≥ gamma_defend_lo: Δ^A(m) = E^A/(β^A m − ρ^A) ≥
+        E_lo/(β_hi m − ρ_lo), positive since β^A > ρ^A (docs/theory.md, "Truncated matrices over
+        a box of parameters"). One game is the box of one point (:meth:`check_game_tail`).
+        A value ≤ 0 means no bound."""
+        g = self.attack_gain_bound().astype(float)
+        k = self.max_attack
+        m = np.arange(k + 1, g.size, dtype=float)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            den = beta_hi * m - rho_lo
+            dur = np.where(den > 0, max(energy_lo, 0.0) / den, 0.0)
+        return (beta_lo * m - g[k + 1 :]) * np.minimum(dur, gamma_defend_lo)
 
     def __getitem__(self, key: tuple[int, int]) -> int:
         a, d = key
