@@ -257,6 +257,28 @@ def test_pyomo_backend_equals_highspy(spec):
         assert sum(level["exact_lp"] for level in res.stats["levels"]) > 0
 
 
+def test_a_highs_scheduler_left_by_another_front_end_does_not_stop_the_engine():
+    """A solve with another thread count in the same process first (as Pyomo's appsi_highs does,
+    with HiGHS's default) leaves a task scheduler that HiGHS refuses for our one-thread solves:
+    the engine used to come back "not proven" on every graph that reaches its LPs. It must reset
+    the scheduler and give the same exact matrix (highs.run_plain)."""
+    import highspy
+
+    net = load_graph("random-regular:3:20:1")  # 30 edges: above the small master, so LPs run
+    before = milp_matrix(net)
+    assert before.is_exact
+    highspy.Highs.resetThreadScheduler(False)
+    other = highspy.Highs()
+    other.setOptionValue("output_flag", False)
+    other.setOptionValue("threads", 2)
+    other.addVar(0.0, 1.0)
+    other.run()
+    assert other.getModelStatus() == highspy.HighsModelStatus.kOptimal
+    res = milp_matrix(net)
+    assert res.is_exact and (res.values == before.values).all()
+    validate_matrix(res)
+
+
 def test_unknown_pyomo_solver_is_an_input_error():
     pytest.importorskip("pyomo")
     with pytest.raises(ValueError, match="not available"):

@@ -36,6 +36,7 @@ _banner_done = False
 OPTIMAL = "optimal"
 INFEASIBLE = "infeasible"
 TIME_LIMIT = "time_limit"
+OBJECTIVE_BOUND = "objective_bound"  # no solution better than the cutoff (objective_bound)
 
 
 def new_highs(time_limit: float | None = None) -> highspy.Highs:
@@ -75,6 +76,24 @@ def new_highs(time_limit: float | None = None) -> highspy.Highs:
     return h
 
 
+def run_plain(h: highspy.Highs) -> None:
+    """``h.run()`` on this thread, recovering from a task scheduler made for another thread count.
+
+    HiGHS keeps one task scheduler per thread, created by the first solve with that solve's
+    ``threads`` option. Ours ask for one thread (new_highs); a solve through another front end
+    in the same process first (Pyomo's appsi_highs asks for the default, here 2) leaves a
+    scheduler that every later solve of ours refuses to use: the run returns an error with no
+    model status ("Option 'threads' is set to 1 but the scheduler has already been initialized
+    to use 2 threads"), and the matrix came back not proven (found when a Pyomo test ran before
+    a MILP test). The message names the cure: reset this thread's scheduler and run again. A
+    second failure keeps its status, which every caller treats as unproven.
+    """
+    status = h.run()
+    if status == highspy.HighsStatus.kError and h.getModelStatus() == highspy.HighsModelStatus.kNotset:
+        highspy.Highs.resetThreadScheduler(False)
+        h.run()
+
+
 def run(h: highspy.Highs) -> None:
     """``h.run()``, but a Ctrl-C or SIGTERM during a long solve is not held back until it ends.
 
@@ -93,7 +112,7 @@ def run(h: highspy.Highs) -> None:
     short LPs and separation problems.
     """
     if threading.current_thread() is not threading.main_thread():
-        h.run()
+        run_plain(h)
         return
     stop = threading.Event()
     done = threading.Event()
@@ -105,7 +124,7 @@ def run(h: highspy.Highs) -> None:
 
     def solve() -> None:
         try:
-            h.run()
+            run_plain(h)
         except BaseException as exc:  # pragma: no cover - highspy reports through the status
             failed.append(exc)
         finally:
@@ -148,6 +167,8 @@ def _status(h: highspy.Highs) -> str:
         return INFEASIBLE
     if st in (highspy.HighsModelStatus.kTimeLimit, highspy.HighsModelStatus.kInterrupt):
         return TIME_LIMIT
+    if st == highspy.HighsModelStatus.kObjectiveBound:
+        return OBJECTIVE_BOUND
     return h.modelStatusToString(st)
 
 
@@ -278,7 +299,7 @@ class CoverMaster:
         if integer:  # the few long solves; the many short LPs keep the plain call (run: ~1 ms more each)
             run(self.h)
         else:
-            self.h.run()
+            run_plain(self.h)
         st = _status(self.h)
         info = self.h.getInfo()
         x = (
@@ -326,10 +347,10 @@ def solve_augmentation(
     lp = highs_lp(covering_model(m_attacked, cut_rows, rhs, cost))
     h.passModel(lp)
     h.setOptionValue("time_limit", INF if time_limit is None else max(time_limit, 1e-3))
-    h.run()  # one per separation, small: the plain call (see run)
+    run_plain(h)  # one per separation, small: no helper thread (see run)
     st = _status(h)
     info = h.getInfo()
-    if cutoff is not None and st != TIME_LIMIT:
+    if cutoff is not None and st in (OPTIMAL, INFEASIBLE, OBJECTIVE_BOUND):
         # a solution below the cutoff: found; otherwise the bound proved that none exists
         found = info.primal_solution_status == 2 and info.objective_function_value < cutoff
         st = OPTIMAL if found else INFEASIBLE
