@@ -168,8 +168,11 @@ def column0_by_dp(eg: EdgeGraph, limit: int | None = None) -> tuple[np.ndarray, 
     # budgets 0..top: a truncated run needs no budget above limit + 1 (whether λ_k > limit),
     # which keeps the tables (states × budgets) small on long path-like graphs
     top = m if limit is None else max(0, min(m, limit + 1))
+    # a cell holds a component count (≤ n) or −1: one byte while n ≤ 126 halves the tables,
+    # which are most of the memory of a DP that runs into MAX_CELLS (Les Misérables' core)
+    cell = np.int8 if eg.n <= 126 else np.int16
     labels: list[tuple[int, ...]] = [()]
-    values = np.full((1, top + 1), -1, dtype=np.int16)
+    values = np.full((1, top + 1), -1, dtype=cell)
     values[0, 0] = 0
     frontier: list[int] = []
     layers: list[tuple[np.ndarray, list[tuple[np.ndarray, int, np.ndarray, int]]]] = []
@@ -209,7 +212,7 @@ def column0_by_dp(eg: EdgeGraph, limit: int | None = None) -> tuple[np.ndarray, 
                 raise DPCapped
             if eg.past_stop():
                 raise DPStopped
-            new_values = np.full((len(new_labels), top + 1), -1, dtype=np.int16)
+            new_values = np.full((len(new_labels), top + 1), -1, dtype=cell)
             shifted = np.full_like(values, -1)
             shifted[:, 1:] = values[:, :-1]
             np.maximum.at(new_values, tgt_cut, shifted)
@@ -236,8 +239,8 @@ def column0_by_dp(eg: EdgeGraph, limit: int | None = None) -> tuple[np.ndarray, 
                     j = index[key] = len(new_labels)
                     new_labels.append(key)
                 tgt[s] = j
-            new_values = np.full((len(new_labels), top + 1), -1, dtype=np.int16)
-            src = np.where(values >= 0, values + gain[:, None], -1).astype(np.int16)
+            new_values = np.full((len(new_labels), top + 1), -1, dtype=cell)
+            src = np.where(values >= 0, values + gain[:, None], -1).astype(cell)
             np.maximum.at(new_values, tgt, src)
             layers.append((values, [(tgt, 0, gain, -1)]))
             cells += values.size
