@@ -10,19 +10,21 @@ import networkx as nx
 import numpy as np
 import pytest
 
+from resgame_milp.connectivity import lambda_hat_after
 from resgame_milp.energy import PlayerParams
 from resgame_milp.errors import GraphError, InputError
 from resgame_milp.game.backward_induction import solve_game_backward_induction
 from resgame_milp.game.closed_form import solve_game_closed_form
 from resgame_milp.game.instance import GameInstance
 from resgame_milp.graphs import as_network, load_graph
+from resgame_milp.matrix import cache as cache_module
 from resgame_milp.matrix import lambda_hat_matrix
 from resgame_milp.matrix.enumeration import enumerate_matrix
 from resgame_milp.matrix.milp import EngineOptions, milp_matrix
 from resgame_milp.matrix.milp.column0_dp import node_order
 from resgame_milp.matrix.milp.graphops import EdgeGraph
 from resgame_milp.matrix.milp.kcut_bounds import boundary_profile, kcut_lower_bounds
-from resgame_milp.matrix.milp.reductions import peel_leaves
+from resgame_milp.matrix.milp.reductions import blocks, peel_leaves
 from resgame_milp.matrix.result import OPTIMAL, from_json, validate_matrix
 from tests.conftest import small_networks
 
@@ -199,6 +201,81 @@ def test_pendant_reduction_equals_enumeration() -> None:
             kk = min(k, net.m)
             assert (cut.values_up_to(kk) == ref.values[: kk + 1, : kk + 1]).all()
     assert peeled >= 30
+
+
+def glued_blocks(rng: random.Random, max_edges: int) -> nx.Graph:
+    """2 to 4 small 2-connected pieces (cycles, K4, K2,3, a chorded 5-cycle) or bridges, each glued
+    to the graph so far at one node or joined to it by a bridge: a graph with cut vertices."""
+    while True:
+        g = nx.Graph()
+        for b in range(rng.randint(2, 4)):
+            kind = rng.choice(["cycle", "k4", "k23", "theta", "edge"] if rng.random() < 0.5 else ["cycle", "k4", "k23"])
+            h = {
+                "cycle": lambda: nx.cycle_graph(rng.randint(3, 5)),
+                "k4": lambda: nx.complete_graph(4),
+                "k23": lambda: nx.complete_bipartite_graph(2, 3),
+                "theta": lambda: nx.Graph([(0, 1), (1, 2), (2, 3), (3, 4), (4, 0), (0, 2)]),
+                "edge": lambda: nx.path_graph(2),
+            }[kind]()
+            off = g.number_of_nodes()
+            h = nx.relabel_nodes(h, {v: v + off for v in h})
+            if b and rng.random() < 0.6:
+                h = nx.relabel_nodes(h, {off: rng.randrange(off)})  # share a node
+            elif b:
+                g.add_edge(rng.randrange(off), off)  # or a bridge
+            g.add_edges_from(h.edges())
+            g = nx.convert_node_labels_to_integers(g)
+        if g.number_of_edges() <= max_edges:
+            return g
+
+
+def test_block_reduction_equals_enumeration() -> None:
+    """Solving each block on its own and convolving (docs/theory.md "Reductions: blocks") gives
+    the enumerated matrix with valid witnesses, for column 0 and for the levels t >= 1, with and
+    without truncation, with the frontier DP off so that column 0 goes through the blocks too."""
+    rng = random.Random(20261215)
+    used = {"column0": 0, "levels": 0}
+    for _ in range(60):
+        net = as_network(glued_blocks(rng, 15))
+        assert len(blocks(net)) >= 2
+        ref = enumerate_matrix(net)
+        opts = EngineOptions(use_dp=False)
+        res = milp_matrix(net, options=opts)
+        assert res.is_exact and (res.values == ref.values).all(), net.edges
+        validate_matrix(res)
+        used["column0"] += "blocks" in res.stats["levels"][0]["column0"]
+        used["levels"] += any(level["blocks"] for level in res.stats["levels"][1:])
+        for a in range(net.m + 1):
+            for d in range(a + 1):
+                att, rec = res.witness(a, d)
+                assert len(att) == a and len(rec) == d and set(rec) <= set(att)
+                assert lambda_hat_after(net.n, net.edges, att, rec) == ref.values[a, d], (net.edges, a, d)
+        k = rng.randint(0, net.m)
+        cut = milp_matrix(net, max_attack=k, options=opts)
+        assert cut.rows_exact and (cut.values_up_to(k) == ref.values[: k + 1, : k + 1]).all()
+    assert used["column0"] >= 20 and used["levels"] >= 10, used
+
+
+def test_block_reduction_under_a_time_limit_and_resumed(tmp_path) -> None:
+    """Blocks left unfinished give proven bounds (every interval holds the exact value), and a
+    second run resumes the nested block states from the cache and ends exact."""
+    g = nx.Graph()
+    for i in range(12):  # a chain of random 3-regular pieces of 10 nodes sharing one node each
+        h = nx.random_regular_graph(3, 10, seed=i)
+        off = g.number_of_nodes()
+        h = nx.relabel_nodes(h, {v: v + off - (1 if i else 0) for v in h})
+        g.add_edges_from(h.edges())
+    net = as_network(g)
+    full = milp_matrix(net)
+    assert full.is_exact and all(level["blocks"] == 12 for level in full.stats["levels"][1:])
+    cache = tmp_path / "cache"
+    part = lambda_hat_matrix(net, method="milp", time_limit=0.3, cache_dir=cache)
+    lo, up = np.asarray(part.lower), np.asarray(part.upper)
+    assert ((lo <= full.values) & (full.values <= up)).all() and (lo < up).any()
+    saved = cache_module.load(cache, net, kind="level1")
+    assert saved is not None and len(saved["level"]["blocks"]) == 12  # the blocks' own states
+    again = lambda_hat_matrix(net, method="milp", cache_dir=cache)
+    assert again.is_exact and (again.values == full.values).all()
 
 
 def test_peeling_of_a_tree_and_a_core() -> None:

@@ -311,8 +311,11 @@ def open_status(states: list[dict], deadline: float | None) -> str:
         return "time_limit"
 
     def too_large(st: dict) -> bool:
-        # column 0 of a graph with pendant vertices runs on its 2-core, in a nested state
-        return bool(st["stats"].get("kcut_too_large")) or (st.get("core") is not None and too_large(st["core"]))
+        # column 0 of a graph with pendant vertices runs on its 2-core, and of a graph with a cut
+        # vertex on its blocks, in nested states
+        nested = [st["core"]] if st.get("core") is not None else []
+        nested += st.get("blocks") or []
+        return bool(st["stats"].get("kcut_too_large")) or any(too_large(x) and not x["done"] for x in nested)
 
     sized = any(too_large(st) and not st["done"] for st in states)
     return "size_limit" if sized else "not_proven"
@@ -535,6 +538,7 @@ def _run_stats(
         }
         | {"alpha": list(st["alpha"]), "done": st["done"], "certificates": len(st["pool"])}
         | {"column0": st["stats"].get("column0", "partition" if st["t"] == 0 else "")}
+        | {"blocks": len(st.get("blocks") or [])}  # solved block by block (docs/theory.md, "Reductions: blocks")
         for st in states
     ]
     return {

@@ -89,6 +89,11 @@ def check_level_state(state: Any, t: int, n: int, m: int) -> None:
         if t != 0:
             raise ValueError("level state: only level 0 holds a core level")
         check_level_state(state["core"], 0, n, m)
+    if state.get("blocks") is not None:  # a graph with a cut vertex keeps its blocks' levels t
+        if not isinstance(state["blocks"], list):
+            raise ValueError("level state: 'blocks' must be a list of level states")
+        for sub in state["blocks"]:
+            check_level_state(sub, t, n, m)
     pending = state.get("pending")
     if pending is not None and not (
         isinstance(pending, dict)
@@ -107,6 +112,8 @@ def consistent_prefix(state: dict[str, Any]) -> dict[str, Any]:
     out = dict(state)
     if isinstance(state.get("core"), dict):  # the 2-core's own level (pendant peeling)
         out["core"] = consistent_prefix(state["core"])
+    if isinstance(state.get("blocks"), list):  # the blocks' own levels
+        out["blocks"] = [consistent_prefix(sub) for sub in state["blocks"]]
     k = min(len(state["alpha"]), len(state["attack"]), len(state["restore"]))
     if not k == len(state["alpha"]) == len(state["attack"]) == len(state["restore"]):
         out.update(alpha=state["alpha"][:k], attack=state["attack"][:k], restore=state["restore"][:k])
@@ -427,6 +434,32 @@ def solve_level(
         finally:
             stats["seconds"] = stats.get("seconds", 0.0) + time.perf_counter() - t0
         return state
+    if options.reduce and options.blocks and t >= 1:
+        from .reductions import blocks
+
+        parts = blocks(net)
+        if len(parts) > 1:  # a cut vertex: each block's level t on its own, then convolved
+
+            def level(part: Any, sub: dict[str, Any], sub_eg: EdgeGraph, progress: Any) -> None:
+                solve_level(
+                    part.net,
+                    t,
+                    sub,
+                    deadline,
+                    progress,
+                    master_factory,
+                    kcut_factory,
+                    augment,
+                    options,
+                    limit,
+                    share_until,
+                )
+
+            try:
+                _by_blocks(net, eg, t, state, parts, deadline, on_progress, level, limit)
+            finally:
+                stats["seconds"] = stats.get("seconds", 0.0) + time.perf_counter() - t0
+            return state
     master = master_factory(m)
     master.add([np.asarray(s, dtype=np.int32) for s in state["pool"]])
     perms = (
@@ -510,6 +543,8 @@ def column0_dp_into(
         return state["done"]
     if options.reduce and eg.m and eg.degree.min() == 1:
         return False  # pendant vertices: the level solves the 2-core instead (reductions.py)
+    if state.get("blocks") is not None:
+        return state["done"]  # an earlier run found G too wide and went block by block: resume that
     try:
         found = column0_by_dp(eg, limit)
     except DPCapped:
@@ -579,13 +614,21 @@ def _solve_column0(
         multistart_splits,
         shattered_sets,
     )
-    from .reductions import chain_kernel, peel_leaves
+    from .reductions import blocks, chain_kernel, peel_leaves
 
     stats = state["stats"]
     if options.reduce:
         peel = peel_leaves(net)
         if peel.peeled:
             _column0_by_peeling(net, eg, state, peel, deadline, on_progress, kcut_factory, options, limit)
+            return
+        parts = blocks(net) if options.blocks else []
+        if len(parts) > 1:
+
+            def column0(part: Any, sub: dict[str, Any], sub_eg: EdgeGraph, progress: Any) -> None:
+                _solve_column0(part.net, sub_eg, sub, deadline, progress, kcut_factory, options, limit)
+
+            _by_blocks(net, eg, 0, state, parts, deadline, on_progress, column0, limit)
             return
     if column0_dp_into(eg, state, options, limit) or state["stats"].get("column0") in PAUSED_DP:
         if on_progress is not None:
@@ -749,10 +792,136 @@ def _column0_by_peeling(
         pend = core_state.get("pending")
         state["pending"] = None if not pend else {"tau": p + int(pend["tau"]), "lower": p + int(pend["lower"])}
 
+    core_eg = EdgeGraph(peel.core)
+    core_eg.stop_at = eg.stop_at  # the core's DP and searches stop where the level's do
     try:
-        _solve_column0(
-            peel.core, EdgeGraph(peel.core), core_state, deadline, progress, kcut_factory, options, limit - p
-        )
+        _solve_column0(peel.core, core_eg, core_state, deadline, progress, kcut_factory, options, limit - p)
+    finally:
+        merge()
+
+
+def _by_blocks(
+    net: Network,
+    eg: EdgeGraph,
+    t: int,
+    state: dict[str, Any],
+    parts: list[Any],
+    deadline: float | None,
+    on_progress: Callable[[dict[str, Any]], None] | None,
+    solve_part: Callable[..., None],
+    limit: int | None = None,
+) -> None:
+    """Level t of a graph with a cut vertex from its blocks (docs/theory.md, "Reductions:
+    blocks"). A spanning subgraph is (t + 1)-edge-connected iff its part in every block is, and
+    c(G − A) − 1 is the sum over the blocks of c(B − A) − 1; so the restorations an attack forces
+    add up over the blocks, α_t of G is the min-plus convolution of the blocks' α_t, and an
+    optimal attack is the union of the blocks' attacks in the best split of τ. Each block's level
+    state lives inside this one (key "blocks"), so an interrupted run resumes it. A block left
+    unfinished (deadline, size limit, truncation) contributes its proven lower bounds; the targets
+    of G that they cannot decide stay open, with the convolution of the bounds as their proven
+    lower bound. ``solve_part(block, its state, its EdgeGraph, progress)`` advances one block."""
+    if state["done"]:
+        return
+    if t == 0:
+        state["stats"]["column0"] = f"{len(parts)} blocks"
+    subs = state.get("blocks")
+    if not isinstance(subs, list) or len(subs) != len(parts):
+        subs = state["blocks"] = [new_level_state(t) for _ in parts]
+        if t >= 1:  # each block's first t + 1 targets from its own λ, as G's are from λ(G)
+            for part, sub in zip(parts, subs, strict=True):
+                block_eg = EdgeGraph(part.net)
+                seed_level(block_eg, block_eg.edge_connectivity(), sub, limit)
+    before = (state["alpha"], state["attack"], state["restore"])  # G's own exact prefix (seeds)
+
+    def merge() -> None:
+        big = net.m + 1  # above every attack size: "not possible / not known"
+        exact = np.zeros(1, dtype=np.int64)  # exact[τ]: cheapest split from exact block values
+        low = np.zeros(1, dtype=np.int64)  # low[τ]: cheapest split from proven lower bounds
+        choices = []
+        for part, sub in zip(parts, subs, strict=True):
+            known = np.array([0, *sub["alpha"]], dtype=np.int64)
+            # the most restorations a block can force: c(B − A) − 1 ≤ n_B − 1 at level 0, and never
+            # more than the attacked edges, ρ_t(A) ≤ |A| ≤ |E_B|; a finished block has all its targets
+            top = known.size - 1 if sub["done"] else (part.net.n - 1 if t == 0 else part.net.m)
+            bound = np.full(top + 1, big, dtype=np.int64)
+            bound[: known.size] = known
+            if known.size <= top:  # α_B strictly increases: α_B(τ) ≥ L + (τ − τ_0) from the next τ_0 on
+                first = known[-1] + 1
+                pend = sub.get("pending")
+                if pend and int(pend["tau"]) == known.size:
+                    first = max(first, math.ceil(float(pend["lower"]) - EPS))
+                bound[known.size :] = np.minimum(big, first + np.arange(top + 1 - known.size))
+            size = exact.size + top
+            new_exact = np.full(size, big, dtype=np.int64)
+            new_low = np.full(size, big, dtype=np.int64)
+            pick = np.zeros(size, dtype=np.int64)
+            for j in range(top + 1):
+                if j < known.size:
+                    cand = np.minimum(big, exact + known[j])
+                    better = cand < new_exact[j : j + exact.size]
+                    new_exact[j : j + exact.size][better] = cand[better]
+                    pick[j : j + exact.size][better] = j
+                np.minimum(new_low[j : j + low.size], np.minimum(big, low + bound[j]), out=new_low[j : j + low.size])
+            exact, low = new_exact, new_low
+            choices.append(pick)
+        settled = 1
+        while settled < exact.size and exact[settled] < big and exact[settled] == low[settled]:
+            settled += 1
+        alpha, attack, restore = [], [], []
+        for tau in range(1, settled):
+            att: list[int] = []
+            rest: list[int] = []
+            left = tau
+            for part, sub, pick in zip(reversed(parts), reversed(subs), reversed(choices), strict=True):
+                j = int(pick[left])
+                if j:
+                    att.extend(part.edges[e] for e in sub["attack"][j - 1])
+                    rest.extend(part.edges[e] for e in sub["restore"][j - 1])
+                left -= j
+            assert left == 0, "the split of τ over the blocks is complete"
+            if t == 0:  # the attacked edges of a spanning forest reconnect G
+                cut = np.zeros(net.m, dtype=bool)
+                cut[att] = True
+                rest = np.flatnonzero(eg.min_spanning_tree(cut.astype(float)) & cut).tolist()
+            alpha.append(len(att))
+            attack.append(sorted(att))
+            restore.append(sorted(rest))
+        if len(before[0]) > len(alpha):  # G's seeds reach further than the blocks settled so far
+            assert before[0][: len(alpha)] == alpha, "the blocks and G's seeds agree"
+            alpha, attack, restore = (list(x) for x in before)
+            settled = len(alpha) + 1
+        # all at once (an interruption above leaves the previous, consistent state)
+        state["alpha"], state["attack"], state["restore"] = alpha, attack, restore
+        # finished when every target is settled, or (level t ≥ 1) when the rest are impossible
+        state["done"] = settled >= exact.size or bool(low[settled:].min() >= big)
+        if state["done"]:
+            state["pending"] = None
+        else:
+            lower = max(int(low[settled]), (alpha[-1] if alpha else 0) + 1)
+            state["pending"] = {"tau": settled, "lower": lower}
+
+    def progress(_: dict[str, Any]) -> None:
+        if on_progress is not None:  # saves the nested states; G's prefix is merged per block
+            on_progress(state)
+
+    merged = time.perf_counter()
+    try:
+        for part, sub in zip(parts, subs, strict=True):
+            if sub["done"]:
+                continue
+            rem = _remaining(deadline)
+            if rem is not None and rem <= 0:
+                break
+            sub_eg = EdgeGraph(part.net)
+            sub_eg.stop_at = eg.stop_at
+            solve_part(part, sub, sub_eg, progress)
+            # G's prefix (a convolution over all blocks, O(n²)) at most once a second: hundreds
+            # of small blocks would otherwise spend their time merging
+            if time.perf_counter() - merged > 1.0:
+                merge()
+                merged = time.perf_counter()
+                if on_progress is not None:
+                    on_progress(state)
     finally:
         merge()
 

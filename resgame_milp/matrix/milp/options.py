@@ -79,6 +79,10 @@ class EngineOptions:
     #: Peel pendant trees off exactly before the MILP (reductions.py, docs/theory.md
     #: "Reductions").
     reduce: bool = True
+    #: Solve a graph with a cut vertex block by block, every level, and convolve the blocks'
+    #: staircases (reductions.blocks, docs/theory.md "Reductions: blocks"; needs ``reduce``).
+    #: Measured (benchmarks/bench_blocks.py): pieces of 6-12 nodes glued at nodes or by bridges.
+    blocks: bool = True
     #: Solve column 0's partition MILP on the chain kernel when the graph has degree-2 nodes
     #: (reductions.chain_kernel, docs/theory.md "Degree-2 chains: the kernel model of column 0").
     #: Measured on a cubic graph with 23 of its 90 edges subdivided (n = 83, |E| = 113), λ_3..λ_9

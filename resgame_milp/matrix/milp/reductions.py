@@ -1,4 +1,6 @@
-"""Exact reductions before the MILP: pendant vertices (docs/theory.md, "Reductions").
+"""Exact reductions before the MILP: pendant vertices (docs/theory.md, "Reductions"), chains of
+degree-2 vertices (the kernel) and blocks (docs/theory.md, "Reductions: blocks": a graph with a
+cut vertex is solved block by block, every level, and the blocks' staircases are convolved).
 
 If v has degree 1, with edge e, then for τ ≥ 1 the fewest attacked edges that leave τ + 1
 components satisfy α_0^G(τ) = 1 + α_0^{G−v}(τ − 1): an optimal attack either contains e (drop it:
@@ -131,3 +133,36 @@ def chain_kernel(n: int, edges: Sequence[tuple[int, int]]) -> ChainKernel | None
     # every degree-2 node lies on a path between kernel nodes: a component that is a cycle of
     # degree-2 nodes only would have been missed, but G is connected and has a kernel node
     return ChainKernel(nodes, tuple(ends), tuple(paths), tuple(inners))
+
+
+@dataclass(frozen=True)
+class Block:
+    """One block (a maximal 2-connected subgraph, or a bridge) as a graph of its own: node i of
+    ``net`` is node ``net.labels[i]`` of G, block edge j is G's edge ``edges[j]``."""
+
+    net: Network
+    edges: tuple[int, ...]
+
+
+def blocks(net: Network) -> list[Block]:
+    """The blocks of a connected graph (docs/theory.md, "Reductions: blocks"), largest first;
+    one block when G is 2-connected (nothing to reduce)."""
+    import networkx as nx
+
+    g = nx.Graph()
+    g.add_nodes_from(range(net.n))
+    index = {}
+    for e, (a, b) in enumerate(net.edges):
+        g.add_edge(a, b)
+        index[a, b] = e
+    out = []
+    for part in nx.biconnected_component_edges(g):
+        ids = sorted(index[min(a, b), max(a, b)] for a, b in part)
+        nodes = sorted({v for e in ids for v in net.edges[e]})
+        pos = {v: i for i, v in enumerate(nodes)}
+        # G's edge order is sorted by node pairs and the relabelling keeps the node order, so the
+        # block's canonical (sorted) edge list is G's edges in the same order
+        pairs = tuple((pos[net.edges[e][0]], pos[net.edges[e][1]]) for e in ids)
+        out.append(Block(Network(labels=tuple(nodes), edges=pairs, name=f"{net.name} (block)"), tuple(ids)))
+    out.sort(key=lambda b: -b.net.m)
+    return out
