@@ -832,6 +832,7 @@ def _by_blocks(
                 block_eg = EdgeGraph(part.net)
                 seed_level(block_eg, block_eg.edge_connectivity(), sub, limit)
     before = (state["alpha"], state["attack"], state["restore"])  # G's own exact prefix (seeds)
+    before_pending = state.get("pending")  # and its proven bound on the next target, if any
 
     def merge() -> None:
         big = net.m + 1  # above every attack size: "not possible / not known"
@@ -898,6 +899,8 @@ def _by_blocks(
             state["pending"] = None
         else:
             lower = max(int(low[settled]), (alpha[-1] if alpha else 0) + 1)
+            if before_pending and int(before_pending["tau"]) == settled:
+                lower = max(lower, math.ceil(float(before_pending["lower"]) - EPS))
             state["pending"] = {"tau": settled, "lower": lower}
 
     def progress(_: dict[str, Any]) -> None:
