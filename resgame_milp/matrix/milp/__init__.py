@@ -592,7 +592,6 @@ def best_recovery(net: Network, attacked: tuple[int, ...], d: int) -> tuple[tupl
             break
     else:
         # stays disconnected: merge components greedily (F3)
-        tree = eg.min_spanning_tree(amask.astype(float))
-        best = np.flatnonzero(tree & amask).tolist()[:d]
+        best = np.flatnonzero(eg.reconnecting(amask)).tolist()[:d]
     rec = tuple(_pad(best, d, net.m, avoid=set(range(net.m)) - set(attacked)))
     return rec, lambda_hat_after(net.n, net.edges, attacked, rec)

@@ -411,6 +411,11 @@ class EdgeGraph:
         tree[chosen] = True
         return tree
 
+    def reconnecting(self, attacked: np.ndarray) -> np.ndarray:
+        """Mask of the attacked edges in a spanning tree that prefers unattacked edges: the
+        fewest restorations that reconnect G − A, c(G − A) − 1 of them (F3; ρ_0 in F6)."""
+        return self.min_spanning_tree(attacked.astype(float)) & attacked
+
     def merging_edges(self, attacked_mask: np.ndarray, order: list[int]) -> list[int]:
         """The edges of ``order`` (attacked ones) that, restored one after another, each join two
         components of G minus the attacked edges."""

@@ -263,7 +263,7 @@ def restoration_heuristic(eg: EdgeGraph, attacked: np.ndarray, k: int) -> np.nda
     gives the same mask with |A| path searches instead of |E| (tests/test_column0.py checks the
     identity)."""
     if k == 1:
-        return eg.min_spanning_tree(attacked.astype(float)) & attacked
+        return eg.reconnecting(attacked)
     return eg.reverse_delete(np.ones(eg.m, dtype=bool), k, np.flatnonzero(attacked)) & attacked
 
 
@@ -318,8 +318,7 @@ def exact_restore(
 ) -> tuple[str, int, np.ndarray, float]:
     """ρ_{k-1}(A) exactly: (status, value, restore mask, lower bound). Grows ``cuts`` in place."""
     if k == 1:
-        tree = eg.min_spanning_tree(attacked.astype(float))
-        rest = tree & attacked
+        rest = eg.reconnecting(attacked)
         return OPTIMAL, int(rest.sum()), rest, float(rest.sum())
     idx = np.flatnonzero(attacked)
     pos = -np.ones(eg.m, dtype=np.int64)
@@ -440,8 +439,8 @@ def solve_level(
         parts = blocks(net)
         if len(parts) > 1:  # a cut vertex: each block's level t on its own, then convolved
 
-            def level(part: Any, sub: dict[str, Any], sub_eg: EdgeGraph, progress: Any) -> None:
-                solve_level(
+            def level(part: Any, sub: dict[str, Any], progress: Any) -> None:
+                solve_level(  # which builds the block's EdgeGraph, stopping at the deadline
                     part.net,
                     t,
                     sub,
@@ -577,10 +576,9 @@ def fill_column0(eg: EdgeGraph, state: dict[str, Any], cuts: list[np.ndarray], h
     cut as the attack and a spanning forest's attacked edges as the restorations."""
     alpha, attack, restore = [], [], []
     for cut in cuts:
-        tree = eg.min_spanning_tree(cut.astype(float))
         alpha.append(int(cut.sum()))
         attack.append(np.flatnonzero(cut).tolist())
-        restore.append(np.flatnonzero(tree & cut).tolist())
+        restore.append(np.flatnonzero(eg.reconnecting(cut)).tolist())
     # all at once: an interruption above leaves the state empty, so a resume runs the DP again
     # (a partly filled level would send the resume down the MILP path without its partition)
     state["alpha"], state["attack"], state["restore"] = alpha, attack, restore
@@ -625,7 +623,9 @@ def _solve_column0(
         parts = blocks(net) if options.blocks else []
         if len(parts) > 1:
 
-            def column0(part: Any, sub: dict[str, Any], sub_eg: EdgeGraph, progress: Any) -> None:
+            def column0(part: Any, sub: dict[str, Any], progress: Any) -> None:
+                sub_eg = EdgeGraph(part.net)
+                sub_eg.stop_at = eg.stop_at  # the block's DP and searches stop where the level's do
                 _solve_column0(part.net, sub_eg, sub, deadline, progress, kcut_factory, options, limit)
 
             _by_blocks(net, eg, 0, state, parts, deadline, on_progress, column0, limit)
@@ -727,10 +727,9 @@ def _solve_column0(
         assert int(attacked.sum()) == cut_value, "partition and cut value disagree"
         comps, _ = eg.components(~attacked)
         assert comps >= k
-        tree = eg.min_spanning_tree(attacked.astype(float))
         state["alpha"].append(int(attacked.sum()))
         state["attack"].append(np.flatnonzero(attacked).tolist())
-        state["restore"].append(np.flatnonzero(tree & attacked).tolist())
+        state["restore"].append(np.flatnonzero(eg.reconnecting(attacked)).tolist())
         state["pending"] = None
         if on_progress is not None:
             on_progress(state)
@@ -761,7 +760,7 @@ def _column0_by_peeling(
         for att in attack:
             cut = np.zeros(net.m, dtype=bool)
             cut[att] = True
-            restore.append(np.flatnonzero(eg.min_spanning_tree(cut.astype(float)) & cut).tolist())
+            restore.append(np.flatnonzero(eg.reconnecting(cut)).tolist())
         state["alpha"], state["attack"], state["restore"] = alpha, attack, restore
 
     top = min(p, limit)
@@ -819,7 +818,7 @@ def _by_blocks(
     state lives inside this one (key "blocks"), so an interrupted run resumes it. A block left
     unfinished (deadline, size limit, truncation) contributes its proven lower bounds; the targets
     of G that they cannot decide stay open, with the convolution of the bounds as their proven
-    lower bound. ``solve_part(block, its state, its EdgeGraph, progress)`` advances one block."""
+    lower bound. ``solve_part(block, its state, progress)`` advances one block."""
     if state["done"]:
         return
     if t == 0:
@@ -883,7 +882,7 @@ def _by_blocks(
             if t == 0:  # the attacked edges of a spanning forest reconnect G
                 cut = np.zeros(net.m, dtype=bool)
                 cut[att] = True
-                rest = np.flatnonzero(eg.min_spanning_tree(cut.astype(float)) & cut).tolist()
+                rest = np.flatnonzero(eg.reconnecting(cut)).tolist()
             alpha.append(len(att))
             attack.append(sorted(att))
             restore.append(sorted(rest))
@@ -915,9 +914,7 @@ def _by_blocks(
             rem = _remaining(deadline)
             if rem is not None and rem <= 0:
                 break
-            sub_eg = EdgeGraph(part.net)
-            sub_eg.stop_at = eg.stop_at
-            solve_part(part, sub, sub_eg, progress)
+            solve_part(part, sub, progress)
             # G's prefix (a convolution over all blocks, O(n²)) at most once a second: hundreds
             # of small blocks would otherwise spend their time merging
             if time.perf_counter() - merged > 1.0:
