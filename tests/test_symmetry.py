@@ -195,6 +195,10 @@ VARIANTS = [
     {"local_steps": 0},
     {"local_steps": 0, "orbital_min_group": 2, "mip_first_seconds": 0.0},
     {"local_steps": 1},
+    # whole orbits of invariant certificates pooled at a level's first target, and tried alone
+    # before every orbital search
+    {"seed_orbit_min_group": 2, "seed_orbit_after": -1.0},
+    {"seed_orbit_min_group": 2, "seed_orbit_after": -1.0, "orbital_min_group": 2, "mip_first_seconds": 0.0},
 ]
 
 
@@ -279,6 +283,59 @@ def test_orbital_search_is_exercised():
         dropped += sum(st["stats"].get("node_rows_dropped", 0) for st in _level_states(net, opts))
     assert total > 0
     assert dropped > 0  # the node LP's working rows (levels._NodeLP) were dropped and taken in again
+
+
+def test_invariant_certificates_are_certificates_with_whole_orbits():
+    """Each returned orbit: k-certificates of the stated size, closed under the group, and at least
+    one smaller than the group (a certificate that a nontrivial element fixes)."""
+    from resgame_milp.matrix.milp.symmetry import invariant_certificates
+
+    checked = 0
+    for spec in ["hypercube:3", "hypercube:4", "petersen", "complete:5", nx.circulant_graph(10, [1, 3])]:
+        net = load_graph(spec)
+        eg = EdgeGraph(net)
+        perms = np.asarray(edge_automorphisms(net))
+        for k in range(1, eg.edge_connectivity() + 1):
+            found = invariant_certificates(lambda mask, k=k, eg=eg: eg.is_k_connected(mask, k), perms, 20, seed=k)
+            assert found and [(s, len(o)) for s, o in found] == sorted((s, len(o)) for s, o in found)
+            assert min(len(o) for _, o in found) < len(perms)
+            for size, orbit in found:
+                rows = {r.tobytes() for r in orbit}
+                assert len(rows) == len(orbit)
+                for r in orbit:
+                    mask = np.zeros(net.m, dtype=bool)
+                    mask[r] = True
+                    assert r.size == size and eg.is_k_connected(mask, k)
+                    for g in perms[:: max(1, len(perms) // 12)]:
+                        assert np.sort(g[r]).astype(np.int32).tobytes() in rows
+                checked += 1
+    assert checked >= 20
+
+
+def test_seeded_orbits_prove_bounds_and_equal_enumeration():
+    """The seeded orbits alone settle some lower bounds (levels._seed_proof), and the matrices
+    stay those of enumeration."""
+    opts = EngineOptions(
+        small_master_edges=0,
+        seed_orbit_min_group=2,
+        seed_orbit_after=-1.0,
+        orbital_min_group=2,
+        mip_first_seconds=0.0,
+        local_steps=0,
+    )
+    proved = seeded = 0
+    graphs = ["petersen", "hypercube:3", "complete:5", "complete:6", nx.circulant_graph(9, [1, 2])]
+    # K4,5 (20 edges): its level 1 has bounds that the seeded orbits alone prove
+    for spec in graphs + [nx.complete_bipartite_graph(4, 5), nx.circulant_graph(10, [1, 3])]:
+        net = load_graph(spec)
+        res = milp_matrix(net, options=opts)
+        assert (res.values == enumerate_matrix(net).values).all(), spec
+        validate_matrix(res, require_witnesses=True)
+        for st in _level_states(net, opts):
+            seeded += st["stats"].get("seed_orbit_rows", 0) > 0
+            proved += st["stats"].get("seed_proved", 0)
+    assert seeded >= 5
+    assert proved > 0
 
 
 def _level_states(net, opts):

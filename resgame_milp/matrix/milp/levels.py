@@ -38,7 +38,7 @@ from .cover_bb import min_cover
 from .graphops import EdgeGraph
 from .highs import INFEASIBLE, OPTIMAL, TIME_LIMIT, CoverMaster, solve_augmentation, solve_kcut
 from .options import DEFAULT, EngineOptions
-from .symmetry import OrbitPool, edge_automorphisms, edge_orbits, lex_leader_pairs, stabiliser
+from .symmetry import OrbitPool, edge_automorphisms, edge_orbits, invariant_certificates, lex_leader_pairs, stabiliser
 
 EPS = 1e-6
 
@@ -473,6 +473,7 @@ def solve_level(
         master.use_order(True)
     for s in state["pool"]:
         orbit.add(np.asarray(s, dtype=np.int32))
+    seeding = bool(options.seed_orbit_rows) and k > 1 and len(perms) >= options.seed_orbit_min_group
     piece = 0.0 if share_until is None else 0.5 * max(0.0, share_until - time.time())
     last = 0.0  # seconds of the previous target in this call
     try:
@@ -490,6 +491,8 @@ def solve_level(
                 until = max(share_until, now + piece)
                 until = until if deadline is None else min(deadline, until)
                 eg.stop_at = until
+            if seeding and last > options.seed_orbit_after and "seed_orbit_rows" not in stats:
+                _seed_orbits(eg, k, perms, state, master, orbit, options, until)
             master.set_targets(tau, lb)
             started = time.time()
             status = _solve_tau(eg, k, tau, lb, state, master, orbit, until, stats, augment, options, limit)
@@ -501,6 +504,56 @@ def solve_level(
     finally:
         stats["seconds"] = stats.get("seconds", 0.0) + time.perf_counter() - t0
     return state
+
+
+def _seed_orbits(
+    eg: EdgeGraph,
+    k: int,
+    perms: np.ndarray,
+    state: dict[str, Any],
+    master: Any,
+    orbit: OrbitPool,
+    options: EngineOptions,
+    deadline: float | None,
+) -> None:
+    """Pool whole orbits of the smallest certificates that cyclic subgroups fix (docs/theory.md,
+    "Symmetry: seeding a level with whole orbits"), up to options.seed_orbit_rows rows."""
+    found = invariant_certificates(
+        lambda mask: eg.is_k_connected(mask, k), perms, options.seed_orbit_tries, seed=k, deadline=deadline
+    )
+    start = len(state["pool"])
+    for size, rows in found:
+        if size > found[0][0]:
+            break
+        if len(state["pool"]) - start + len(rows) > options.seed_orbit_rows:
+            continue
+        new = [r for r in rows if orbit.add(r)]
+        state["pool"].extend(r.tolist() for r in new)
+        master.add(new)
+    # pool[start:end] are the seeded orbits, which _seed_proof solves on their own
+    state["stats"]["seed_orbit_rows"] = len(state["pool"]) - start
+    state["stats"]["seed_orbit_span"] = [start, len(state["pool"])]
+
+
+def _seed_proof(ctx: _Target, lb: int) -> bool:
+    """True when the seeded orbits alone prove that no attack of lb edges meets each of them τ
+    times, so α_t(τ) > lb. A valid bound from any subset of certificate rows; the orbits alone are
+    a much smaller MILP than the master with every pooled row and, being closed under the group,
+    often a far easier one for HiGHS (docs/theory.md, "Symmetry: seeding a level with whole
+    orbits"). Solved as min Σ y over those rows with the cutoff lb + 1."""
+    span = ctx.stats.get("seed_orbit_span")
+    if not span or span[1] <= span[0]:
+        return False
+    rows = [np.asarray(r, dtype=np.int64) for r in ctx.state["pool"][span[0] : span[1]]]
+    ctx.stats["seed_proofs"] = ctx.stats.get("seed_proofs", 0) + 1
+    rem = _remaining(ctx.deadline)
+    if rem is not None and rem <= 0:
+        return False
+    sol = ctx.augment(ctx.eg.m, rows, np.full(len(rows), float(ctx.tau)), rem, cutoff=lb + 1)
+    if sol.status == INFEASIBLE:
+        ctx.stats["seed_proved"] = ctx.stats.get("seed_proved", 0) + 1
+        return True
+    return False
 
 
 #: Column 0 paused with a prefix from the frontier DP and the exact next λ_k as its bound: cut at
@@ -1451,6 +1504,7 @@ def _solve_tau(
     use_orbital = False
     # HiGHS's seconds on the current lb, and the lb at which orbital B&B gave up (if any)
     mip_spent, mip_lb, gave_up_lb = 0.0, lb, -1
+    seed_tried = -1  # the lb on which the seeded orbits alone were tried
     # the local search's start (the last candidate that failed) and its misses on this lb
     last: np.ndarray | None = None
     local_misses = 0
@@ -1478,6 +1532,13 @@ def _solve_tau(
                 continue
         if use_orbital:
             use_orbital = False
+            if seed_tried != lb:
+                seed_tried = lb
+                if _seed_proof(ctx, lb):
+                    lb += 1
+                    if lb >= hint_ub:
+                        return ctx.accept_hint()
+                    continue
             try:
                 verdict, attack, restore = _orbital_search(ctx, lb)
             except _OutOfTime:

@@ -362,6 +362,58 @@ class OrbitPool:
         return out
 
 
+def permutation_cycles(p: np.ndarray) -> list[np.ndarray]:
+    """The cycles of one permutation (the orbits of the cyclic group it generates)."""
+    seen = np.zeros(len(p), dtype=bool)
+    out = []
+    for i in range(len(p)):
+        if not seen[i]:
+            cyc = []
+            j = i
+            while not seen[j]:
+                seen[j] = True
+                cyc.append(j)
+                j = int(p[j])
+            out.append(np.asarray(cyc, dtype=np.int64))
+    return out
+
+
+def orbit_of(perms: np.ndarray, idx: np.ndarray) -> np.ndarray:
+    """The distinct images g(S) of the edge set ``idx`` under ``perms``, one sorted row each."""
+    return np.unique(np.sort(perms[:, idx], axis=1), axis=0).astype(np.int32)
+
+
+def invariant_certificates(
+    is_certificate: Any, perms: np.ndarray, tries: int, seed: int = 0, deadline: float | None = None
+) -> list[tuple[int, np.ndarray]]:
+    """Certificates fixed by cyclic subgroups of the group, each with its whole orbit.
+
+    For a random element g, the edges fall into the cycles of g; removing whole cycles (in random
+    order) while ``is_certificate(mask)`` holds ends with a certificate S that g maps onto
+    itself. Its orbit under the group then has at most |group| / order(g) members instead of up
+    to |group|: the covering master gets every position of S in few rows, and the row set is
+    closed under the group (docs/theory.md, "Symmetry: seeding a level with whole orbits").
+    Returns (|S|, orbit) pairs, distinct orbits, smallest certificates and orbits first.
+    """
+    rng = np.random.default_rng(seed)
+    m = perms.shape[1]
+    found: dict[bytes, tuple[int, np.ndarray]] = {}
+    for _ in range(tries):
+        if len(perms) <= 1 or (deadline is not None and time.time() >= deadline):
+            break
+        g = perms[int(rng.integers(1, len(perms)))]
+        mask = np.ones(m, dtype=bool)
+        cycles = permutation_cycles(g)
+        for i in rng.permutation(len(cycles)).tolist():
+            c = cycles[i]
+            mask[c] = False
+            if not is_certificate(mask):
+                mask[c] = True
+        orbit = orbit_of(perms, np.flatnonzero(mask))
+        found.setdefault(orbit[0].tobytes(), (int(mask.sum()), orbit))
+    return sorted(found.values(), key=lambda x: (x[0], len(x[1])))
+
+
 def stabiliser(perms: np.ndarray, ones: np.ndarray, zeros: np.ndarray) -> np.ndarray:
     """The elements of ``perms`` that map the edge sets ``ones`` and ``zeros`` onto themselves."""
     m = perms.shape[1]
