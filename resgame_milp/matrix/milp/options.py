@@ -43,7 +43,7 @@ class EngineOptions:
     #: In a level t >= 1 whose group has at least seed_orbit_min_group elements, once a target has
     #: taken more than seed_orbit_after seconds: pool whole orbits of smallest certificates fixed
     #: by cyclic subgroups (symmetry.invariant_certificates), at most seed_orbit_rows rows (0 = off),
-    #: from seed_orbit_tries random group elements. Measured in docs/design.md, item 6.
+    #: from seed_orbit_tries random group elements. Measured in docs/design.md, item 10.
     seed_orbit_rows: int = 3000
     seed_orbit_tries: int = 60
     seed_orbit_min_group: int = 48
