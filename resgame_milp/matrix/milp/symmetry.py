@@ -362,22 +362,6 @@ class OrbitPool:
         return out
 
 
-def permutation_cycles(p: np.ndarray) -> list[np.ndarray]:
-    """The cycles of one permutation (the orbits of the cyclic group it generates)."""
-    seen = np.zeros(len(p), dtype=bool)
-    out = []
-    for i in range(len(p)):
-        if not seen[i]:
-            cyc = []
-            j = i
-            while not seen[j]:
-                seen[j] = True
-                cyc.append(j)
-                j = int(p[j])
-            out.append(np.asarray(cyc, dtype=np.int64))
-    return out
-
-
 def orbit_of(perms: np.ndarray, idx: np.ndarray) -> np.ndarray:
     """The distinct images g(S) of the edge set ``idx`` under ``perms``, one sorted row each."""
     return np.unique(np.sort(perms[:, idx], axis=1), axis=0).astype(np.int32)
@@ -403,7 +387,8 @@ def invariant_certificates(
             break
         g = perms[int(rng.integers(1, len(perms)))]
         mask = np.ones(m, dtype=bool)
-        cycles = permutation_cycles(g)
+        label = edge_orbits(g[None, :])  # the cycles of g: its orbits on the edges
+        cycles = [np.flatnonzero(label == c) for c in range(int(label.max()) + 1)]
         for i in rng.permutation(len(cycles)).tolist():
             c = cycles[i]
             mask[c] = False
