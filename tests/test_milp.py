@@ -451,3 +451,37 @@ def test_local_search_settles_targets_and_the_matrix_stays_exact():
         validate_matrix(res, require_witnesses=True)
         used += sum(level["local"] for level in res.stats["levels"])
     assert used > 0
+
+
+def test_augmentation_cutoff_is_exact_at_the_optimum():
+    """solve_augmentation with a cutoff: "optimal" only for a solution whose cost is below it, so
+    a cutoff equal to the optimum is "infeasible" (a proof), one above it gives a solution. With
+    unit costs the cost is the number of chosen columns, not HiGHS's objective, which can fall a
+    rounding error below an integer cutoff."""
+    from itertools import combinations
+
+    from resgame_milp.matrix.milp.highs import INFEASIBLE, solution_cost, solve_augmentation
+
+    # the case met on hypercube:5: 19 columns at 1 - 1e-15 each, an objective just below 19
+    assert solution_cost(np.full(19, 1 - 1e-15), None, 18.999999999999986) == 19
+    assert solution_cost(np.full(3, 0.5 + 1e-9), np.full(3, 0.25), 0.75) == 0.75  # weighted: the objective
+    rng = np.random.default_rng(11)
+    checked = 0
+    for _ in range(40):
+        n = int(rng.integers(4, 10))
+        rows = [np.sort(rng.choice(n, size=int(rng.integers(2, n + 1)), replace=False)) for _ in range(6)]
+        rhs = np.array([float(rng.integers(1, min(3, len(r)) + 1)) for r in rows])
+        # the optimum by enumeration: the fewest columns meeting every row rhs times
+        opt = next(
+            size
+            for size in range(n + 1)
+            for cols in combinations(range(n), size)
+            if all(np.isin(r, cols).sum() >= b for r, b in zip(rows, rhs, strict=True))
+        )
+        assert solve_augmentation(n, rows, rhs, cutoff=opt).status == INFEASIBLE
+        for cut in (opt + 0.5, opt + 1):
+            sol = solve_augmentation(n, rows, rhs, cutoff=cut)
+            assert sol.status == OPTIMAL and int((sol.x > 0.5).sum()) == opt
+            assert all((sol.x[r] > 0.5).sum() >= b for r, b in zip(rows, rhs, strict=True))
+        checked += 1
+    assert checked == 40

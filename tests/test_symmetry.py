@@ -286,8 +286,9 @@ def test_orbital_search_is_exercised():
 
 
 def test_invariant_certificates_are_certificates_with_whole_orbits():
-    """Each returned orbit: k-certificates of the stated size, closed under the group, and at least
-    one smaller than the group (a certificate that a nontrivial element fixes)."""
+    """Each returned orbit: k-certificates of the stated size (the smallest met, the same for all),
+    closed under the group, and at least one smaller than the group (a certificate that a
+    nontrivial element fixes)."""
     from resgame_milp.matrix.milp.symmetry import invariant_certificates
 
     checked = 0
@@ -297,7 +298,8 @@ def test_invariant_certificates_are_certificates_with_whole_orbits():
         perms = np.asarray(edge_automorphisms(net))
         for k in range(1, eg.edge_connectivity() + 1):
             found = invariant_certificates(lambda mask, k=k, eg=eg: eg.is_k_connected(mask, k), perms, 20, seed=k)
-            assert found and [(s, len(o)) for s, o in found] == sorted((s, len(o)) for s, o in found)
+            assert found and [len(o) for _, o in found] == sorted(len(o) for _, o in found)
+            assert len({s for s, _ in found}) == 1
             assert min(len(o) for _, o in found) < len(perms)
             for size, orbit in found:
                 rows = {r.tobytes() for r in orbit}
@@ -313,17 +315,18 @@ def test_invariant_certificates_are_certificates_with_whole_orbits():
 
 
 def test_seeded_orbits_prove_bounds_and_equal_enumeration():
-    """The seeded orbits alone settle some lower bounds (levels._seed_proof), and the matrices
-    stay those of enumeration."""
+    """The seed model (whole orbits, grown by orbit separation) alone settles some lower bounds
+    (levels._seed_proof), and the matrices stay those of enumeration."""
     opts = EngineOptions(
         small_master_edges=0,
         seed_orbit_min_group=2,
         seed_orbit_after=-1.0,
+        seed_orbit_start=1,  # one orbit to start with, so that orbit separation has work to do
         orbital_min_group=2,
         mip_first_seconds=0.0,
         local_steps=0,
     )
-    proved = seeded = 0
+    proved = seeded = separated = 0
     graphs = ["petersen", "hypercube:3", "complete:5", "complete:6", nx.circulant_graph(9, [1, 2])]
     # K4,5 (20 edges): its level 1 has bounds that the seeded orbits alone prove
     for spec in graphs + [nx.complete_bipartite_graph(4, 5), nx.circulant_graph(10, [1, 3])]:
@@ -334,8 +337,10 @@ def test_seeded_orbits_prove_bounds_and_equal_enumeration():
         for st in _level_states(net, opts):
             seeded += st["stats"].get("seed_orbit_rows", 0) > 0
             proved += st["stats"].get("seed_proved", 0)
+            separated += st["stats"].get("seed_separations", 0)
     assert seeded >= 5
     assert proved > 0
+    assert separated > 0  # a solution of the seed model brought in an orbit that it violates
 
 
 def _level_states(net, opts):
@@ -502,3 +507,49 @@ def test_cover_master_time_limit_follows_highs_clocks():
     mip = master.solve(integer=True, time_limit=2.0)
     assert rec.limits == [102.0, 2.0]
     assert lp.status == "optimal" and mip.status == "optimal" and mip.objective == pytest.approx(2.0)
+
+
+def test_lex_leader_rows_keep_covering_optima_on_any_subset_of_certificates():
+    """docs/theory.md, "Symmetry: seeding a level with whole orbits", fact (c): with every
+    certificate as a row, the lex-leader pairs leave min Σ y (= α_t(τ)) unchanged; with any subset
+    of the certificates (not closed under the group) the optimum with the pairs lies between the
+    subset's own optimum and α_t(τ), so an infeasible seed model with the pairs is still a proof."""
+    from resgame_milp.matrix.milp.highs import OPTIMAL, solve_augmentation
+    from resgame_milp.matrix.milp.symmetry import lex_leader_pairs
+
+    rng = np.random.default_rng(5)
+    checked = 0
+    for spec in [
+        "complete:4",
+        nx.complete_bipartite_graph(3, 3),
+        "hypercube:3",
+        "petersen",
+        nx.circular_ladder_graph(4),
+    ]:
+        net = load_graph(spec)
+        eg = EdgeGraph(net)
+        perms = np.asarray(edge_automorphisms(net))
+        pairs = lex_leader_pairs(perms)
+        assert len(pairs)
+        for k in range(2, eg.edge_connectivity() + 1):
+            certs = []
+            for mask_bits in range(1 << net.m):
+                mask = np.array([(mask_bits >> e) & 1 for e in range(net.m)], dtype=bool)
+                if eg.is_k_connected(mask, k):
+                    certs.append(np.flatnonzero(mask))
+            for tau in (1, 2, 3):
+                full = solve_augmentation(net.m, certs, np.full(len(certs), float(tau)))
+                lexed = solve_augmentation(net.m, certs, np.full(len(certs), float(tau)), order=pairs)
+                assert full.status == lexed.status
+                if full.status != OPTIMAL:
+                    continue
+                alpha = round(full.objective)
+                assert round(lexed.objective) == alpha
+                for _ in range(3):
+                    sub = [c for c in certs if rng.random() < 0.3] or certs[:1]
+                    rhs = np.full(len(sub), float(tau))
+                    own = round(solve_augmentation(net.m, sub, rhs).objective)
+                    with_pairs = solve_augmentation(net.m, sub, rhs, order=pairs)
+                    assert with_pairs.status == OPTIMAL and own <= round(with_pairs.objective) <= alpha
+                    checked += 1
+    assert checked >= 30

@@ -57,17 +57,33 @@ def row_matrix(m: int, rows: Sequence[np.ndarray]) -> csr_matrix:
 
 
 def covering_model(
-    m: int, rows: Sequence[np.ndarray], rhs: Sequence[float] | np.ndarray, cost: np.ndarray | None = None
+    m: int,
+    rows: Sequence[np.ndarray],
+    rhs: Sequence[float] | np.ndarray,
+    cost: np.ndarray | None = None,
+    order: np.ndarray | None = None,
 ) -> ArrayMILP:
-    """min Σ c_i x_i  s.t.  Σ_{i ∈ rows[j]} x_i ≥ rhs[j],  x ∈ {0, 1}^m (c = 1 unless ``cost``)."""
+    """min Σ c_i x_i  s.t.  Σ_{i ∈ rows[j]} x_i ≥ rhs[j],  x ∈ {0, 1}^m (c = 1 unless ``cost``),
+    and x_i ≥ x_j for each pair (i, j) of ``order`` (symmetry-breaking rows from
+    symmetry.lex_leader_pairs; whoever passes them says why they keep the answer valid)."""
+    matrix = row_matrix(m, rows)
+    row_lower = np.asarray(rhs, dtype=float)
+    if order is not None and len(order):
+        from scipy.sparse import coo_matrix, vstack
+
+        pairs = np.asarray(order, dtype=np.int64).reshape(-1, 2)
+        k = len(pairs)
+        extra = coo_matrix((np.tile([1.0, -1.0], k), (np.repeat(np.arange(k), 2), pairs.ravel())), shape=(k, m)).tocsr()
+        matrix = vstack([matrix, extra]).tocsr()
+        row_lower = np.concatenate([row_lower, np.zeros(k)])
     return ArrayMILP(
         cost=np.ones(m) if cost is None else np.asarray(cost, dtype=float),
         lower=np.zeros(m),
         upper=np.ones(m),
         integer=np.ones(m, dtype=bool),
-        matrix=row_matrix(m, rows),
-        row_lower=np.asarray(rhs, dtype=float),
-        row_upper=np.full(len(rows), INF),
+        matrix=matrix,
+        row_lower=row_lower,
+        row_upper=np.full(len(row_lower), INF),
     )
 
 

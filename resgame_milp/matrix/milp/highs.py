@@ -311,6 +311,14 @@ class CoverMaster:
         return Solve(st, info.objective_function_value, bound, x)
 
 
+def solution_cost(x: np.ndarray, cost: np.ndarray | None, objective: float) -> float:
+    """A solution's cost for comparing with a cutoff. With unit costs it is the number of chosen
+    columns: HiGHS's objective sums values within its integrality tolerance of 0/1, and 19 chosen
+    columns reported 18.999999999999986, below a cutoff of 19 (hypercube:5, level 1, τ = 7): a
+    proof that no solution is below the cutoff was read as a solution."""
+    return float(np.count_nonzero(x > 0.5)) if cost is None else objective
+
+
 def solve_augmentation(
     m_attacked: int,
     cut_rows: list[np.ndarray],
@@ -320,18 +328,20 @@ def solve_augmentation(
     cutoff: float | None = None,
     small_columns: int = DEFAULT.small_cover_columns,
     small_nodes: int = DEFAULT.small_cover_nodes,
+    order: np.ndarray | None = None,
 ) -> Solve:
     """min Σ c_i x_i  s.t.  Σ_{i ∈ row} x_i ≥ rhs_row,  x ∈ {0,1}^{m_attacked} (columns = attacked
     edges; c = 1 unless ``cost`` is given, as in the LP phase's weighted separation).
 
     With ``cutoff`` only solutions of cost below it are wanted (HiGHS ``objective_bound``): the
     cheapest one is returned with status "optimal" (the deepest row for the LP phase), and
-    "infeasible" means proven that none exists."""
+    "infeasible" means proven that none exists. ``order``: symmetry-breaking pairs x_i ≥ x_j
+    (:func:`.arrays.covering_model`)."""
     if not cut_rows:  # nothing to repair (HiGHS reports an empty model as "empty", not optimal)
         return Solve(OPTIMAL if cutoff is None or cutoff > 0 else INFEASIBLE, 0.0, 0.0, np.zeros(m_attacked))
     if m_attacked == 0:  # rows to satisfy and no column to do it
         return Solve(INFEASIBLE, np.inf, np.inf, np.zeros(0))
-    if cost is None and cutoff is None and m_attacked <= small_columns:
+    if cost is None and cutoff is None and order is None and m_attacked <= small_columns:
         try:
             got = min_cover(m_attacked, cut_rows, rhs, node_limit=small_nodes)
         except ValueError:
@@ -344,7 +354,7 @@ def solve_augmentation(
         h.setOptionValue("mip_abs_gap", 1e-7)
     if cutoff is not None:
         h.setOptionValue("objective_bound", float(cutoff))
-    lp = highs_lp(covering_model(m_attacked, cut_rows, rhs, cost))
+    lp = highs_lp(covering_model(m_attacked, cut_rows, rhs, cost, order))
     h.passModel(lp)
     h.setOptionValue("time_limit", INF if time_limit is None else max(time_limit, 1e-3))
     run_plain(h)  # one per separation, small: no helper thread (see run)
@@ -352,7 +362,10 @@ def solve_augmentation(
     info = h.getInfo()
     if cutoff is not None and st in (OPTIMAL, INFEASIBLE, OBJECTIVE_BOUND):
         # a solution below the cutoff: found; otherwise the bound proved that none exists
-        found = info.primal_solution_status == 2 and info.objective_function_value < cutoff
+        found = info.primal_solution_status == 2 and (
+            solution_cost(np.asarray(h.getSolution().col_value, dtype=float), cost, info.objective_function_value)
+            < cutoff
+        )
         st = OPTIMAL if found else INFEASIBLE
     x = np.asarray(h.getSolution().col_value, dtype=float) if st in (OPTIMAL, TIME_LIMIT) else np.zeros(m_attacked)
     return Solve(st, info.objective_function_value, info.mip_dual_bound, x)

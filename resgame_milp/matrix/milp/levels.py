@@ -38,7 +38,15 @@ from .cover_bb import min_cover
 from .graphops import EdgeGraph
 from .highs import INFEASIBLE, OPTIMAL, TIME_LIMIT, CoverMaster, solve_augmentation, solve_kcut
 from .options import DEFAULT, EngineOptions
-from .symmetry import OrbitPool, edge_automorphisms, edge_orbits, invariant_certificates, lex_leader_pairs, stabiliser
+from .symmetry import (
+    OrbitPool,
+    edge_automorphisms,
+    edge_orbits,
+    invariant_certificates,
+    lex_leader_pairs,
+    orbit_of,
+    stabiliser,
+)
 
 EPS = 1e-6
 
@@ -79,6 +87,13 @@ def check_level_state(state: Any, t: int, n: int, m: int) -> None:
     for key in ("attack", "restore", "pool"):
         _int_lists(state.get(key), m, key)
     _int_lists(state.get("cuts"), n, "cuts")
+    if "seed_reps" in state:  # the candidate orbits of _seed_orbits, by one member each
+        _int_lists(state["seed_reps"], m, "seed_reps")
+        used = state.get("seed_used")
+        if not isinstance(used, list) or not all(
+            isinstance(i, int) and not isinstance(i, bool) and 0 <= i < len(state["seed_reps"]) for i in used
+        ):
+            raise ValueError("level state: seed_used must index seed_reps")
     if len(state["attack"]) != len(alpha) or len(state["restore"]) != len(alpha):
         raise ValueError("level state: one attack and one restoration per alpha")
     if any(len(a) != k for a, k in zip(state["attack"], alpha, strict=True)):
@@ -491,7 +506,7 @@ def solve_level(
                 until = max(share_until, now + piece)
                 until = until if deadline is None else min(deadline, until)
                 eg.stop_at = until
-            if seeding and last > options.seed_orbit_after and "seed_orbit_rows" not in stats:
+            if seeding and last > options.seed_orbit_after and "seed_reps" not in state:
                 _seed_orbits(eg, k, perms, state, master, orbit, options, until)
             master.set_targets(tau, lb)
             started = time.time()
@@ -516,43 +531,78 @@ def _seed_orbits(
     options: EngineOptions,
     deadline: float | None,
 ) -> None:
-    """Pool whole orbits of the smallest certificates that cyclic subgroups fix (docs/theory.md,
-    "Symmetry: seeding a level with whole orbits"), up to options.seed_orbit_rows rows."""
+    """Collect the candidate orbits of the smallest certificates that cyclic subgroups fix
+    (docs/theory.md, "Symmetry: seeding a level with whole orbits"): one member of each in
+    ``state["seed_reps"]``, smaller orbits first. The first ones, up to options.seed_orbit_start
+    rows, start the seed model (``state["seed_used"]``), which :func:`_seed_proof` grows by orbit
+    separation."""
     found = invariant_certificates(
         lambda mask: eg.is_k_connected(mask, k), perms, options.seed_orbit_tries, seed=k, deadline=deadline
     )
-    start = len(state["pool"])
-    for size, rows in found:
-        if size > found[0][0]:
+    reps = [rows for _, rows in found if len(rows) <= options.seed_orbit_rows]
+    state["seed_reps"] = [rows[0].tolist() for rows in reps]
+    state["seed_used"] = []
+    total = 0
+    for i, rows in enumerate(reps):  # the smallest orbits first, at least one
+        if total and total + len(rows) > options.seed_orbit_start:
             break
-        if len(state["pool"]) - start + len(rows) > options.seed_orbit_rows:
-            continue
-        new = [r for r in rows if orbit.add(r)]
-        state["pool"].extend(r.tolist() for r in new)
-        master.add(new)
-    # pool[start:end] are the seeded orbits, which _seed_proof solves on their own
-    state["stats"]["seed_orbit_rows"] = len(state["pool"]) - start
-    state["stats"]["seed_orbit_span"] = [start, len(state["pool"])]
+        _use_orbit(state, master, orbit, i, rows)
+        total += len(rows)
+    state["stats"]["seed_orbit_candidates"] = len(reps)
+    state["stats"]["seed_orbit_rows"] = total
+
+
+def _use_orbit(state: dict[str, Any], master: Any, orbit: OrbitPool, i: int, rows: np.ndarray) -> None:
+    """Put candidate orbit i into the seed model, and its rows (valid ones) into the master."""
+    state["seed_used"].append(i)
+    new = [r for r in rows if orbit.add(r)]
+    state["pool"].extend(r.tolist() for r in new)
+    master.add(new)
 
 
 def _seed_proof(ctx: _Target, lb: int) -> bool:
-    """True when the seeded orbits alone prove that no attack of lb edges meets each of them τ
-    times, so α_t(τ) > lb. A valid bound from any subset of certificate rows; the orbits alone are
-    a much smaller MILP than the master with every pooled row and, being closed under the group,
-    often a far easier one for HiGHS (docs/theory.md, "Symmetry: seeding a level with whole
-    orbits"). Solved as min Σ y over those rows with the cutoff lb + 1."""
-    span = ctx.stats.get("seed_orbit_span")
-    if not span or span[1] <= span[0]:
+    """True when the seed model proves that no attack of lb edges meets each of its rows τ times,
+    so α_t(τ) > lb: a valid bound from any subset of certificate rows (docs/theory.md, "Symmetry:
+    seeding a level with whole orbits", fact (b)). The seed model is a union of whole orbits of
+    invariant certificates, much smaller than the master and closed under the group, which is
+    often a far easier MILP for HiGHS. When it has a solution y (Σ y ≤ lb), the candidate orbit
+    with the member that y meets fewest times (below τ) joins it and it is solved again: row
+    generation over orbits, ending in a proof, in a y that every candidate orbit admits, at
+    options.seed_orbit_rows rows, or at the deadline. Solved as min Σ y with the cutoff lb + 1."""
+    reps, used = ctx.state.get("seed_reps"), ctx.state.get("seed_used")
+    if not reps or used is None:
         return False
-    rows = [np.asarray(r, dtype=np.int64) for r in ctx.state["pool"][span[0] : span[1]]]
+    perms, tau, m = ctx.orbit.perms, ctx.tau, ctx.eg.m
+    orbits = [orbit_of(perms, np.asarray(r, dtype=np.int64)) for r in reps]
+    # lex-leader rows, as in the master: an attack of lb edges that meets every certificate τ
+    # times has an image under the group that does too and satisfies the rows, and that image
+    # meets the seed rows (a subset of all certificates); so infeasible with them is still a proof
+    lex = ctx.options.lex_min_group and len(perms) >= ctx.options.lex_min_group
+    order = lex_leader_pairs(perms, ctx.deadline) if lex else None
     ctx.stats["seed_proofs"] = ctx.stats.get("seed_proofs", 0) + 1
-    rem = _remaining(ctx.deadline)
-    if rem is not None and rem <= 0:
-        return False
-    sol = ctx.augment(ctx.eg.m, rows, np.full(len(rows), float(ctx.tau)), rem, cutoff=lb + 1)
-    if sol.status == INFEASIBLE:
-        ctx.stats["seed_proved"] = ctx.stats.get("seed_proved", 0) + 1
-        return True
+    while used:
+        rem = _remaining(ctx.deadline)
+        if rem is not None and rem <= 0:
+            return False
+        rows = [r.astype(np.int64) for i in used for r in orbits[i]]
+        sol = ctx.augment(m, rows, np.full(len(rows), float(tau)), rem, cutoff=lb + 1, order=order)
+        if sol.status == INFEASIBLE:
+            ctx.stats["seed_proved"] = ctx.stats.get("seed_proved", 0) + 1
+            return True
+        if sol.status != OPTIMAL:  # out of time
+            return False
+        y = sol.x > 0.5
+        best, fewest = -1, tau
+        for i, orb in enumerate(orbits):
+            if i not in used:
+                hits = int(y[orb].sum(axis=1).min())
+                if hits < fewest:
+                    best, fewest = i, hits
+        if best < 0 or len(rows) + len(orbits[best]) > ctx.options.seed_orbit_rows:
+            return False
+        _use_orbit(ctx.state, ctx.master, ctx.orbit, best, orbits[best])
+        ctx.stats["seed_orbit_rows"] = len(rows) + len(orbits[best])
+        ctx.stats["seed_separations"] = ctx.stats.get("seed_separations", 0) + 1
     return False
 
 

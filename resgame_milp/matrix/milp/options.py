@@ -41,11 +41,14 @@ class EngineOptions:
     #: Most certificate images added per master solve.
     orbit_rows: int = 40
     #: In a level t >= 1 whose group has at least seed_orbit_min_group elements, once a target has
-    #: taken more than seed_orbit_after seconds: pool whole orbits of smallest certificates fixed
-    #: by cyclic subgroups (symmetry.invariant_certificates), at most seed_orbit_rows rows (0 = off),
-    #: from seed_orbit_tries random group elements. Measured in docs/design.md, item 10.
+    #: taken more than seed_orbit_after seconds: collect whole orbits of the smallest certificates
+    #: fixed by cyclic subgroups (symmetry.invariant_certificates) from seed_orbit_tries random
+    #: group elements, and try each lower bound first on a union of them (the seed model: the
+    #: smallest orbits up to seed_orbit_start rows, grown by orbit separation up to seed_orbit_rows
+    #: rows; 0 = off). Measured in docs/design.md, item 10.
     seed_orbit_rows: int = 3000
-    seed_orbit_tries: int = 60
+    seed_orbit_start: int = 2000
+    seed_orbit_tries: int = 2000
     seed_orbit_min_group: int = 48
     seed_orbit_after: float = 5.0
     #: Exact separation of the LP relaxation (min-weight certificate MILP) once a target's first

@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from .arrays import ArrayMILP, covering_model, kcut_model, kcut_partition
-from .highs import INFEASIBLE, OPTIMAL, TIME_LIMIT, Solve
+from .highs import INFEASIBLE, OPTIMAL, TIME_LIMIT, Solve, solution_cost
 
 _TIME_OPTION = {"gurobi": "TimeLimit", "cplex": "timelimit", "cbc": "sec", "glpk": "tmlim", "scip": "limits/time"}
 
@@ -137,15 +137,21 @@ def make_pyomo_master(solver: str):
 
 def make_pyomo_augmentation(solver: str):
     def solve(
-        m_attacked: int, cut_rows: list[np.ndarray], rhs: np.ndarray, time_limit=None, cost=None, cutoff=None
+        m_attacked: int,
+        cut_rows: list[np.ndarray],
+        rhs: np.ndarray,
+        time_limit=None,
+        cost=None,
+        cutoff=None,
+        order=None,
     ) -> Solve:
         """:func:`.highs.solve_augmentation` through Pyomo (a cutoff is applied after the solve)."""
         if not cut_rows:
             return Solve(OPTIMAL if cutoff is None or cutoff > 0 else INFEASIBLE, 0.0, 0.0, np.zeros(m_attacked))
         if m_attacked == 0:
             return Solve(INFEASIBLE, np.inf, np.inf, np.zeros(0))
-        status, obj, bound, x = _solve(solver, covering_model(m_attacked, cut_rows, rhs, cost), time_limit)
-        if cutoff is not None and status == OPTIMAL and obj >= cutoff:
+        status, obj, bound, x = _solve(solver, covering_model(m_attacked, cut_rows, rhs, cost, order), time_limit)
+        if cutoff is not None and status == OPTIMAL and solution_cost(x, cost, obj) >= cutoff:
             status = INFEASIBLE  # the cheapest is not below the cutoff: none is
         return Solve(status, obj, bound, x if status == OPTIMAL else np.zeros(m_attacked))
 

@@ -370,18 +370,22 @@ def orbit_of(perms: np.ndarray, idx: np.ndarray) -> np.ndarray:
 def invariant_certificates(
     is_certificate: Any, perms: np.ndarray, tries: int, seed: int = 0, deadline: float | None = None
 ) -> list[tuple[int, np.ndarray]]:
-    """Certificates fixed by cyclic subgroups of the group, each with its whole orbit.
+    """The smallest certificates found that cyclic subgroups of the group fix, each with its whole
+    orbit.
 
     For a random element g, the edges fall into the cycles of g; removing whole cycles (in random
     order) while ``is_certificate(mask)`` holds ends with a certificate S that g maps onto
     itself. Its orbit under the group then has at most |group| / order(g) members instead of up
     to |group|: the covering master gets every position of S in few rows, and the row set is
     closed under the group (docs/theory.md, "Symmetry: seeding a level with whole orbits").
-    Returns (|S|, orbit) pairs, distinct orbits, smallest certificates and orbits first.
+    Returns (|S|, orbit) pairs for the distinct orbits of the smallest |S| met in ``tries``
+    elements, smaller orbits first. (Only those get their orbit computed: on hypercube:5 the
+    orbit, 3,840 images sorted, costs more than the removals.)
     """
     rng = np.random.default_rng(seed)
     m = perms.shape[1]
-    found: dict[bytes, tuple[int, np.ndarray]] = {}
+    found: dict[bytes, np.ndarray] = {}
+    best = m + 1
     for _ in range(tries):
         if len(perms) <= 1 or (deadline is not None and time.time() >= deadline):
             break
@@ -394,9 +398,14 @@ def invariant_certificates(
             mask[c] = False
             if not is_certificate(mask):
                 mask[c] = True
+        size = int(mask.sum())
+        if size > best:
+            continue
+        if size < best:
+            best, found = size, {}
         orbit = orbit_of(perms, np.flatnonzero(mask))
-        found.setdefault(orbit[0].tobytes(), (int(mask.sum()), orbit))
-    return sorted(found.values(), key=lambda x: (x[0], len(x[1])))
+        found.setdefault(orbit[0].tobytes(), orbit)
+    return sorted(((best, orbit) for orbit in found.values()), key=lambda x: len(x[1]))
 
 
 def stabiliser(perms: np.ndarray, ones: np.ndarray, zeros: np.ndarray) -> np.ndarray:
