@@ -8,7 +8,7 @@ import random
 import networkx as nx
 import pytest
 
-from resgame_milp.connectivity import lambda_hat
+from resgame_milp.connectivity import components, edge_connectivity, lambda_hat
 from resgame_milp.graphs import Network, as_network
 
 
@@ -69,3 +69,28 @@ def small_networks(seed: int, count: int, max_nodes: int = 7, max_edges: int = 1
     return [
         as_network(random_connected_graph(r, max_nodes, max_edges), name=f"random-{seed}-{i}") for i in range(count)
     ]
+
+
+def edge_subsets(m: int):
+    """Every subset of the edge indices 0..m-1, smallest first."""
+    for r in range(m + 1):
+        yield from itertools.combinations(range(m), r)
+
+
+def all_certificates(net, k: int) -> list[frozenset[int]]:
+    """All k-certificates (edge sets S with (V, S) k-edge-connected); k = 1: connected spanning.
+    A node with fewer than k edges of S rules S out before the connectivity oracle runs."""
+    out = []
+    for s in edge_subsets(net.m):
+        edges = [net.edges[i] for i in s]
+        if len(edges) < net.n - 1:
+            continue
+        degree = [0] * net.n
+        for u, w in edges:
+            degree[u] += 1
+            degree[w] += 1
+        if min(degree) < k:
+            continue
+        if components(net.n, edges)[0] == 1 and edge_connectivity(net.n, edges) >= k:
+            out.append(frozenset(s))
+    return out

@@ -21,7 +21,7 @@ from resgame_milp.matrix.milp import EngineOptions, levels, milp_matrix
 from resgame_milp.matrix.milp.graphops import EdgeGraph
 from resgame_milp.matrix.milp.symmetry import OrbitPool, edge_automorphisms
 from resgame_milp.matrix.result import validate_matrix
-from tests.conftest import small_networks
+from tests.conftest import all_certificates, small_networks
 
 
 def _edge_adjacency(net) -> np.ndarray:
@@ -532,11 +532,7 @@ def test_lex_leader_rows_keep_covering_optima_on_any_subset_of_certificates():
         pairs = lex_leader_pairs(perms)
         assert len(pairs)
         for k in range(2, eg.edge_connectivity() + 1):
-            certs = []
-            for mask_bits in range(1 << net.m):
-                mask = np.array([(mask_bits >> e) & 1 for e in range(net.m)], dtype=bool)
-                if eg.is_k_connected(mask, k):
-                    certs.append(np.flatnonzero(mask))
+            certs = [np.array(sorted(c)) for c in all_certificates(net, k)]
             for tau in (1, 2, 3):
                 full = solve_augmentation(net.m, certs, np.full(len(certs), float(tau)))
                 lexed = solve_augmentation(net.m, certs, np.full(len(certs), float(tau)), order=pairs)

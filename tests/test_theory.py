@@ -15,14 +15,9 @@ from resgame_milp.matrix.enumeration import enumerate_matrix
 from resgame_milp.matrix.milp.graphops import EdgeGraph
 from resgame_milp.matrix.milp.levels import new_level_state, only_trivial_min_cuts, seed_level
 from resgame_milp.thresholds import attack_threshold
-from tests.conftest import random_connected_graph, small_networks
+from tests.conftest import all_certificates, edge_subsets, random_connected_graph, small_networks
 
 NETS = small_networks(99, 30, max_nodes=6, max_edges=9)
-
-
-def _subsets(m: int):
-    for r in range(m + 1):
-        yield from itertools.combinations(range(m), r)
 
 
 def _kept(net, removed) -> list[tuple[int, int]]:
@@ -36,7 +31,7 @@ def test_f2_column0_is_minimum_k_cuts(net):
     lam = int(v[0, 0])
     # λ_k: fewest removed edges leaving at least k components
     best = {}
-    for f in _subsets(net.m):
+    for f in edge_subsets(net.m):
         c, _ = components(net.n, _kept(net, f))
         for k in range(2, c + 1):
             best[k] = min(best.get(k, net.m + 1), len(f))
@@ -44,25 +39,6 @@ def test_f2_column0_is_minimum_k_cuts(net):
     for a in range(lam, net.m + 1):
         k_star = max(k for k, lk in best.items() if lk <= a)
         assert v[a, 0] == -(k_star - 1)
-
-
-def _certificates(net, k: int) -> list[frozenset[int]]:
-    """All k-certificates (edge sets S with (V, S) k-edge-connected); k = 1: connected spanning.
-    A node with fewer than k edges of S rules S out before the connectivity oracle runs."""
-    out = []
-    for s in _subsets(net.m):
-        edges = [net.edges[i] for i in s]
-        if len(edges) < net.n - 1:
-            continue
-        degree = [0] * net.n
-        for u, w in edges:
-            degree[u] += 1
-            degree[w] += 1
-        if min(degree) < k:
-            continue
-        if components(net.n, edges)[0] == 1 and edge_connectivity(net.n, edges) >= k:
-            out.append(frozenset(s))
-    return out
 
 
 def _rho(attack: frozenset[int], certs: list[frozenset[int]]) -> int:
@@ -75,7 +51,7 @@ def test_f5_covering_characterisation(net):
     lam = int(v[0, 0])
     attacks = {a: [frozenset(x) for x in itertools.combinations(range(net.m), a)] for a in range(net.m + 1)}
     for t in range(1, lam):
-        certs = _certificates(net, t + 1)
+        certs = all_certificates(net, t + 1)
         for a in range(net.m + 1):
             best = max(_rho(A, certs) for A in attacks[a])  # max over A of min over S of |A ∩ S|
             for d in range(a + 1):
@@ -90,7 +66,7 @@ def test_f6_staircases_and_alpha(net):
     stairs = []
     alphas = []
     for t in range(lam):
-        certs = _certificates(net, t + 1)
+        certs = all_certificates(net, t + 1)
         rho = {A: _rho(A, certs) for a in range(m + 1) for A in map(frozenset, itertools.combinations(range(m), a))}
         if t == 0:  # ρ_0(A) = components of G − A, minus one
             assert all(r == components(net.n, _kept(net, A))[0] - 1 for A, r in rho.items())
@@ -164,7 +140,7 @@ def test_attack_threshold_properties():
 def test_lambda_hat_monotone_under_adding_edges():
     """The elementary fact every proof above uses."""
     for net in NETS[:10]:
-        for f in _subsets(net.m):
+        for f in edge_subsets(net.m):
             base = lambda_hat(net.n, _kept(net, f))
             for e in f:
                 assert lambda_hat(net.n, _kept(net, set(f) - {e})) >= base
@@ -311,7 +287,7 @@ def test_target_after_the_seeds_with_only_trivial_minimum_cuts():
         checked += 1
         truth = enumerate_matrix(net).values
         for t in range(1, lam - 1):
-            certs = _certificates(net, t + 1)
+            certs = all_certificates(net, t + 1)
             attacks = itertools.combinations(range(net.m), lam + 1)
             assert all(_rho(frozenset(A), certs) < t + 2 for A in attacks), (net.name, t)
         k = lam + 2
@@ -363,7 +339,7 @@ def test_lp_bound_of_an_edge_transitive_graph_is_m_tau_over_s():
         net = as_network(g, name=f"lp-{i}")
         lam = edge_connectivity(net.n, net.edges)
         for t in range(1, lam):
-            certs = _certificates(net, t + 1)
+            certs = all_certificates(net, t + 1)
             s = min(len(c) for c in certs)
             rows = np.zeros((len(certs), net.m))
             for r, c in enumerate(certs):

@@ -360,14 +360,12 @@ def solve_augmentation(
     run_plain(h)  # one per separation, small: no helper thread (see run)
     st = _status(h)
     info = h.getInfo()
+    x = np.asarray(h.getSolution().col_value, dtype=float)
     if cutoff is not None and st in (OPTIMAL, INFEASIBLE, OBJECTIVE_BOUND):
         # a solution below the cutoff: found; otherwise the bound proved that none exists
-        found = info.primal_solution_status == 2 and (
-            solution_cost(np.asarray(h.getSolution().col_value, dtype=float), cost, info.objective_function_value)
-            < cutoff
-        )
+        found = info.primal_solution_status == 2 and solution_cost(x, cost, info.objective_function_value) < cutoff
         st = OPTIMAL if found else INFEASIBLE
-    x = np.asarray(h.getSolution().col_value, dtype=float) if st in (OPTIMAL, TIME_LIMIT) else np.zeros(m_attacked)
+    x = x if st in (OPTIMAL, TIME_LIMIT) else np.zeros(m_attacked)
     return Solve(st, info.objective_function_value, info.mip_dual_bound, x)
 
 

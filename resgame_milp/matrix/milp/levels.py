@@ -89,11 +89,7 @@ def check_level_state(state: Any, t: int, n: int, m: int) -> None:
     _int_lists(state.get("cuts"), n, "cuts")
     if "seed_reps" in state:  # the candidate orbits of _seed_orbits, by one member each
         _int_lists(state["seed_reps"], m, "seed_reps")
-        used = state.get("seed_used")
-        if not isinstance(used, list) or not all(
-            isinstance(i, int) and not isinstance(i, bool) and 0 <= i < len(state["seed_reps"]) for i in used
-        ):
-            raise ValueError("level state: seed_used must index seed_reps")
+        _int_lists([state.get("seed_used")], len(state["seed_reps"]), "seed_used")
     if len(state["attack"]) != len(alpha) or len(state["restore"]) != len(alpha):
         raise ValueError("level state: one attack and one restoration per alpha")
     if any(len(a) != k for a, k in zip(state["attack"], alpha, strict=True)):
@@ -573,7 +569,15 @@ def _seed_proof(ctx: _Target, lb: int) -> bool:
     if not reps or used is None:
         return False
     perms, tau, m = ctx.orbit.perms, ctx.tau, ctx.eg.m
-    orbits = [orbit_of(perms, np.asarray(r, dtype=np.int64)) for r in reps]
+    known: dict[int, np.ndarray] = {}
+
+    def orbit(i: int) -> np.ndarray:
+        # on demand: a proof usually needs only the model's own orbits (hypercube:5, level 2: 120
+        # candidates, 1.2 s for all their orbits on each call)
+        if i not in known:
+            known[i] = orbit_of(perms, np.asarray(reps[i], dtype=np.int64))
+        return known[i]
+
     # lex-leader rows, as in the master: an attack of lb edges that meets every certificate τ
     # times has an image under the group that does too and satisfies the rows, and that image
     # meets the seed rows (a subset of all certificates); so infeasible with them is still a proof
@@ -584,7 +588,7 @@ def _seed_proof(ctx: _Target, lb: int) -> bool:
         rem = _remaining(ctx.deadline)
         if rem is not None and rem <= 0:
             return False
-        rows = [r.astype(np.int64) for i in used for r in orbits[i]]
+        rows = [r.astype(np.int64) for i in used for r in orbit(i)]
         sol = ctx.augment(m, rows, np.full(len(rows), float(tau)), rem, cutoff=lb + 1, order=order)
         if sol.status == INFEASIBLE:
             ctx.stats["seed_proved"] = ctx.stats.get("seed_proved", 0) + 1
@@ -593,15 +597,15 @@ def _seed_proof(ctx: _Target, lb: int) -> bool:
             return False
         y = sol.x > 0.5
         best, fewest = -1, tau
-        for i, orb in enumerate(orbits):
+        for i in range(len(reps)):
             if i not in used:
-                hits = int(y[orb].sum(axis=1).min())
+                hits = int(y[orbit(i)].sum(axis=1).min())
                 if hits < fewest:
                     best, fewest = i, hits
-        if best < 0 or len(rows) + len(orbits[best]) > ctx.options.seed_orbit_rows:
+        if best < 0 or len(rows) + len(orbit(best)) > ctx.options.seed_orbit_rows:
             return False
-        _use_orbit(ctx.state, ctx.master, ctx.orbit, best, orbits[best])
-        ctx.stats["seed_orbit_rows"] = len(rows) + len(orbits[best])
+        _use_orbit(ctx.state, ctx.master, ctx.orbit, best, orbit(best))
+        ctx.stats["seed_orbit_rows"] = len(rows) + len(orbit(best))
         ctx.stats["seed_separations"] = ctx.stats.get("seed_separations", 0) + 1
     return False
 
