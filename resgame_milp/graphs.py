@@ -64,8 +64,9 @@ MAX_EDGES = 100_000
 MAX_FILE_BYTES = 100_000_000
 
 NAMED_GRAPHS_HELP = (
-    "paper-fig1, path:N, cycle:N, complete:N, star:N, petersen, dodecahedron, icosahedron, "
-    "hypercube:D, grid:RxC, random-regular:D:N:SEED, karate, ieee14, ieee30"
+    "paper-fig1, path:N, cycle:N, complete:N, star:N, wheel:N, ladder:N, prism:N, petersen, "
+    "dodecahedron, icosahedron, hypercube:D, grid:RxC, torus:RxC, complete-bipartite:A:B, "
+    "circulant:N:J1,J2,..., barbell:K:L, gnm:N:M:SEED, random-regular:D:N:SEED, karate, ieee14, ieee30"
 )
 
 
@@ -244,6 +245,61 @@ def named_graph(spec: str) -> nx.Graph:
         if head == "complete":
             return nx.complete_graph(k)
         return nx.star_graph(k - 1)  # star:N has N nodes
+    if head in {"wheel", "ladder", "prism"} and rest:
+        # wheel:N has N nodes (a hub and a cycle of N − 1); ladder:N and prism:N have 2N (N rungs;
+        # the prism closes the ladder into a circular one)
+        k = _int_arg(spec, rest, "N", {"wheel": 4, "ladder": 2, "prism": 3}[head])
+        n_nodes, edges = {"wheel": (k, 2 * (k - 1)), "ladder": (2 * k, 3 * k - 2), "prism": (2 * k, 3 * k)}[head]
+        _check_size(spec, n_nodes, edges)
+        if head == "wheel":
+            return nx.wheel_graph(k)
+        return nx.ladder_graph(k) if head == "ladder" else nx.circular_ladder_graph(k)
+    if head == "torus" and rest:
+        r, sep, c = rest.lower().partition("x")
+        if not sep:
+            raise GraphError(f"graph {spec!r}: torus needs the form torus:RxC, e.g. torus:4x5")
+        rows, cols = _int_arg(spec, r, "R", 3), _int_arg(spec, c, "C", 3)  # below 3 a wrap doubles an edge
+        _check_size(spec, rows * cols, 2 * rows * cols)
+        g = nx.grid_2d_graph(rows, cols, periodic=True)
+        return nx.convert_node_labels_to_integers(g, ordering="sorted")
+    if head == "complete-bipartite" and rest:
+        parts = rest.split(":")
+        if len(parts) != 2:
+            raise GraphError(f"graph {spec!r}: use complete-bipartite:A:B, e.g. complete-bipartite:3:4")
+        a, b = _int_arg(spec, parts[0], "A", 1), _int_arg(spec, parts[1], "B", 1)
+        _check_size(spec, a + b, a * b)
+        return nx.complete_bipartite_graph(a, b)
+    if head == "circulant" and rest:
+        k_text, sep, jumps_text = rest.partition(":")
+        if not sep or not jumps_text:
+            raise GraphError(f"graph {spec!r}: use circulant:N:J1,J2,..., e.g. circulant:12:1,4")
+        k = _int_arg(spec, k_text, "N", 3)
+        jumps = sorted({_int_arg(spec, j, "J", 1) for j in jumps_text.split(",")})
+        if jumps[-1] > k // 2:
+            raise GraphError(f"graph {spec!r}: every jump J must be in 1..N/2 = {k // 2}, got {jumps[-1]}")
+        _check_size(spec, k, sum(k // 2 if 2 * j == k else k for j in jumps))
+        return nx.circulant_graph(k, jumps)
+    if head == "barbell" and rest:
+        # two complete graphs K_K joined by a path through L further nodes (L = 0: one bridge)
+        parts = rest.split(":")
+        if len(parts) != 2:
+            raise GraphError(f"graph {spec!r}: use barbell:K:L, e.g. barbell:4:2")
+        k, path = _int_arg(spec, parts[0], "K", 3), _int_arg(spec, parts[1], "L", 0)
+        _check_size(spec, 2 * k + path, k * (k - 1) + path + 1)
+        return nx.barbell_graph(k, path)
+    if head == "gnm" and rest:
+        parts = rest.split(":")
+        if len(parts) != 3:
+            raise GraphError(f"graph {spec!r}: use gnm:N:M:SEED (a uniform random graph; it must be connected)")
+        k, m, seed = (
+            _int_arg(spec, parts[0], "N", 2),
+            _int_arg(spec, parts[1], "M", 1),
+            _int_arg(spec, parts[2], "SEED", 0),
+        )
+        if m > k * (k - 1) // 2:
+            raise GraphError(f"graph {spec!r}: M must be at most N(N − 1)/2 = {k * (k - 1) // 2}, got {m}")
+        _check_size(spec, k, m)
+        return nx.gnm_random_graph(k, m, seed=seed)
     if head == "petersen" and not rest:
         return nx.petersen_graph()
     if head == "dodecahedron" and not rest:

@@ -68,6 +68,8 @@ class Axis:
         if len(parts) != 4:
             raise InputError(f"{option} must be NAME:START:STOP:NUM, got {text!r}")
         name, start, stop, num = parts
+        # "beta_A" as the paper writes it is the same axis as "beta_a"
+        name = name.strip().lower()
         if name not in AXES:
             raise InputError(f"{option}: unknown parameter {name!r}; choose from {', '.join(AXES)}")
         try:

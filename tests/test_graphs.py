@@ -22,6 +22,16 @@ from resgame_milp.graphs import as_network, load_graph
         ("grid:3x4", 12, 17),
         ("random-regular:3:10:1", 10, 15),
         ("karate", 34, 78),
+        ("wheel:6", 6, 10),
+        ("ladder:4", 8, 10),
+        ("prism:5", 10, 15),
+        ("torus:3x4", 12, 24),
+        ("complete-bipartite:3:4", 7, 12),
+        ("circulant:12:1,4", 12, 24),
+        ("circulant:8:4,1", 8, 12),  # the jump N/2 gives N/2 edges
+        ("barbell:4:0", 8, 13),
+        ("barbell:3:2", 8, 9),
+        ("gnm:8:14:3", 8, 14),
     ],
 )
 def test_named_graphs(spec, n, m):
@@ -99,3 +109,37 @@ def test_single_node_and_unknown():
         load_graph("missing/file.txt")
     with pytest.raises(GraphError, match="D < N"):
         load_graph("random-regular:5:5:1")
+
+
+@pytest.mark.parametrize(
+    "spec,match",
+    [
+        ("wheel:3", "N must be >= 4"),
+        ("torus:2x5", "R must be >= 3"),
+        ("torus:4", "torus:RxC"),
+        ("complete-bipartite:0:3", "A must be >= 1"),
+        ("circulant:8:5", "1..N/2 = 4"),
+        ("circulant:8:", "circulant:N:J1,J2"),
+        ("circulant:8:1,x", "J must be an integer"),
+        ("barbell:4", "barbell:K:L"),
+        ("gnm:4:7:1", "at most N"),
+        ("gnm:8:5:1", "must be connected"),
+        ("gnm:100000:100000000:1", "at most 50,000 nodes"),
+        ("ladder:60000", "at most 50,000 nodes"),
+    ],
+)
+def test_named_graph_family_errors(spec, match):
+    with pytest.raises(GraphError, match=match):
+        load_graph(spec)
+
+
+def test_named_families_have_their_structure():
+    # degree sequences and connectivity as the families are defined (not taken from networkx output)
+    assert sorted(d for _, d in load_graph("wheel:7").to_networkx().degree()) == [3] * 6 + [6]
+    assert {d for _, d in load_graph("prism:6").to_networkx().degree()} == {3}
+    assert {d for _, d in load_graph("torus:4x5").to_networkx().degree()} == {4}
+    assert {d for _, d in load_graph("circulant:13:1,5").to_networkx().degree()} == {4}
+    kab = load_graph("complete-bipartite:2:5").to_networkx()
+    assert sorted(d for _, d in kab.degree()) == [2] * 5 + [5, 5] and nx.is_bipartite(kab)
+    assert len(list(nx.bridges(load_graph("barbell:4:2").to_networkx()))) == 3
+    assert nx.edge_connectivity(load_graph("ladder:5").to_networkx()) == 2

@@ -234,6 +234,13 @@ def test_axis_errors(text, match):
         Axis.parse(text)
 
 
+def test_axis_names_as_the_paper_writes_them():
+    # "beta_A" (the paper's β^A) names the same axis as "beta_a"
+    a, b = Axis.parse("beta_A:0.5:1:3"), Axis.parse("beta_a:0.5:1:3")
+    assert a.name == b.name == "beta_a"
+    assert np.array_equal(a.values, b.values)
+
+
 def _scan_labels(values, params, state, name, xs):
     grid, ok, _ = make_grid(values, {**params, name: xs}, state)
     r = solve_grid_closed_form(grid)
