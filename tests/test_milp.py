@@ -59,7 +59,24 @@ def test_milp_equals_enumeration_on_300_graphs():
     assert min(kinds.values()) >= 5, kinds
 
 
-@pytest.mark.parametrize("spec", ["petersen", "grid:3x4", "cycle:9", "random-regular:4:10:1"])
+@pytest.mark.parametrize(
+    "spec",
+    [
+        "petersen",
+        "grid:3x4",
+        "cycle:9",
+        "random-regular:4:10:1",
+        # the other named families: hubs, rungs, wraps, bipartite, circulant jumps, bridges
+        "wheel:7",
+        "prism:5",
+        "ladder:5",
+        "torus:3x3",
+        "complete-bipartite:3:4",
+        "circulant:10:1,3",
+        "barbell:4:1",
+        "gnm:9:16:2",
+    ],
+)
 def test_named_graphs_equal_enumeration(spec):
     net = load_graph(spec)
     res = milp_matrix(net)
