@@ -10,9 +10,10 @@ graphs are validated and put in canonical form:
   rejected with a :class:`~resgame_milp.errors.GraphError` (parallel edges are *rejected*,
   not merged: merging would silently change the edge count |E| that the game is played on).
 
-Named graphs (``paper-fig1``, ``path:N``, ``cycle:N``, ``complete:N``, ``star:N``,
-``petersen``, ``dodecahedron``, ``icosahedron``, ``hypercube:D``, ``grid:RxC``, ``random-regular:D:N:SEED``,
-``karate``, the IEEE ``ieee14`` and ``ieee30`` bus systems) and files (edge list, GraphML, GML, node-link JSON) are read by
+Named graphs (:data:`NAMED_GRAPHS_HELP`: ``paper-fig1``, paths, cycles, complete, star, wheel,
+ladder, prism, torus and complete bipartite graphs, circulants, barbells, ``hypercube:D``,
+``grid:RxC``, seeded random G(n, m) and regular graphs, ``karate``, the IEEE ``ieee14`` and ``ieee30``
+bus systems) and files (edge list, adjacency list, GraphML, GML, node-link JSON) are read by
 :func:`load_graph`.
 
 >>> net = load_graph("paper-fig1")
@@ -24,8 +25,10 @@ Named graphs (``paper-fig1``, ``path:N``, ``cycle:N``, ``complete:N``, ``star:N`
 
 from __future__ import annotations
 
+import ast
 import hashlib
 import json
+import math
 import shlex
 import sys
 from collections.abc import Iterable, Sequence
@@ -349,14 +352,28 @@ def _read_text(path: Path) -> str:
         raise GraphError(f"graph file {str(path)!r} cannot be read: {exc.strerror or exc}") from None
 
 
+def _is_number(text: str) -> bool:
+    try:
+        return math.isfinite(float(text))
+    except ValueError:
+        return False
+
+
+_EXTRA_WARNED: set[str] = set()
+
+
 def _read_edge_list(path: Path) -> list[tuple[Any, Any]]:
     """Edge list: one edge per line, two node names separated by spaces, tabs or a comma.
 
     Node names are strings exactly as written ("01" and "1" are two nodes); a name with spaces,
     commas or ``#`` is written in quotes (POSIX shell rules); ``#`` outside quotes starts a comment.
-    A line with any other number of fields is an error.
+    What networkx writes is read too: a third field that is a number (``write_weighted_edgelist``)
+    or a dict (``write_edgelist``'s edge data), and a first line ``source target [weight]``; that
+    data is dropped (λ̂_G is a property of the topology), with one note on stderr. A line with
+    any other number of fields is an error.
     """
     edges: list[tuple[Any, Any]] = []
+    dropped = ""
     for lineno, raw in enumerate(_read_text(path).splitlines(), start=1):
         lex = shlex.shlex(raw, posix=True)
         lex.whitespace += ","
@@ -365,9 +382,26 @@ def _read_edge_list(path: Path) -> list[tuple[Any, Any]]:
         try:
             parts = list(lex)
         except ValueError as exc:
-            raise GraphError(f"graph file {str(path)!r} line {lineno}: {exc} in {raw!r}") from None
+            if "{" not in raw:
+                raise GraphError(f"graph file {str(path)!r} line {lineno}: {exc} in {raw!r}") from None
+            parts = raw.split()  # a dict's quotes, as in "0 1 {'weight': 2}": checked below
         if not parts:
             continue
+        if len(parts) > 2 and parts[2].startswith("{"):
+            try:
+                data = ast.literal_eval(raw[raw.index("{") :].strip())
+            except (ValueError, SyntaxError, MemoryError, RecursionError):
+                data = None
+            if not isinstance(data, dict):
+                raise GraphError(
+                    f"graph file {str(path)!r} line {lineno}: the third field must be a dict of edge data, "
+                    f"as networkx writes it, in {raw!r}"
+                )
+            parts, dropped = parts[:2], "edge data"
+        elif len(parts) == 3 and _is_number(parts[2]):
+            parts, dropped = parts[:2], "a weight column"
+        elif not edges and [x.lower() for x in parts] in (["source", "target"], ["source", "target", "weight"]):
+            continue  # a header line
         if len(parts) != 2:
             raise GraphError(
                 f"graph file {str(path)!r} line {lineno}: need exactly two node names, got {len(parts)} fields "
@@ -378,7 +412,33 @@ def _read_edge_list(path: Path) -> list[tuple[Any, Any]]:
             raise GraphError(f"graph file {str(path)!r} has more than {MAX_EDGES:,} edges (the limit)")
     if not edges:
         raise GraphError(f"graph file {str(path)!r} has no edges")
+    if dropped and str(path) not in _EXTRA_WARNED:  # once per file: compare loads a graph twice
+        _EXTRA_WARNED.add(str(path))
+        print(
+            f"resgame: note: graph file {str(path)!r}: {dropped} ignored (λ̂_G depends on the topology only; "
+            "link weights for consensus go in a scenario's [weights] table)",
+            file=sys.stderr,
+        )
     return edges
+
+
+def _read_adjlist(path: Path) -> nx.Graph:
+    """Adjacency list (``.adjlist``, as networkx's ``write_adjlist``): a node, then its neighbours,
+    on each line; ``#`` starts a comment. An edge written twice is a parallel edge (rejected, as
+    in edge lists), and a node alone on its line is kept, so a graph with it is not connected."""
+    g = nx.Graph()
+    for lineno, raw in enumerate(_read_text(path).splitlines(), start=1):
+        parts = raw.split("#", 1)[0].split()
+        if not parts:
+            continue
+        g.add_node(parts[0])
+        for v in parts[1:]:
+            if g.has_edge(parts[0], v):
+                raise GraphError(f"graph file {str(path)!r} line {lineno}: parallel edge {parts[0]}-{v}")
+            g.add_edge(parts[0], v)
+            if g.number_of_edges() > MAX_EDGES:
+                raise GraphError(f"graph file {str(path)!r} has more than {MAX_EDGES:,} edges (the limit)")
+    return g
 
 
 def _node_link(path: Path) -> nx.Graph:
@@ -436,8 +496,8 @@ def _gml(path: Path) -> nx.Graph:
 def load_graph(spec: str | Path | nx.Graph | Network) -> Network:
     """Load a graph from a networkx graph, a named-graph spec or a file, and validate it.
 
-    Files: ``.graphml``, ``.gml``, ``.json`` (node-link), anything else is read as an edge list
-    (two node names per line; ``#`` comments and commas allowed).
+    Files: ``.graphml``, ``.gml``, ``.json`` (node-link), ``.adjlist``; anything else is read as an
+    edge list (two node names per line; ``#`` comments and commas allowed).
     """
     if isinstance(spec, Network | nx.Graph):
         return as_network(spec, name=getattr(spec, "name", "") or "graph")
@@ -456,6 +516,8 @@ def load_graph(spec: str | Path | nx.Graph | Network) -> Network:
                 g = _gml(path)
             elif suffix == ".json":
                 g = _node_link(path)
+            elif suffix == ".adjlist":
+                g = _read_adjlist(path)
             else:
                 return as_network(_read_edge_list(path), name=path.name)
         except GraphError:
@@ -471,6 +533,7 @@ def load_graph(spec: str | Path | nx.Graph | Network) -> Network:
         ".txt",
         ".edgelist",
         ".csv",
+        ".adjlist",
     }:
         raise GraphError(f"graph file {text!r} does not exist")
     return as_network(named_graph(text), name=text)

@@ -143,3 +143,45 @@ def test_named_families_have_their_structure():
     assert sorted(d for _, d in kab.degree()) == [2] * 5 + [5, 5] and nx.is_bipartite(kab)
     assert len(list(nx.bridges(load_graph("barbell:4:2").to_networkx()))) == 3
     assert nx.edge_connectivity(load_graph("ladder:5").to_networkx()) == 2
+
+
+def test_edge_lists_as_networkx_writes_them(tmp_path, capsys):
+    import resgame_milp.graphs as graphs
+
+    g = nx.petersen_graph()
+    nx.set_edge_attributes(g, {e: {"weight": i + 1, "kind": "fibre"} for i, e in enumerate(g.edges())})
+    ref = load_graph("petersen")
+    nx.write_edgelist(g, tmp_path / "data.edgelist")  # "u v {'weight': 1, 'kind': 'fibre'}"
+    nx.write_weighted_edgelist(g, tmp_path / "weighted.txt")  # "u v 1"
+    (tmp_path / "header.csv").write_text("source,target,weight\n" + "\n".join(f"{u},{v},1.5" for u, v in g.edges()))
+    nx.write_adjlist(g, tmp_path / "g.adjlist")
+    for name in ("data.edgelist", "weighted.txt", "header.csv", "g.adjlist"):
+        graphs._EXTRA_WARNED.clear()
+        net = load_graph(tmp_path / name)
+        assert net.key == ref.key, name
+        err = capsys.readouterr().err
+        # the dropped columns are named once on stderr; an adjacency list has none
+        assert ("ignored" in err) == (name != "g.adjlist"), (name, err)
+    graphs._EXTRA_WARNED.clear()
+    load_graph(tmp_path / "weighted.txt")
+    load_graph(tmp_path / "weighted.txt")  # the note is printed once per file
+    assert capsys.readouterr().err.count("ignored") == 1
+
+
+@pytest.mark.parametrize(
+    "name,text,match",
+    [
+        ("a.txt", "0 1 {bad\n1 2 {}\n", "dict of edge data"),
+        ("b.txt", "0 1 [1]\n", "exactly two node names"),
+        ("c.txt", "0 1 x\n", "exactly two node names"),
+        ("d.txt", "0 1 2 3\n", "exactly two node names"),
+        ("e.txt", "1 2\nsource target\n", "must be connected"),  # a header only counts on line 1
+        ("f.adjlist", "1 2 3\n2 1\n", "parallel edge"),
+        ("g.adjlist", "1 2 3\n2 3\n4\n", "must be connected"),  # a node alone on its line is kept
+        ("h.adjlist", "1 1 2\n2 3\n", "self-loop"),
+    ],
+)
+def test_edge_list_and_adjacency_list_errors(tmp_path, name, text, match):
+    (tmp_path / name).write_text(text)
+    with pytest.raises(GraphError, match=match):
+        load_graph(tmp_path / name)
