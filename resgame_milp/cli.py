@@ -690,9 +690,8 @@ def _print_sweep(res: Any, scen: Any) -> None:
 
 
 def _along_spec(text: str) -> tuple[str, float, float]:
-    parts = text.split(":")
-    if parts:
-        parts[0] = parts[0].strip().lower()  # "beta_A", as the paper writes it, is beta_a
+    parts = text.split(":")  # never empty
+    parts[0] = parts[0].strip().lower()  # "beta_A", as the paper writes it, is beta_a
     if len(parts) != 3 or parts[0] not in AXES:
         raise InputError(f"--along must be NAME:LO:HI with NAME one of {', '.join(AXES)}, got {text!r}")
     try:
