@@ -93,8 +93,8 @@ def test_thresholds_json(capsys):
     code, out, _ = run(["thresholds", "paper-fig1-set1", "--along", "gamma_d:0.05:2", "--no-cache"], capsys)
     assert code == 0 and "exact pieces along γ^D" in out
     # the paper's spelling of a parameter name is accepted too
-    code, upper, _ = run(["thresholds", "paper-fig1-set1", "--along", "gamma_D:0.05:2", "--no-cache"], capsys)
-    assert code == 0 and upper == out
+    code, out_paper, _ = run(["thresholds", "paper-fig1-set1", "--along", "gamma_D:0.05:2", "--no-cache"], capsys)
+    assert code == 0 and out_paper == out
 
 
 def test_compare_eight_topologies(capsys, tmp_path):

@@ -134,7 +134,7 @@ def test_named_graph_family_errors(spec, match):
 
 
 def test_named_families_have_their_structure():
-    # degree sequences and connectivity as the families are defined (not taken from networkx output)
+    # the expected degrees, bridges and connectivity follow from the families' definitions
     assert sorted(d for _, d in load_graph("wheel:7").to_networkx().degree()) == [3] * 6 + [6]
     assert {d for _, d in load_graph("prism:6").to_networkx().degree()} == {3}
     assert {d for _, d in load_graph("torus:4x5").to_networkx().degree()} == {4}
@@ -175,7 +175,7 @@ def test_edge_lists_as_networkx_writes_them(tmp_path, capsys):
         ("b.txt", "0 1 [1]\n", "exactly two node names"),
         ("c.txt", "0 1 x\n", "exactly two node names"),
         ("d.txt", "0 1 2 3\n", "exactly two node names"),
-        ("e.txt", "1 2\nsource target\n", "must be connected"),  # a header only counts on line 1
+        ("e.txt", "1 2\nsource target\n", "must be connected"),  # a header only counts before the first edge
         ("f.adjlist", "1 2 3\n2 1\n", "parallel edge"),
         ("g.adjlist", "1 2 3\n2 3\n4\n", "must be connected"),  # a node alone on its line is kept
         ("h.adjlist", "1 1 2\n2 3\n", "self-loop"),
