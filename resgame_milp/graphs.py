@@ -13,7 +13,8 @@ graphs are validated and put in canonical form:
 Named graphs (:data:`NAMED_GRAPHS_HELP`: ``paper-fig1``, paths, cycles, complete, star, wheel,
 ladder, prism, torus and complete bipartite graphs, circulants, barbells, ``hypercube:D``,
 ``grid:RxC``, seeded random G(n, m) and regular graphs, ``karate``, the IEEE ``ieee14`` and ``ieee30``
-bus systems) and files (edge list, adjacency list, GraphML, GML, node-link JSON) are read by
+bus systems) and files (edge list or CSV table, adjacency list, GraphML, GML, node-link JSON,
+Pajek) are read by
 :func:`load_graph`.
 
 >>> net = load_graph("paper-fig1")
@@ -26,6 +27,7 @@ bus systems) and files (edge list, adjacency list, GraphML, GML, node-link JSON)
 from __future__ import annotations
 
 import ast
+import csv
 import hashlib
 import json
 import math
@@ -362,60 +364,94 @@ def _is_number(text: str) -> bool:
 _EXTRA_WARNED: set[str] = set()
 
 
+def _split_line(raw: str) -> list[str]:
+    """Fields of one edge-list line: spaces, tabs or commas between them, POSIX quotes, ``#``
+    comments (ValueError on an unclosed quote)."""
+    lex = shlex.shlex(raw, posix=True)
+    lex.whitespace += ","
+    lex.whitespace_split = True
+    lex.commenters = "#"
+    return list(lex)
+
+
+def _header(parts: list[str]) -> tuple[int, int] | None:
+    """The columns of ``source`` and ``target`` when a first line names them (any case), as in
+    CSV exports (``Source,Target,Type,Id,Label,Weight`` from Gephi)."""
+    names = [x.strip().lower() for x in parts]
+    if "source" in names and "target" in names:
+        return names.index("source"), names.index("target")
+    return None
+
+
 def _read_edge_list(path: Path) -> list[tuple[Any, Any]]:
     """Edge list: one edge per line, two node names separated by spaces, tabs or a comma.
 
     Node names are strings exactly as written ("01" and "1" are two nodes); a name with spaces,
     commas or ``#`` is written in quotes (POSIX shell rules); ``#`` outside quotes starts a comment.
     What networkx writes is read too: a third field that is a number (``write_weighted_edgelist``)
-    or a dict (``write_edgelist``'s edge data), and a first line ``source target [weight]``; that
-    data is dropped (λ̂_G is a property of the topology), with one note on stderr. A line with
-    any other number of fields is an error.
+    or a dict (``write_edgelist``'s edge data). A first line that names ``source`` and ``target``
+    columns makes the file a table (CSV when that line has commas, with empty fields kept), read
+    from those two columns. Other data is dropped (λ̂_G is a property of the topology), with one
+    note on stderr. A line with any other number of fields is an error.
     """
     edges: list[tuple[Any, Any]] = []
     dropped = ""
+    columns: tuple[int, int, int] | None = None  # (source, target, fields) of a table
+    comma = False
+    where = f"graph file {str(path)!r}"
     for lineno, raw in enumerate(_read_text(path).splitlines(), start=1):
-        lex = shlex.shlex(raw, posix=True)
-        lex.whitespace += ","
-        lex.whitespace_split = True
-        lex.commenters = "#"
-        try:
-            parts = list(lex)
-        except ValueError as exc:
-            if "{" not in raw:
-                raise GraphError(f"graph file {str(path)!r} line {lineno}: {exc} in {raw!r}") from None
-            parts = raw.split()  # a dict's quotes, as in "0 1 {'weight': 2}": checked below
+        if columns is not None and comma:
+            if not raw.strip() or raw.lstrip().startswith("#"):
+                continue
+            parts = next(csv.reader([raw]))
+        else:
+            try:
+                parts = _split_line(raw)
+            except ValueError as exc:
+                if "{" not in raw:
+                    raise GraphError(f"{where} line {lineno}: {exc} in {raw!r}") from None
+                parts = raw.split()  # a dict's quotes, as in "0 1 {'weight': 2}": checked below
         if not parts:
             continue
-        if len(parts) > 2 and parts[2].startswith("{"):
+        if columns is not None:
+            if len(parts) != columns[2]:
+                raise GraphError(
+                    f"{where} line {lineno}: need {columns[2]} fields as in the header line, got {len(parts)} in {raw!r}"
+                )
+            parts = [parts[columns[0]].strip(), parts[columns[1]].strip()]
+            if not all(parts):
+                raise GraphError(f"{where} line {lineno}: empty source or target in {raw!r}")
+        elif not edges and (cols := _header(parts)) is not None:
+            columns, comma = (*cols, len(parts)), "," in raw
+            if len(parts) > 2:
+                dropped = "the columns other than source and target"
+            continue
+        elif len(parts) > 2 and parts[2].startswith("{"):
             try:
                 data = ast.literal_eval(raw[raw.index("{") :].strip())
             except (ValueError, SyntaxError, MemoryError, RecursionError):
                 data = None
             if not isinstance(data, dict):
                 raise GraphError(
-                    f"graph file {str(path)!r} line {lineno}: the third field must be a dict of edge data, "
-                    f"as networkx writes it, in {raw!r}"
+                    f"{where} line {lineno}: the third field must be a dict of edge data, as networkx writes it, in {raw!r}"
                 )
             parts, dropped = parts[:2], "edge data"
         elif len(parts) == 3 and _is_number(parts[2]):
             parts, dropped = parts[:2], "a weight column"
-        elif not edges and [x.lower() for x in parts] in (["source", "target"], ["source", "target", "weight"]):
-            continue  # a header line
         if len(parts) != 2:
             raise GraphError(
-                f"graph file {str(path)!r} line {lineno}: need exactly two node names, got {len(parts)} fields "
+                f"{where} line {lineno}: need exactly two node names, got {len(parts)} fields "
                 f"in {raw!r} (quote a name that contains spaces or commas)"
             )
         edges.append((parts[0], parts[1]))
         if len(edges) > MAX_EDGES:
-            raise GraphError(f"graph file {str(path)!r} has more than {MAX_EDGES:,} edges (the limit)")
+            raise GraphError(f"{where} has more than {MAX_EDGES:,} edges (the limit)")
     if not edges:
-        raise GraphError(f"graph file {str(path)!r} has no edges")
+        raise GraphError(f"{where} has no edges")
     if dropped and str(path) not in _EXTRA_WARNED:  # once per file: compare loads a graph twice
         _EXTRA_WARNED.add(str(path))
         print(
-            f"resgame: note: graph file {str(path)!r}: {dropped} ignored (λ̂_G depends on the topology only; "
+            f"resgame: note: {where}: {dropped} ignored (λ̂_G depends on the topology only; "
             "link weights for consensus go in a scenario's [weights] table)",
             file=sys.stderr,
         )
@@ -496,8 +532,9 @@ def _gml(path: Path) -> nx.Graph:
 def load_graph(spec: str | Path | nx.Graph | Network) -> Network:
     """Load a graph from a networkx graph, a named-graph spec or a file, and validate it.
 
-    Files: ``.graphml``, ``.gml``, ``.json`` (node-link), ``.adjlist``; anything else is read as an
-    edge list (two node names per line; ``#`` comments and commas allowed).
+    Files: ``.graphml``, ``.gml``, ``.json`` (node-link), ``.adjlist``, Pajek ``.net``/``.pajek``;
+    anything else is read as an edge list (two node names per line; ``#`` comments and commas
+    allowed; a ``source``/``target`` header makes it a table).
     """
     if isinstance(spec, Network | nx.Graph):
         return as_network(spec, name=getattr(spec, "name", "") or "graph")
@@ -518,6 +555,10 @@ def load_graph(spec: str | Path | nx.Graph | Network) -> Network:
                 g = _node_link(path)
             elif suffix == ".adjlist":
                 g = _read_adjlist(path)
+            elif suffix in (".net", ".pajek"):
+                g = nx.read_pajek(path)  # *Edges: a MultiGraph (parallel edges are then rejected)
+                if g.number_of_edges() == 0:
+                    raise GraphError(f"graph file {text!r} has no *Edges or *Arcs lines (not a Pajek network?)")
             else:
                 return as_network(_read_edge_list(path), name=path.name)
         except GraphError:
@@ -534,6 +575,8 @@ def load_graph(spec: str | Path | nx.Graph | Network) -> Network:
         ".edgelist",
         ".csv",
         ".adjlist",
+        ".net",
+        ".pajek",
     }:
         raise GraphError(f"graph file {text!r} does not exist")
     return as_network(named_graph(text), name=text)

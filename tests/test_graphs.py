@@ -155,13 +155,18 @@ def test_edge_lists_as_networkx_writes_them(tmp_path, capsys):
     nx.write_weighted_edgelist(g, tmp_path / "weighted.txt")  # "u v 1"
     (tmp_path / "header.csv").write_text("source,target,weight\n" + "\n".join(f"{u},{v},1.5" for u, v in g.edges()))
     nx.write_adjlist(g, tmp_path / "g.adjlist")
-    for name in ("data.edgelist", "weighted.txt", "header.csv", "g.adjlist"):
+    nx.write_pajek(g, tmp_path / "g.net")
+    # a Gephi edge table: named columns in any order and case, an empty Label field
+    rows = "\n".join(f'{i},{v},"{u}",Undirected,,1.0' for i, (u, v) in enumerate(g.edges()))
+    (tmp_path / "gephi.csv").write_text("Id,Target,Source,Type,Label,Weight\n# exported\n" + rows + "\n")
+    (tmp_path / "table.txt").write_text("target source\n" + "\n".join(f"{v} {u}" for u, v in g.edges()))
+    for name in ("data.edgelist", "weighted.txt", "header.csv", "g.adjlist", "g.net", "gephi.csv", "table.txt"):
         graphs._EXTRA_WARNED.clear()
         net = load_graph(tmp_path / name)
         assert net.key == ref.key, name
         err = capsys.readouterr().err
-        # the dropped columns are named once on stderr; an adjacency list has none
-        assert ("ignored" in err) == (name != "g.adjlist"), (name, err)
+        # the dropped columns are named once on stderr; the others have none to drop
+        assert ("ignored" in err) == (name not in ("g.adjlist", "g.net", "table.txt")), (name, err)
     graphs._EXTRA_WARNED.clear()
     load_graph(tmp_path / "weighted.txt")
     load_graph(tmp_path / "weighted.txt")  # the note is printed once per file
@@ -179,6 +184,11 @@ def test_edge_lists_as_networkx_writes_them(tmp_path, capsys):
         ("f.adjlist", "1 2 3\n2 1\n", "parallel edge"),
         ("g.adjlist", "1 2 3\n2 3\n4\n", "must be connected"),  # a node alone on its line is kept
         ("h.adjlist", "1 1 2\n2 3\n", "self-loop"),
+        ("i.csv", "Source,Target\n1,2\n2,3,4\n", "need 2 fields as in the header"),
+        ("j.csv", "source,target,weight\n1,,2\n", "empty source or target"),
+        ("k.net", "garbage\n", "no \\*Edges or \\*Arcs"),
+        ("l.net", "*Vertices 3\n1 a\n2 b\n3 c\n*Arcs\n1 2\n2 3\n3 1\n", "must be undirected"),
+        ("m.net", "*Vertices 2\n1 a\n2 b\n*Edges\n1 2\n2 1\n", "parallel edge"),
     ],
 )
 def test_edge_list_and_adjacency_list_errors(tmp_path, name, text, match):
