@@ -390,8 +390,8 @@ def _read_edge_list(path: Path) -> list[tuple[Any, Any]]:
     commas or ``#`` is written in quotes (POSIX shell rules); ``#`` outside quotes starts a comment.
     What networkx writes is read too: a third field that is a number (``write_weighted_edgelist``)
     or a dict (``write_edgelist``'s edge data). A first line that names ``source`` and ``target``
-    columns makes the file a table (CSV when that line has commas, with empty fields kept), read
-    from those two columns. Other data is dropped (λ̂_G is a property of the topology), with one
+    columns makes the file a table (CSV when that line has commas, with empty fields kept and ``#``
+    a comment only at the start of a line), read from those two columns. Other data is dropped (λ̂_G is a property of the topology), with one
     note on stderr. A line with any other number of fields is an error.
     """
     edges: list[tuple[Any, Any]] = []
