@@ -20,7 +20,7 @@ from typing import Any, NoReturn
 import numpy as np
 
 from .errors import InputError, OutputError, ResgameError
-from .game.params import AXES
+from .game.params import AXES, axis_key
 
 EXIT_INPUT = 2
 EXIT_INTERNAL = 1
@@ -691,7 +691,7 @@ def _print_sweep(res: Any, scen: Any) -> None:
 
 def _along_spec(text: str) -> tuple[str, float, float]:
     parts = text.split(":")  # never empty
-    parts[0] = parts[0].strip().lower()  # "beta_A", as the paper writes it, is beta_a
+    parts[0] = axis_key(parts[0])
     if len(parts) != 3 or parts[0] not in AXES:
         raise InputError(f"--along must be NAME:LO:HI with NAME one of {', '.join(AXES)}, got {text!r}")
     try:

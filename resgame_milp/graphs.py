@@ -223,6 +223,14 @@ def _int_arg(spec: str, text: str, what: str, minimum: int) -> int:
     return value
 
 
+def _rows_cols(spec: str, rest: str, family: str, minimum: int) -> tuple[int, int]:
+    """R and C of ``family:RxC`` (grid, torus), each at least ``minimum``."""
+    r, sep, c = rest.lower().partition("x")
+    if not sep:
+        raise GraphError(f"graph {spec!r}: {family} needs the form {family}:RxC, e.g. {family}:4x4")
+    return _int_arg(spec, r, "R", minimum), _int_arg(spec, c, "C", minimum)
+
+
 def _check_size(spec: str, n: int, m: int) -> None:
     if n > MAX_NODES or m > MAX_EDGES:
         raise GraphError(
@@ -260,10 +268,7 @@ def named_graph(spec: str) -> nx.Graph:
             return nx.wheel_graph(k)
         return nx.ladder_graph(k) if head == "ladder" else nx.circular_ladder_graph(k)
     if head == "torus" and rest:
-        r, sep, c = rest.lower().partition("x")
-        if not sep:
-            raise GraphError(f"graph {spec!r}: torus needs the form torus:RxC, e.g. torus:4x5")
-        rows, cols = _int_arg(spec, r, "R", 3), _int_arg(spec, c, "C", 3)  # below 3 a wrap doubles an edge
+        rows, cols = _rows_cols(spec, rest, "torus", 3)  # below 3 a wrap doubles an edge
         _check_size(spec, rows * cols, 2 * rows * cols)
         g = nx.grid_2d_graph(rows, cols, periodic=True)
         return nx.convert_node_labels_to_integers(g, ordering="sorted")
@@ -324,11 +329,7 @@ def named_graph(spec: str) -> nx.Graph:
         _check_size(spec, 2**d, d * 2 ** (d - 1))
         return nx.convert_node_labels_to_integers(nx.hypercube_graph(d), ordering="sorted")
     if head == "grid" and rest:
-        r, sep, c = rest.lower().partition("x")
-        if not sep:
-            raise GraphError(f"graph {spec!r}: grid needs the form grid:RxC, e.g. grid:4x4")
-        rows = _int_arg(spec, r, "R", 1)
-        cols = _int_arg(spec, c, "C", 1)
+        rows, cols = _rows_cols(spec, rest, "grid", 1)
         _check_size(spec, rows * cols, rows * (cols - 1) + cols * (rows - 1))
         return nx.convert_node_labels_to_integers(nx.grid_2d_graph(rows, cols), ordering="sorted")
     if head == "random-regular" and rest:
@@ -361,7 +362,15 @@ def _is_number(text: str) -> bool:
         return False
 
 
-_EXTRA_WARNED: set[str] = set()
+_TOLD: set[tuple[str, str]] = set()
+
+
+def _tell_once(path: Path, kind: str, message: str) -> None:
+    """``resgame: {kind}: ...`` on stderr, once per file and kind (commands such as compare load a
+    graph twice)."""
+    if (str(path), kind) not in _TOLD:
+        _TOLD.add((str(path), kind))
+        print(f"resgame: {kind}: graph file {str(path)!r}: {message}", file=sys.stderr)
 
 
 def _split_line(raw: str) -> list[str]:
@@ -448,12 +457,12 @@ def _read_edge_list(path: Path) -> list[tuple[Any, Any]]:
             raise GraphError(f"{where} has more than {MAX_EDGES:,} edges (the limit)")
     if not edges:
         raise GraphError(f"{where} has no edges")
-    if dropped and str(path) not in _EXTRA_WARNED:  # once per file: compare loads a graph twice
-        _EXTRA_WARNED.add(str(path))
-        print(
-            f"resgame: note: {where}: {dropped} ignored (λ̂_G depends on the topology only; "
+    if dropped:
+        _tell_once(
+            path,
+            "note",
+            f"{dropped} ignored (λ̂_G depends on the topology only; "
             "link weights for consensus go in a scenario's [weights] table)",
-            file=sys.stderr,
         )
     return edges
 
@@ -509,9 +518,6 @@ def _node_link(path: Path) -> nx.Graph:
     return nx.node_link_graph(data, edges=key)
 
 
-_GML_WARNED: set[str] = set()
-
-
 def _gml(path: Path) -> nx.Graph:
     """GML, its nodes named by their ``label``; by their ``id`` when some label is missing or
     repeated (as in many Internet Topology Zoo files), with a warning on stderr."""
@@ -521,11 +527,7 @@ def _gml(path: Path) -> nx.Graph:
         if "label" not in str(exc):
             raise
         g = nx.read_gml(path, label="id")
-        if str(path) not in _GML_WARNED:  # once per file: commands such as compare load a graph twice
-            _GML_WARNED.add(str(path))
-            print(
-                f"resgame: warning: graph file {str(path)!r}: {exc}; nodes are named by their GML ids", file=sys.stderr
-            )
+        _tell_once(path, "warning", f"{exc}; nodes are named by their GML ids")
         return g
 
 

@@ -38,7 +38,7 @@ import numpy as np
 
 from .energy import PlayerParams
 from .errors import InputError
-from .game.params import AXES, SYMBOLS, EnergyState, make_grid, player_parameters
+from .game.params import AXES, SYMBOLS, EnergyState, axis_key, make_grid, player_parameters
 from .game.piecewise import Label, ParameterLine, Piece, PieceSearch, pieces_along
 from .game.truncated import box_of, box_values
 from .game.vectorized import STRATEGIES, GridResult, solve_grid_backward_induction, solve_grid_closed_form
@@ -68,8 +68,7 @@ class Axis:
         if len(parts) != 4:
             raise InputError(f"{option} must be NAME:START:STOP:NUM, got {text!r}")
         name, start, stop, num = parts
-        # "beta_A" as the paper writes it is the same axis as "beta_a"
-        name = name.strip().lower()
+        name = axis_key(name)
         if name not in AXES:
             raise InputError(f"{option}: unknown parameter {name!r}; choose from {', '.join(AXES)}")
         try:

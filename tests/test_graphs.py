@@ -161,13 +161,13 @@ def test_edge_lists_as_networkx_writes_them(tmp_path, capsys):
     (tmp_path / "gephi.csv").write_text("Id,Target,Source,Type,Label,Weight\n# exported\n" + rows + "\n")
     (tmp_path / "table.txt").write_text("target source\n" + "\n".join(f"{v} {u}" for u, v in g.edges()))
     for name in ("data.edgelist", "weighted.txt", "header.csv", "g.adjlist", "g.net", "gephi.csv", "table.txt"):
-        graphs._EXTRA_WARNED.clear()
+        graphs._TOLD.clear()
         net = load_graph(tmp_path / name)
         assert net.key == ref.key, name
         err = capsys.readouterr().err
         # the dropped columns are named once on stderr; the others have none to drop
         assert ("ignored" in err) == (name not in ("g.adjlist", "g.net", "table.txt")), (name, err)
-    graphs._EXTRA_WARNED.clear()
+    graphs._TOLD.clear()
     load_graph(tmp_path / "weighted.txt")
     load_graph(tmp_path / "weighted.txt")  # the note is printed once per file
     assert capsys.readouterr().err.count("ignored") == 1

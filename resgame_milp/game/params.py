@@ -30,6 +30,14 @@ from ..energy import MIN_NET_COST, RANGES, PlayerParams
 PLAYER_PARAMETERS = ("beta_a", "kappa_a", "rho_a", "gamma_a", "beta_d", "kappa_d", "rho_d", "gamma_d")
 #: What a sweep or a threshold analysis may vary: the parameters and Δ^A(1), Δ^D(1) (Fig. 9).
 AXES = (*PLAYER_PARAMETERS, "delta_a", "delta_d")
+
+
+def axis_key(name: str) -> str:
+    """The name of an axis as :data:`AXES` spells it: any case, so "beta_A" as the paper writes
+    β^A is beta_a (used by sweep axes and threshold lines alike)."""
+    return name.strip().lower()
+
+
 SYMBOLS = {
     "beta_a": "β^A",
     "kappa_a": "κ^A",
