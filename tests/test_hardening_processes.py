@@ -117,6 +117,9 @@ for i in range(m):
     idx = np.array(list(range(n)) + [n + 2 * i, n + 2 * i + 1], dtype=np.int32)
     h.addRow(float(b[i]), float(b[i]), len(idx), idx, np.array([*map(float, a[i]), 1.0, -1.0]))
 h.changeColsCost(2 * m, np.arange(n, n + 2 * m, dtype=np.int32), np.ones(2 * m))
+# a shell starts background jobs with SIGINT ignored, and Python keeps an inherited SIG_IGN:
+# install the usual Ctrl-C handler so the test does not depend on how pytest was launched
+signal.signal(signal.SIGINT, signal.default_int_handler)
 threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
 try:
     run(h)
