@@ -3,6 +3,7 @@ bounds restricted to small k, and the partition-MILP size cap, each against enum
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import random
 
@@ -271,7 +272,9 @@ def test_block_reduction_under_a_time_limit_and_resumed(tmp_path) -> None:
     cache = tmp_path / "cache"
     part = lambda_hat_matrix(net, method="milp", time_limit=0.3, cache_dir=cache)
     lo, up = np.asarray(part.lower), np.asarray(part.upper)
-    assert ((lo <= full.values) & (full.values <= up)).all() and (lo < up).any()
+    # unfinished, whatever the pause point: where the 0.3 s fall depends on the machine's load, and
+    # a late pause can leave every interval closed but the run still not exact (so not lo < up)
+    assert not part.is_exact and ((lo <= full.values) & (full.values <= up)).all()
     saved = cache_module.load(cache, net, kind="level1")
     assert saved is not None and len(saved["level"]["blocks"]) == 12  # the blocks' own states
     again = lambda_hat_matrix(net, method="milp", cache_dir=cache)
@@ -326,6 +329,140 @@ def test_partition_milp_cap_gives_proven_bounds() -> None:
         bounded += int((~exact & tri).sum())
         validate_matrix(res)
     assert bounded > 0
+
+
+def _tree_with_chords(seed: int, n: int = 30, m: int = 40) -> object:
+    """A random labelled tree on n nodes plus random chords up to m edges (leafy, like the
+    road and power networks whose column 0 the partition MILP cannot finish)."""
+    rng = random.Random(seed)
+    g = nx.random_labeled_tree(n, seed=seed)
+    while g.number_of_edges() < m:
+        g.add_edge(*rng.sample(range(n), 2))
+    return as_network(g, name=f"tree+chords-{seed}")
+
+
+def test_ahead_bounds_contain_the_values_and_are_narrower() -> None:
+    """A column 0 stopped inside a target records bounds on the later targets (options.ahead,
+    docs/theory.md, "Bounds under a time limit"). With the partition MILP refused, every interval
+    still contains the value (enumeration on MIXED, the exact engine on 40-edge trees with
+    chords), exact entries keep valid witnesses, and the intervals are narrower than without
+    the record (the flat bound of the last exact target)."""
+    on = EngineOptions(use_dp=False, kcut_max_pairs=1)
+    off = dataclasses.replace(on, ahead=False)
+    width = {True: 0, False: 0}
+    nets = [(net, enumerate_matrix(net).values) for net in MIXED[:12]]
+    for seed in (0, 3):
+        net = _tree_with_chords(seed)
+        exact = milp_matrix(net)
+        assert exact.is_exact
+        nets.append((net, exact.values))
+    for net, ref in nets:
+        tri = np.tril(np.ones_like(ref, dtype=bool))
+        for flag, opts in ((True, on), (False, off)):
+            res = milp_matrix(net, options=opts)
+            assert ((res.lower <= ref) | ~tri).all() and ((ref <= res.upper) | ~tri).all(), (flag, net.edges)
+            done = res.status == OPTIMAL
+            assert (res.lower[done] == ref[done]).all()
+            validate_matrix(res, require_witnesses=True)
+            width[flag] += int(((res.upper - res.lower) * tri).sum())
+    assert width[True] < width[False]
+
+
+def _glued_pieces(seed: int) -> object:
+    """Two or three random connected G(k, m) pieces (4-7 nodes), each glued to the graph built so
+    far at one shared node or by a bridge, and a pendant edge: cut vertices for the block
+    reduction, leaves for the peeling."""
+    rng = random.Random(seed)
+    g = nx.Graph()
+    for _ in range(2 + seed % 2):
+        k = rng.randint(4, 7)
+        h = nx.gnm_random_graph(k, rng.randint(k, min(k * (k - 1) // 2, 2 * k)), seed=rng.randint(0, 10**9))
+        if not nx.is_connected(h):
+            h = nx.cycle_graph(k)
+        start = g.number_of_nodes()
+        h = nx.relabel_nodes(h, {x: x + start for x in h})
+        if start:
+            anchor = rng.randrange(start)
+            if rng.random() < 0.6:
+                h = nx.relabel_nodes(h, {start: anchor})  # share a node
+            else:
+                g.add_edge(anchor, start)  # a bridge
+        g.add_edges_from(h.edges)
+    g.add_edge(rng.randrange(g.number_of_nodes()), g.number_of_nodes())
+    return as_network(nx.convert_node_labels_to_integers(g), name=f"glued-{seed}")
+
+
+def test_ahead_bounds_through_blocks_and_peeling(monkeypatch) -> None:
+    """Graphs with cut vertices and leaves: the blocks' ahead records are combined into G's
+    (levels._blocks_ahead, a min-plus convolution) and shifted by the peeled edges. The
+    intervals contain the exact engine's values, witnesses stay valid, and they are narrower
+    than without the records."""
+    from resgame_milp.matrix.milp import levels
+
+    calls = {"n": 0}
+    real = levels._blocks_ahead
+
+    def counted(*args: object, **kwargs: object) -> dict:
+        calls["n"] += 1
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(levels, "_blocks_ahead", counted)
+    on = EngineOptions(use_dp=False, kcut_max_pairs=1)
+    off = dataclasses.replace(on, ahead=False)
+    width = {True: 0, False: 0}
+    for seed in range(10):
+        net = _glued_pieces(seed)
+        exact = milp_matrix(net)
+        assert exact.is_exact
+        ref = exact.values
+        tri = np.tril(np.ones_like(ref, dtype=bool))
+        for flag, opts in ((True, on), (False, off)):
+            res = milp_matrix(net, options=opts)
+            assert ((res.lower <= ref) | ~tri).all() and ((ref <= res.upper) | ~tri).all(), (flag, net.edges)
+            done = res.status == OPTIMAL
+            assert (res.lower[done] == ref[done]).all()
+            validate_matrix(res, require_witnesses=True)
+            width[flag] += int(((res.upper - res.lower) * tri).sum())
+    assert calls["n"] > 0
+    assert width[True] < width[False]
+
+
+def test_ahead_record_survives_the_cache_and_a_resume_ends_exact(tmp_path) -> None:
+    """The paused level-0 state with its ahead record is saved, loads back through the checks,
+    and a second run with the partition MILP allowed resumes from it and ends exact."""
+    from resgame_milp.matrix.milp.levels import check_level_state
+
+    net = _tree_with_chords(1)
+    first = milp_matrix(net, options=EngineOptions(use_dp=False, kcut_max_pairs=1), cache_dir=tmp_path)
+    assert not first.is_exact
+    saved = [json.loads(p.read_text())["payload"]["level"] for p in tmp_path.glob("*level0*.json")]
+    assert saved and saved[0].get("ahead")
+    check_level_state(saved[0], 0, net.n, net.m)
+    second = milp_matrix(net, options=EngineOptions(use_dp=False), cache_dir=tmp_path)
+    assert second.is_exact and second.stats["resumed_targets"] > 0
+    assert (second.values == milp_matrix(net).values).all()
+
+
+@pytest.mark.parametrize(
+    "ahead",
+    [
+        {"attack": [], "lower": []},  # a key missing
+        {"attack": [[2]], "lower_from": 2, "lower": []},  # not a [τ, edges] pair
+        {"attack": [[2, [0, 1]], [2, [0, 1, 2]]], "lower_from": 2, "lower": []},  # τ not increasing
+        {"attack": [[2, [0, 1, 2]], [3, [0, 1]]], "lower_from": 2, "lower": []},  # fewer edges
+        {"attack": [[2, [0, 9]]], "lower_from": 2, "lower": []},  # edge out of range
+        {"attack": [], "lower_from": 0, "lower": []},  # target 0
+        {"attack": [], "lower_from": 2, "lower": [-1]},  # negative bound
+    ],
+)
+def test_malformed_ahead_records_are_refused(ahead: dict) -> None:
+    from resgame_milp.matrix.milp.levels import check_level_state, new_level_state
+
+    state = new_level_state(0)
+    check_level_state(state, 0, 4, 4)
+    state["ahead"] = ahead
+    with pytest.raises(ValueError, match="ahead"):
+        check_level_state(state, 0, 4, 4)
 
 
 @pytest.mark.parametrize(

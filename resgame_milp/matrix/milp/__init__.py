@@ -35,6 +35,7 @@ from .levels import (
     column0_dp_into,
     consistent_prefix,
     exact_restore,
+    level_attack,
     new_level_state,
     next_target_bound,
     restoration_heuristic,
@@ -180,8 +181,23 @@ def _staircases(
         if st["done"]:
             d_hi[t] = d_lo[t]
             continue
+        ahead = st.get("ahead") or {}
+        for tt, att in ahead.get("attack", []):  # attacks known to force tt restorations
+            if tt > len(alpha):
+                d_lo[t, a >= len(att)] = np.maximum(d_lo[t, a >= len(att)], tt - 1)
         tau0, lb0 = next_target_bound(st, lam)
-        hi = np.where(a >= lb0, tau0 + (a - lb0), d_lo[t] + 1) - 1
+        # low[j] ≤ α_t(τ0 + j): α_t strictly increases from its proven bound at τ0, raised where
+        # the ahead record proves more (α_t(τ) ≥ α_t(τ') + τ − τ' carries each bound forward)
+        step = np.arange(cols + 1)
+        low = lb0 + step
+        start, lows = ahead.get("lower_from"), ahead.get("lower", [])
+        for i, x in enumerate(lows):
+            j = start + i - tau0
+            if 0 <= j <= cols:
+                low[j] = max(low[j], x)
+        low = np.maximum.accumulate(low - step) + step
+        reach = np.searchsorted(low, a, side="right")  # targets τ0.. with a bound ≤ a
+        hi = np.where(a >= lb0, tau0 + reach - 1, d_lo[t] + 1) - 1
         hi = np.minimum(hi, np.minimum(a - 1, a - lam + t))
         d_hi[t] = np.maximum(hi, d_lo[t])
     # D_0 ≤ D_1 ≤ ... ≤ D_{λ-1} (docs/theory.md, F6: ρ_t ≤ ρ_{t+1})
@@ -282,9 +298,9 @@ def _witnesses(
                 build.add(0, 0, [], [])
                 continue
             if v < 0:
-                base = states[0]["attack"][int(d_lo[0, a])]  # τ = D_0(a) + 1
+                base = level_attack(states[0], int(d_lo[0, a]) + 1)  # τ = D_0(a) + 1
             elif v < lam:
-                base = states[int(src[v, a])]["attack"][int(d_lo[v, a])]  # τ = D_v(a) + 1
+                base = level_attack(states[int(src[v, a])], int(d_lo[v, a]) + 1)  # τ = D_v(a) + 1
             else:
                 base = []
             att = _pad(base, a, m, avoid)

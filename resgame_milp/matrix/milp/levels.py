@@ -61,6 +61,7 @@ def new_level_state(t: int) -> dict[str, Any]:
         "cuts": [],  # node sets (as index lists) for the augmentation rows (t ≥ 1)
         "done": False,  # every τ with α_t(τ) ≤ M is known
         "pending": None,  # {"tau": τ, "lower": lb} when stopped inside τ
+        # (optional, column 0 stopped inside τ: "ahead", bounds on the later targets; _column0_ahead)
         "stats": {"master": 0, "lp": 0, "separations": 0, "augment": 0, "seconds": 0.0},
     }
 
@@ -105,6 +106,9 @@ def check_level_state(state: Any, t: int, n: int, m: int) -> None:
             raise ValueError("level state: 'blocks' must be a list of level states")
         for sub in state["blocks"]:
             check_level_state(sub, t, n, m)
+    ahead = state.get("ahead")
+    if ahead is not None:
+        _check_ahead(ahead, m)
     pending = state.get("pending")
     if pending is not None and not (
         isinstance(pending, dict)
@@ -112,6 +116,41 @@ def check_level_state(state: Any, t: int, n: int, m: int) -> None:
         and isinstance(pending.get("lower"), int | float)
     ):
         raise ValueError("level state: bad 'pending'")
+
+
+def _check_ahead(ahead: Any, m: int) -> None:
+    """Structure of a level state's "ahead" record (:func:`_column0_ahead`)."""
+    if not isinstance(ahead, dict) or set(ahead) != {"attack", "lower_from", "lower"}:
+        raise ValueError("level state: 'ahead' must have the keys attack, lower_from and lower")
+    att = ahead["attack"]
+    if not isinstance(att, list) or not all(
+        isinstance(r, list) and len(r) == 2 and isinstance(r[0], int) and not isinstance(r[0], bool) for r in att
+    ):
+        raise ValueError("level state: ahead attacks must be [τ, edges] pairs")
+    _int_lists([r[1] for r in att], m, "ahead attacks")
+    taus = [r[0] for r in att]
+    sizes = [len(r[1]) for r in att]
+    if any(x >= y for x, y in zip(taus, taus[1:], strict=False)) or any(
+        x > y for x, y in zip(sizes, sizes[1:], strict=False)
+    ):
+        raise ValueError("level state: ahead attacks must force more restorations each, with no fewer edges")
+    lows, start = ahead["lower"], ahead["lower_from"]
+    if not (isinstance(start, int) and start >= 1 and isinstance(lows, list)) or not all(
+        isinstance(x, int) and not isinstance(x, bool) and 0 <= x for x in lows
+    ):
+        raise ValueError("level state: ahead lower bounds must be counts from a target τ >= 1")
+
+
+def level_attack(state: dict[str, Any], tau: int) -> list[int]:
+    """The fewest-edge attack the level state knows that forces at least τ restorations: the
+    exact α_t(τ) attack, or else the first attack of its "ahead" record forcing τ or more (the
+    records grow in both τ and size, so that is the smallest one)."""
+    if tau <= len(state["alpha"]):
+        return state["attack"][tau - 1]
+    for tt, att in (state.get("ahead") or {}).get("attack", []):
+        if tt >= tau:
+            return att
+    raise ValueError(f"level state: no attack known that forces {tau} restorations")
 
 
 def consistent_prefix(state: dict[str, Any]) -> dict[str, Any]:
@@ -693,6 +732,59 @@ def fill_column0(eg: EdgeGraph, state: dict[str, Any], cuts: list[np.ndarray], h
     state["stats"]["column0"] = how
 
 
+#: A paused column 0 records greedy attacks for at most this many later targets (thinned evenly
+#: beyond it) and spends at most AHEAD_SECONDS on them (:func:`_column0_ahead`).
+AHEAD_MAX = 256
+AHEAD_SECONDS = 1.0
+
+
+def _column0_ahead(eg: EdgeGraph, labels: np.ndarray, tau: int, kbound: np.ndarray, top: int) -> dict[str, Any]:
+    """Proven bounds on the column-0 targets after τ, recorded when column 0 stops inside τ
+    (docs/theory.md, "Bounds under a time limit"), so that the later entries get intervals
+    near their values instead of the flat bound of the last exact target.
+
+    * attacks (upper bounds on α_0): from the best partition found for τ + 1 parts, split
+      off the node whose split cuts the fewest edges, again and again (each partition's cut
+      is an attack that leaves its parts as components, so it forces parts − 1
+      restorations); attacks above ``top`` edges are not needed;
+    * lower bounds: ``kbound[k] ≤ λ_k = α_0(k − 1)`` (kcut_bounds.kcut_lower_bounds) for every
+      later target.
+    """
+    from .kcut_bounds import cheapest_node_split
+
+    t_end = time.perf_counter() + AHEAD_SECONDS
+    comps, lab = eg.components(~(labels[eg.u] != labels[eg.v]))
+    records: list[list[Any]] = []
+    while True:
+        cut = lab[eg.u] != lab[eg.v]
+        size = int(cut.sum())
+        if size > top:
+            break
+        if comps - 1 >= tau and (not records or comps - 1 > records[-1][0]):
+            records.append([comps - 1, np.flatnonzero(cut).tolist()])
+        step = cheapest_node_split(eg, lab) if time.perf_counter() < t_end else None
+        if step is None:
+            break
+        lab = lab.copy()
+        lab[step[0]] = eg.n  # a label no part has
+        comps, lab = eg.components(~(lab[eg.u] != lab[eg.v]))
+    if len(records) > AHEAD_MAX:  # keep the last one and an even spread of the others
+        keep = np.unique(np.linspace(0, len(records) - 1, AHEAD_MAX).round().astype(int))
+        records = [records[i] for i in keep]
+    k_hi = len(kbound) - 1  # kbound[k] for k = 0..n
+    lower = [int(kbound[k]) for k in range(tau + 2, k_hi + 1)]
+    return {"attack": records, "lower_from": tau + 1, "lower": lower}
+
+
+def _pause_column0(
+    state: dict, eg: EdgeGraph, labels: np.ndarray, tau: int, lower: int, kbound: np.ndarray, top: int, ahead: bool
+) -> None:
+    """:func:`_pause` for column 0, with the bounds on the later targets (options.ahead)."""
+    if ahead:
+        state["ahead"] = _column0_ahead(eg, labels, tau, kbound, top)
+    _pause(state, tau, lower)
+
+
 def _solve_column0(
     net: Network,
     eg: EdgeGraph,
@@ -754,6 +846,7 @@ def _solve_column0(
     # node-pair variables, and far quicker: options.chain_kernel)
     # (built on first need: most large graphs never reach the MILP)
     kernel_of = functools.cache(lambda: chain_kernel(net.n, net.edges) if options.chain_kernel else None)
+    most = net.m if limit is None else limit  # the largest attack a row needs
     while not state["done"]:
         tau = len(state["alpha"]) + 1
         k = tau + 1
@@ -808,10 +901,22 @@ def _solve_column0(
                     value = int(np.sum(other[eg.u] != other[eg.v]))
                     if value < ub:
                         ub, labels, cut_value, split = value, other, value, other
+            # an attack recorded ahead at an earlier pause (a resumed run)
+            for tt, att in (state.get("ahead") or {}).get("attack", []):
+                if ub <= lb or tt < tau or len(att) >= ub:
+                    continue
+                cut = np.zeros(eg.m, dtype=bool)
+                cut[att] = True
+                comps, lab = eg.components(~cut)
+                value = int(np.sum(lab[eg.u] != lab[eg.v]))
+                if comps >= k and value < ub:
+                    ub, labels, cut_value, split = value, lab, value, lab
+                break
+
             if ub > lb:
                 rem = _remaining(deadline)
                 if rem is not None and rem <= 0:
-                    _pause(state, tau, lb)
+                    _pause_column0(state, eg, split, tau, lb, kbound, most, options.ahead)
                     return
                 kernel = kernel_of()
                 kcut_nodes = net.n if kernel is None else len(kernel.nodes)
@@ -819,7 +924,7 @@ def _solve_column0(
                     # the partition MILP has one variable per node pair (r ≤ v): too large to
                     # build; the entry stays a proven interval [lb, ub] instead
                     stats["kcut_too_large"] = stats.get("kcut_too_large", 0) + 1
-                    _pause(state, tau, lb)
+                    _pause_column0(state, eg, split, tau, lb, kbound, most, options.ahead)
                     return
                 c_split, lab_split = eg.components(~(split[eg.u] != split[eg.v]))
                 start = np.array([np.flatnonzero(lab_split == lab_split[x])[0] for x in range(net.n)])
@@ -827,7 +932,7 @@ def _solve_column0(
                 stats["master"] += 1
                 if sol.status != OPTIMAL:
                     bound = sol.bound if math.isfinite(sol.bound) else lb
-                    _pause(state, tau, max(lb, math.ceil(bound - EPS)))
+                    _pause_column0(state, eg, split, tau, max(lb, math.ceil(bound - EPS)), kbound, most, options.ahead)
                     return
                 labels, cut_value = lab, int(round(sol.objective))
         attacked = labels[eg.u] != labels[eg.v]
@@ -840,6 +945,7 @@ def _solve_column0(
         state["pending"] = None
         if on_progress is not None:
             on_progress(state)
+    state.pop("ahead", None)  # done: every target is known
 
 
 def _column0_by_peeling(
@@ -897,6 +1003,16 @@ def _column0_by_peeling(
         state["done"] = bool(core_state["done"])
         pend = core_state.get("pending")
         state["pending"] = None if not pend else {"tau": p + int(pend["tau"]), "lower": p + int(pend["lower"])}
+        ahead = core_state.get("ahead")  # the same shift: α_0(τ) = p + α_0^{core}(τ − p)
+        state.pop("ahead", None)
+        if ahead:
+            state["ahead"] = {
+                "attack": [
+                    [p + tt, sorted([*peel.peeled, *(peel.core_edges[e] for e in att)])] for tt, att in ahead["attack"]
+                ],
+                "lower_from": p + ahead["lower_from"],
+                "lower": [p + x for x in ahead["lower"]],
+            }
 
     core_eg = EdgeGraph(peel.core)
     core_eg.stop_at = eg.stop_at  # the core's DP and searches stop where the level's do
@@ -958,6 +1074,7 @@ def _by_blocks(
                 if pend and int(pend["tau"]) == known.size:
                     first = max(first, math.ceil(float(pend["lower"]) - EPS))
                 bound[known.size :] = np.minimum(big, first + np.arange(top + 1 - known.size))
+                _raise_by_ahead(bound, sub.get("ahead"), known.size, big)
             size = exact.size + top
             new_exact = np.full(size, big, dtype=np.int64)
             new_low = np.full(size, big, dtype=np.int64)
@@ -1001,6 +1118,9 @@ def _by_blocks(
         state["alpha"], state["attack"], state["restore"] = alpha, attack, restore
         # finished when every target is settled, or (level t ≥ 1) when the rest are impossible
         state["done"] = settled >= exact.size or bool(low[settled:].min() >= big)
+        state.pop("ahead", None)
+        if t == 0 and not state["done"] and any(sub.get("ahead") for sub in subs):
+            state["ahead"] = _blocks_ahead(parts, subs, settled, low, big)
         if state["done"]:
             state["pending"] = None
         else:
@@ -1031,6 +1151,74 @@ def _by_blocks(
                     on_progress(state)
     finally:
         merge()
+
+
+def _raise_by_ahead(bound: np.ndarray, ahead: dict[str, Any] | None, first: int, big: int) -> None:
+    """Raise a block's lower bounds ``bound[τ]`` (τ ≥ ``first``, the first unknown target) by the
+    k-cut bounds of its "ahead" record, then carry each forward with α strictly increasing
+    (docs/theory.md, "Bounds on the later targets of column 0"). In place."""
+    if not ahead:
+        return
+    start = int(ahead["lower_from"])
+    for i, x in enumerate(ahead["lower"]):
+        if first <= start + i < bound.size:
+            bound[start + i] = max(int(bound[start + i]), int(x))
+    step = np.arange(bound.size - first)
+    tail = np.maximum.accumulate(bound[first:] - step) + step
+    bound[first:] = np.minimum(big, tail)
+
+
+def _blocks_ahead(parts: list[Any], subs: list[dict[str, Any]], settled: int, low: np.ndarray, big: int) -> dict:
+    """G's "ahead" record (column 0, docs/theory.md "Bounds on the later targets of column 0")
+    from its blocks': the restorations an attack forces add up over the blocks (F6 with
+    "Reductions: blocks"), so the union of block attacks forcing τ_B each forces Σ τ_B; the
+    cheapest such union for each τ is a min-plus convolution of the blocks' upper profiles
+    (exact attacks, then their ahead attacks). The lower bounds are the convolution ``low``
+    of the blocks' proven bounds that G's pending bound comes from."""
+    upper = np.zeros(1, dtype=np.int64)  # upper[τ]: fewest edges of a known union forcing ≥ τ
+    choices = []
+    for sub in subs:
+        known = [0, *sub["alpha"]]
+        recs = (sub.get("ahead") or {}).get("attack", [])
+        top = max(len(known) - 1, *(int(tt) for tt, _ in recs)) if recs else len(known) - 1
+        prof = np.full(top + 1, big, dtype=np.int64)
+        src: list[Any] = [None] * (top + 1)  # ("a", i): exact attack i; ("r", i): ahead record i
+        prof[: len(known)] = known
+        for j in range(1, len(known)):
+            src[j] = ("a", j - 1)
+        for i in range(len(recs) - 1, -1, -1):  # the records grow in τ and size: the first with
+            tt, att = recs[i]  # τ' ≥ τ is the smallest attack forcing τ
+            prof[len(known) : int(tt) + 1] = len(att)
+            src[len(known) : int(tt) + 1] = [("r", i)] * max(0, int(tt) + 1 - len(known))
+        new = np.full(upper.size + top, big, dtype=np.int64)
+        pick = np.zeros(upper.size + top, dtype=np.int64)
+        for j in range(top + 1):
+            cand = np.minimum(big, upper + prof[j])
+            better = cand < new[j : j + upper.size]
+            new[j : j + upper.size][better] = cand[better]
+            pick[j : j + upper.size][better] = j
+        upper = new
+        choices.append((pick, src))
+    records: list[list[Any]] = []
+    for tau in range(upper.size - 1, settled - 1, -1):  # from the top: keep the largest τ per size
+        if upper[tau] >= big or (records and upper[tau] >= len(records[-1][1])):
+            continue
+        att: list[int] = []
+        left = tau
+        for part, sub, (pick, src) in zip(reversed(parts), reversed(subs), reversed(choices), strict=True):
+            j = int(pick[left])
+            if j:
+                kind, i = src[j]
+                edges = sub["attack"][i] if kind == "a" else sub["ahead"]["attack"][i][1]
+                att.extend(part.edges[e] for e in edges)
+            left -= j
+        records.append([tau, sorted(att)])
+    records.reverse()
+    if len(records) > AHEAD_MAX:  # as _column0_ahead: the last one and an even spread
+        keep = np.unique(np.linspace(0, len(records) - 1, AHEAD_MAX).round().astype(int))
+        records = [records[i] for i in keep]
+    lower = [int(x) for x in low[settled + 1 :]]
+    return {"attack": records, "lower_from": settled + 1, "lower": lower}
 
 
 def _master_step(

@@ -104,6 +104,10 @@ class EngineOptions:
     #: spent 600 s building and solving one such MILP and overran its time limit; grid:20x20
     #: (80,200) used 900 MB and 300 s without proving λ_3 = 4.
     kcut_max_pairs: int = 50_000
+    #: When column 0 stops inside a target (time limit, size limit), record greedy attacks and
+    #: the k-cut lower bounds for the later targets (levels._column0_ahead), so that their
+    #: entries get intervals near their values instead of the last exact target's flat bound.
+    ahead: bool = True
     #: Under a time limit, give each level a first turn with a share of the time left (slots /
     #: levels still waiting, itself included; one slot serially, one per worker), then hand what is
     #: left to the unfinished levels in a second turn. Past its share a level stops before a target
