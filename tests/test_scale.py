@@ -341,30 +341,37 @@ def _tree_with_chords(seed: int, n: int = 30, m: int = 40) -> object:
     return as_network(g, name=f"tree+chords-{seed}")
 
 
+def _ahead_widths(nets: list[tuple[object, np.ndarray]]) -> dict[bool, int]:
+    """Column 0 with the partition MILP refused (use_dp off, one k-cut pair), with and without
+    the ahead record: on every (network, exact matrix) pair each interval contains the value,
+    exact entries equal it with valid witnesses; returns the summed interval width of each."""
+    on = EngineOptions(use_dp=False, kcut_max_pairs=1)
+    width = {True: 0, False: 0}
+    for net, ref in nets:
+        tri = np.tril(np.ones_like(ref, dtype=bool))
+        for flag in (True, False):
+            res = milp_matrix(net, options=dataclasses.replace(on, ahead=flag))
+            assert ((res.lower <= ref) | ~tri).all() and ((ref <= res.upper) | ~tri).all(), (flag, net.edges)
+            done = res.status == OPTIMAL
+            assert (res.lower[done] == ref[done]).all()
+            validate_matrix(res, require_witnesses=True)
+            width[flag] += int(((res.upper - res.lower) * tri).sum())
+    return width
+
+
 def test_ahead_bounds_contain_the_values_and_are_narrower() -> None:
     """A column 0 stopped inside a target records bounds on the later targets (options.ahead,
     docs/theory.md, "Bounds under a time limit"). With the partition MILP refused, every interval
     still contains the value (enumeration on MIXED, the exact engine on 40-edge trees with
     chords), exact entries keep valid witnesses, and the intervals are narrower than without
     the record (the flat bound of the last exact target)."""
-    on = EngineOptions(use_dp=False, kcut_max_pairs=1)
-    off = dataclasses.replace(on, ahead=False)
-    width = {True: 0, False: 0}
     nets = [(net, enumerate_matrix(net).values) for net in MIXED[:12]]
     for seed in (0, 3):
         net = _tree_with_chords(seed)
         exact = milp_matrix(net)
         assert exact.is_exact
         nets.append((net, exact.values))
-    for net, ref in nets:
-        tri = np.tril(np.ones_like(ref, dtype=bool))
-        for flag, opts in ((True, on), (False, off)):
-            res = milp_matrix(net, options=opts)
-            assert ((res.lower <= ref) | ~tri).all() and ((ref <= res.upper) | ~tri).all(), (flag, net.edges)
-            done = res.status == OPTIMAL
-            assert (res.lower[done] == ref[done]).all()
-            validate_matrix(res, require_witnesses=True)
-            width[flag] += int(((res.upper - res.lower) * tri).sum())
+    width = _ahead_widths(nets)
     assert width[True] < width[False]
 
 
@@ -407,22 +414,13 @@ def test_ahead_bounds_through_blocks_and_peeling(monkeypatch) -> None:
         return real(*args, **kwargs)
 
     monkeypatch.setattr(levels, "_blocks_ahead", counted)
-    on = EngineOptions(use_dp=False, kcut_max_pairs=1)
-    off = dataclasses.replace(on, ahead=False)
-    width = {True: 0, False: 0}
+    nets = []
     for seed in range(10):
         net = _glued_pieces(seed)
         exact = milp_matrix(net)
         assert exact.is_exact
-        ref = exact.values
-        tri = np.tril(np.ones_like(ref, dtype=bool))
-        for flag, opts in ((True, on), (False, off)):
-            res = milp_matrix(net, options=opts)
-            assert ((res.lower <= ref) | ~tri).all() and ((ref <= res.upper) | ~tri).all(), (flag, net.edges)
-            done = res.status == OPTIMAL
-            assert (res.lower[done] == ref[done]).all()
-            validate_matrix(res, require_witnesses=True)
-            width[flag] += int(((res.upper - res.lower) * tri).sum())
+        nets.append((net, exact.values))
+    width = _ahead_widths(nets)
     assert calls["n"] > 0
     assert width[True] < width[False]
 
