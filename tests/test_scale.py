@@ -425,6 +425,18 @@ def test_ahead_bounds_through_blocks_and_peeling(monkeypatch) -> None:
     assert width[True] < width[False]
 
 
+def test_ahead_bounds_travel_to_worker_processes() -> None:
+    """With --jobs 2 the levels run in worker processes and the ahead record comes back inside the
+    level state: the bounds equal the serial run's and the witnesses stay valid."""
+    opts = EngineOptions(use_dp=False, kcut_max_pairs=1)
+    for net in (_tree_with_chords(0), _glued_pieces(2)):
+        serial = milp_matrix(net, options=opts)
+        assert not serial.is_exact  # the record is in play
+        pooled = milp_matrix(net, options=opts, jobs=2)
+        assert (pooled.lower == serial.lower).all() and (pooled.upper == serial.upper).all()
+        validate_matrix(pooled, require_witnesses=True)
+
+
 def test_ahead_record_survives_the_cache_and_a_resume_ends_exact(tmp_path) -> None:
     """The paused level-0 state with its ahead record is saved, loads back through the checks,
     and a second run with the partition MILP allowed resumes from it and ends exact."""
