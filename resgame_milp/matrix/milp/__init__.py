@@ -38,6 +38,7 @@ from .levels import (
     level_attack,
     new_level_state,
     next_target_bound,
+    raise_by_ahead,
     restoration_heuristic,
     seed_level,
     settle_from_bounds,
@@ -187,15 +188,11 @@ def _staircases(
                 d_lo[t, a >= len(att)] = np.maximum(d_lo[t, a >= len(att)], tt - 1)
         tau0, lb0 = next_target_bound(st, lam)
         # low[j] ≤ α_t(τ0 + j): α_t strictly increases from its proven bound at τ0, raised where
-        # the ahead record proves more (α_t(τ) ≥ α_t(τ') + τ − τ' carries each bound forward)
-        step = np.arange(cols + 1)
-        low = lb0 + step
-        start, lows = ahead.get("lower_from"), ahead.get("lower", [])
-        for i, x in enumerate(lows):
-            j = start + i - tau0
-            if 0 <= j <= cols:
-                low[j] = max(low[j], x)
-        low = np.maximum.accumulate(low - step) + step
+        # the ahead record proves more
+        bound = np.zeros(tau0 + cols + 1, dtype=np.int64)
+        bound[tau0:] = lb0 + np.arange(cols + 1)
+        raise_by_ahead(bound, ahead, tau0, np.iinfo(np.int64).max)
+        low = bound[tau0:]
         reach = np.searchsorted(low, a, side="right")  # targets τ0.. with a bound ≤ a
         hi = np.where(a >= lb0, tau0 + reach - 1, d_lo[t] + 1) - 1
         hi = np.minimum(hi, np.minimum(a - 1, a - lam + t))

@@ -738,6 +738,15 @@ AHEAD_MAX = 256
 AHEAD_SECONDS = 1.0
 
 
+def _thin(records: list[list[Any]]) -> list[list[Any]]:
+    """At most AHEAD_MAX of an "ahead" record's attacks: the last one and an even spread of the
+    others (any subset is still a valid record: each attack bounds its own target)."""
+    if len(records) <= AHEAD_MAX:
+        return records
+    keep = np.unique(np.linspace(0, len(records) - 1, AHEAD_MAX).round().astype(int))
+    return [records[i] for i in keep]
+
+
 def _column0_ahead(eg: EdgeGraph, labels: np.ndarray, tau: int, kbound: np.ndarray, top: int) -> dict[str, Any]:
     """Proven bounds on the column-0 targets after τ, recorded when column 0 stops inside τ
     (docs/theory.md, "Bounds under a time limit"), so that the later entries get intervals
@@ -768,12 +777,9 @@ def _column0_ahead(eg: EdgeGraph, labels: np.ndarray, tau: int, kbound: np.ndarr
         lab = lab.copy()
         lab[step[0]] = eg.n  # a label no part has
         comps, lab = eg.components(~(lab[eg.u] != lab[eg.v]))
-    if len(records) > AHEAD_MAX:  # keep the last one and an even spread of the others
-        keep = np.unique(np.linspace(0, len(records) - 1, AHEAD_MAX).round().astype(int))
-        records = [records[i] for i in keep]
     k_hi = len(kbound) - 1  # kbound[k] for k = 0..n
     lower = [int(kbound[k]) for k in range(tau + 2, k_hi + 1)]
-    return {"attack": records, "lower_from": tau + 1, "lower": lower}
+    return {"attack": _thin(records), "lower_from": tau + 1, "lower": lower}
 
 
 def _pause_column0(
@@ -1074,19 +1080,9 @@ def _by_blocks(
                 if pend and int(pend["tau"]) == known.size:
                     first = max(first, math.ceil(float(pend["lower"]) - EPS))
                 bound[known.size :] = np.minimum(big, first + np.arange(top + 1 - known.size))
-                _raise_by_ahead(bound, sub.get("ahead"), known.size, big)
-            size = exact.size + top
-            new_exact = np.full(size, big, dtype=np.int64)
-            new_low = np.full(size, big, dtype=np.int64)
-            pick = np.zeros(size, dtype=np.int64)
-            for j in range(top + 1):
-                if j < known.size:
-                    cand = np.minimum(big, exact + known[j])
-                    better = cand < new_exact[j : j + exact.size]
-                    new_exact[j : j + exact.size][better] = cand[better]
-                    pick[j : j + exact.size][better] = j
-                np.minimum(new_low[j : j + low.size], np.minimum(big, low + bound[j]), out=new_low[j : j + low.size])
-            exact, low = new_exact, new_low
+                raise_by_ahead(bound, sub.get("ahead"), known.size, big)
+            exact, pick = _minplus(exact, known, exact.size + top, big)
+            low, _ = _minplus(low, bound, low.size + top, big)
             choices.append(pick)
         settled = 1
         while settled < exact.size and exact[settled] < big and exact[settled] == low[settled]:
@@ -1095,14 +1091,10 @@ def _by_blocks(
         for tau in range(1, settled):
             att: list[int] = []
             rest: list[int] = []
-            left = tau
-            for part, sub, pick in zip(reversed(parts), reversed(subs), reversed(choices), strict=True):
-                j = int(pick[left])
+            for part, sub, j in zip(parts, subs, _split(choices, tau), strict=True):
                 if j:
                     att.extend(part.edges[e] for e in sub["attack"][j - 1])
                     rest.extend(part.edges[e] for e in sub["restore"][j - 1])
-                left -= j
-            assert left == 0, "the split of τ over the blocks is complete"
             if t == 0:  # the attacked edges of a spanning forest reconnect G
                 cut = np.zeros(net.m, dtype=bool)
                 cut[att] = True
@@ -1153,10 +1145,38 @@ def _by_blocks(
         merge()
 
 
-def _raise_by_ahead(bound: np.ndarray, ahead: dict[str, Any] | None, first: int, big: int) -> None:
-    """Raise a block's lower bounds ``bound[τ]`` (τ ≥ ``first``, the first unknown target) by the
-    k-cut bounds of its "ahead" record, then carry each forward with α strictly increasing
-    (docs/theory.md, "Bounds on the later targets of column 0"). In place."""
+def _minplus(acc: np.ndarray, prof: np.ndarray, size: int, big: int) -> tuple[np.ndarray, np.ndarray]:
+    """One block's step of the convolution in :func:`_by_blocks`: ``new[τ] = min_j acc[τ − j] +
+    prof[j]`` over j < prof.size (capped at ``big``, "not possible / not known"), as an array of
+    ``size``, and the first j that attains it (0 where nothing is below ``big``)."""
+    new = np.full(size, big, dtype=np.int64)
+    pick = np.zeros(size, dtype=np.int64)
+    for j in range(prof.size):
+        cand = np.minimum(big, acc + prof[j])
+        better = cand < new[j : j + acc.size]
+        new[j : j + acc.size][better] = cand[better]
+        pick[j : j + acc.size][better] = j
+    return new, pick
+
+
+def _split(choices: list[np.ndarray], tau: int) -> list[int]:
+    """The best split of τ over the blocks, in block order: each block's share, traced back through
+    the picks of :func:`_minplus` from the last block (for a τ whose convolved value is below big)."""
+    shares = []
+    for pick in reversed(choices):
+        j = int(pick[tau])
+        shares.append(j)
+        tau -= j
+    assert tau == 0, "the split of τ over the blocks is complete"
+    return shares[::-1]
+
+
+def raise_by_ahead(bound: np.ndarray, ahead: dict[str, Any] | None, first: int, big: int) -> None:
+    """Raise the lower bounds ``bound[τ]`` on α_t(τ) (τ ≥ ``first``, the first unknown target) by
+    the k-cut bounds of the level's "ahead" record, then carry each forward with α strictly
+    increasing, α(τ) ≥ α(τ') + τ − τ' (docs/theory.md, "Bounds on the later targets of column 0"),
+    capped at ``big``. In place; used for a block's bounds (:func:`_by_blocks`) and for G's
+    staircases."""
     if not ahead:
         return
     start = int(ahead["lower_from"])
@@ -1176,7 +1196,8 @@ def _blocks_ahead(parts: list[Any], subs: list[dict[str, Any]], settled: int, lo
     (exact attacks, then their ahead attacks). The lower bounds are the convolution ``low``
     of the blocks' proven bounds that G's pending bound comes from."""
     upper = np.zeros(1, dtype=np.int64)  # upper[τ]: fewest edges of a known union forcing ≥ τ
-    choices = []
+    choices: list[np.ndarray] = []
+    sources: list[list[Any]] = []
     for sub in subs:
         known = [0, *sub["alpha"]]
         recs = (sub.get("ahead") or {}).get("attack", [])
@@ -1190,35 +1211,23 @@ def _blocks_ahead(parts: list[Any], subs: list[dict[str, Any]], settled: int, lo
             tt, att = recs[i]  # τ' ≥ τ is the smallest attack forcing τ
             prof[len(known) : int(tt) + 1] = len(att)
             src[len(known) : int(tt) + 1] = [("r", i)] * max(0, int(tt) + 1 - len(known))
-        new = np.full(upper.size + top, big, dtype=np.int64)
-        pick = np.zeros(upper.size + top, dtype=np.int64)
-        for j in range(top + 1):
-            cand = np.minimum(big, upper + prof[j])
-            better = cand < new[j : j + upper.size]
-            new[j : j + upper.size][better] = cand[better]
-            pick[j : j + upper.size][better] = j
-        upper = new
-        choices.append((pick, src))
+        upper, pick = _minplus(upper, prof, upper.size + top, big)
+        choices.append(pick)
+        sources.append(src)
     records: list[list[Any]] = []
     for tau in range(upper.size - 1, settled - 1, -1):  # from the top: keep the largest τ per size
         if upper[tau] >= big or (records and upper[tau] >= len(records[-1][1])):
             continue
         att: list[int] = []
-        left = tau
-        for part, sub, (pick, src) in zip(reversed(parts), reversed(subs), reversed(choices), strict=True):
-            j = int(pick[left])
+        for part, sub, src, j in zip(parts, subs, sources, _split(choices, tau), strict=True):
             if j:
                 kind, i = src[j]
                 edges = sub["attack"][i] if kind == "a" else sub["ahead"]["attack"][i][1]
                 att.extend(part.edges[e] for e in edges)
-            left -= j
         records.append([tau, sorted(att)])
     records.reverse()
-    if len(records) > AHEAD_MAX:  # as _column0_ahead: the last one and an even spread
-        keep = np.unique(np.linspace(0, len(records) - 1, AHEAD_MAX).round().astype(int))
-        records = [records[i] for i in keep]
     lower = [int(x) for x in low[settled + 1 :]]
-    return {"attack": records, "lower_from": settled + 1, "lower": lower}
+    return {"attack": _thin(records), "lower_from": settled + 1, "lower": lower}
 
 
 def _master_step(
