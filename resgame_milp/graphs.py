@@ -547,28 +547,17 @@ def load_graph(spec: str | Path | nx.Graph | Network) -> Network:
     if path.is_file():
         if path.stat().st_size > MAX_FILE_BYTES:
             raise GraphError(f"graph file {text!r} is larger than {MAX_FILE_BYTES:,} bytes (the limit)")
-        suffix = path.suffix.lower()
+        # a scenario, its x0 draw and the command each load the same file: parse it once (keyed by
+        # its contents, so an edited file is read again; a Network is immutable, so sharing is safe)
         try:
-            if suffix == ".graphml":
-                g: Any = nx.read_graphml(path)
-            elif suffix == ".gml":
-                g = _gml(path)
-            elif suffix == ".json":
-                g = _node_link(path)
-            elif suffix == ".adjlist":
-                g = _read_adjlist(path)
-            elif suffix in (".net", ".pajek"):
-                g = nx.read_pajek(path)  # *Edges: a MultiGraph (parallel edges are then rejected)
-                if g.number_of_edges() == 0:
-                    raise GraphError(f"graph file {text!r} has no *Edges or *Arcs lines (not a Pajek network?)")
-            else:
-                return as_network(_read_edge_list(path), name=path.name)
-        except GraphError:
-            raise
-        except Exception as exc:  # parser errors of networkx/json/xml
+            key = (str(path.resolve()), hashlib.sha256(path.read_bytes()).hexdigest())
+        except OSError as exc:
             raise GraphError(f"graph file {text!r} could not be read: {type(exc).__name__}: {exc}") from None
-        _check_size(text, g.number_of_nodes(), g.number_of_edges())
-        return as_network(g, name=path.name)
+        if key not in _LOADED:
+            if len(_LOADED) >= 8:
+                _LOADED.pop(next(iter(_LOADED)))
+            _LOADED[key] = _load_file(path, text)
+        return _LOADED[key]
     if any(ch in text for ch in "/\\") or path.suffix.lower() in {
         ".graphml",
         ".gml",
@@ -582,6 +571,36 @@ def load_graph(spec: str | Path | nx.Graph | Network) -> Network:
     }:
         raise GraphError(f"graph file {text!r} does not exist")
     return as_network(named_graph(text), name=text)
+
+
+#: Networks parsed from files, by (resolved path, SHA-256 of the contents); at most 8.
+_LOADED: dict[tuple[str, str], Network] = {}
+
+
+def _load_file(path: Path, text: str) -> Network:
+    """Parse and validate one graph file (:func:`load_graph`)."""
+    suffix = path.suffix.lower()
+    try:
+        if suffix == ".graphml":
+            g: Any = nx.read_graphml(path)
+        elif suffix == ".gml":
+            g = _gml(path)
+        elif suffix == ".json":
+            g = _node_link(path)
+        elif suffix == ".adjlist":
+            g = _read_adjlist(path)
+        elif suffix in (".net", ".pajek"):
+            g = nx.read_pajek(path)  # *Edges: a MultiGraph (parallel edges are then rejected)
+            if g.number_of_edges() == 0:
+                raise GraphError(f"graph file {text!r} has no *Edges or *Arcs lines (not a Pajek network?)")
+        else:
+            return as_network(_read_edge_list(path), name=path.name)
+    except GraphError:
+        raise
+    except Exception as exc:  # parser errors of networkx/json/xml
+        raise GraphError(f"graph file {text!r} could not be read: {type(exc).__name__}: {exc}") from None
+    _check_size(text, g.number_of_nodes(), g.number_of_edges())
+    return as_network(g, name=path.name)
 
 
 def node_index(net: Network, label: Any, argument: str) -> int:

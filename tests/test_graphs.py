@@ -59,6 +59,24 @@ def test_files_round_trip(tmp_path):
         assert net.key == ref.key or name != "g.txt"
 
 
+def test_a_file_is_parsed_once_until_it_changes(tmp_path, monkeypatch):
+    """A scenario with an x0 table, its command and compare load the same file: one parse,
+    and an edited file (same size, same second) is read again."""
+    from resgame_milp import graphs
+
+    calls = []
+    real = graphs._load_file
+    monkeypatch.setattr(graphs, "_load_file", lambda path, text: calls.append(path) or real(path, text))
+    f = tmp_path / "g.txt"
+    f.write_text("a b\nb c\nc a\n")
+    first = load_graph(f)
+    assert load_graph(str(f)).key == first.key and len(calls) == 1
+    f.write_text("a b\nb c\nc d\n")  # a path now, not a triangle
+    second = load_graph(f)
+    assert len(calls) == 2 and second.m == 3 and sorted(second.edge_labels()) == [("a", "b"), ("b", "c"), ("c", "d")]
+    assert second.key != first.key
+
+
 def test_gml_with_repeated_or_missing_labels_is_read_by_ids(tmp_path, capsys):
     edges = ["edge [ source 0 target 1 ]", "edge [ source 1 target 2 ]", "edge [ source 2 target 0 ]"]
     edges.append("edge [ source 2 target 3 ]")
@@ -168,8 +186,10 @@ def test_edge_lists_as_networkx_writes_them(tmp_path, capsys):
         # the dropped columns are named once on stderr; the others have none to drop
         assert ("ignored" in err) == (name not in ("g.adjlist", "g.net", "table.txt")), (name, err)
     graphs._TOLD.clear()
+    graphs._LOADED.clear()
     load_graph(tmp_path / "weighted.txt")
-    load_graph(tmp_path / "weighted.txt")  # the note is printed once per file
+    graphs._LOADED.clear()  # parsed again: the note is still printed once per file
+    load_graph(tmp_path / "weighted.txt")
     assert capsys.readouterr().err.count("ignored") == 1
 
 

@@ -1603,14 +1603,16 @@ class _NodeLP:
         self.lp.set_targets(ctx.tau, size)
         self.order = np.zeros(0, dtype=np.int64)  # the orbit row of each LP certificate row
         self.age = np.zeros(0, dtype=np.int64)
+        self.seen: tuple[np.ndarray, np.ndarray] | None = None  # (y, pooled rows' values) of the last take_violated
 
     def settled(self, y: np.ndarray) -> None:
         """After a node's last LP: age the slack rows and drop the old ones (a slack row is
         basic, so dropping it keeps the basis and the next solve warm)."""
         if not self.order.size:
             return
-        inc = self.ctx.orbit.incidence()
-        slack = inc[self.order] @ y > self.ctx.tau + EPS
+        # take_violated has just computed the pooled rows' values at this y (and found none violated)
+        value = self.seen[1] if self.seen is not None and self.seen[0] is y else self.ctx.orbit.incidence() @ y
+        slack = value[self.order] > self.ctx.tau + EPS
         self.age = np.where(slack, self.age + 1, 0)
         old = np.flatnonzero(self.age >= self.AGE)
         if old.size:
@@ -1621,10 +1623,11 @@ class _NodeLP:
 
     def take_violated(self, y: np.ndarray) -> bool:
         """Add the pooled rows that y violates (up to CHUNK); True if there were any."""
-        inc = self.ctx.orbit.incidence()
-        value = inc @ y
-        value[self.order] = np.inf  # rows already in the LP
-        bad = np.flatnonzero(value < self.ctx.tau - EPS)
+        value = self.ctx.orbit.incidence() @ y
+        self.seen = (y, value)
+        short = value < self.ctx.tau - EPS
+        short[self.order] = False  # rows already in the LP
+        bad = np.flatnonzero(short)
         if not bad.size:
             return False
         bad = bad[np.argsort(value[bad], kind="stable")[: self.CHUNK]]
