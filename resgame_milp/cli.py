@@ -402,7 +402,10 @@ def cmd_game(args: argparse.Namespace) -> int:
     if args.format == "json":
         _print_json({"closed_form": cf.to_json(), "backward_induction": bi.to_json(), "agree": agree})
         return 0
-    print(f"Combined Strategy {cf.strategy}   (Theorem 3.3, point {cf.case})")
+    # cf.case is the paper's numbering, then why: "2)b)I) U_A3* < U_A2b* and ..." -> point 2(b)(I)
+    number, _, why = cf.case.partition(" ")
+    first, *sub = [p for p in number.split(")") if p]
+    print(f"Combined Strategy {cf.strategy}   Theorem 3.3, point {first}{''.join(f'({p})' for p in sub)}: {why}")
     print(f"  attacker: m^A = {cf.m_attack}, δ^A = {_fmt(cf.attack_duration)}, U^A = {_fmt(cf.utility_attacker)}")
     print(f"  defender: m^D = {cf.m_recover}, δ^D = {_fmt(cf.recover_duration)}, U^D = {_fmt(cf.utility_defender)}")
     print(f"  λ̂_G(m^A,0) = {int(cf.lambda_attacked)}, λ̂_G(m^A,m^D) = {int(cf.lambda_recovered)}")

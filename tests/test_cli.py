@@ -44,6 +44,20 @@ def test_game_and_saved_matrix(capsys, tmp_path):
     assert code == 0 and doc["agree"] and doc["closed_form"]["strategy"] in {"1", "2a", "2b", "3"}
     code2, out2, _ = run(["game", "paper-fig1", "--no-cache"], capsys)
     assert code2 == 0 and "Combined Strategy" in out2 and "agrees" in out2
+    # the first line names the theorem's point as the paper numbers it ("2)b)I)" -> 2(b)(I)),
+    # then the conditions that held: the closed form's case string, for every strategy
+    seen = set()
+    for energy in ("0.01", "0.3", "1", "5.03"):
+        _, text, _ = run(["game", "paper-fig1", "--no-cache", "--energy-a", energy], capsys)
+        _, js, _ = run(["game", "paper-fig1", "--no-cache", "--energy-a", energy, "--format", "json"], capsys)
+        cf = json.loads(js)["closed_form"]
+        number, _, why = cf["case"].partition(" ")
+        point = {"1)": "1", "2)a)": "2(a)", "2)b)I)": "2(b)(I)", "2)b)II)": "2(b)(II)", "3)": "3", "4)": "4"}[number]
+        first = text.splitlines()[0]
+        assert first == f"Combined Strategy {cf['strategy']}   Theorem 3.3, point {point}: {why}", (first, cf["case"])
+        assert first.count("(") == first.count(")")
+        seen.add(cf["strategy"])
+    assert len(seen) >= 2, seen
 
 
 def test_simulate_json_and_plot(capsys, tmp_path):
