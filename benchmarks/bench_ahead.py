@@ -2,8 +2,8 @@
 records on the later targets (``EngineOptions.ahead``; docs/theory.md, "Bounds on the later
 targets of column 0"), in the same run.
 
-Leafy graphs (a random labelled tree on n nodes with seed n plus 0.3 n random chords, as in
-``bench_scaling.py``), whose column-0 partition MILPs do not finish in the time limit. For each
+Leafy graphs (``families.leafy``: a random labelled tree on n nodes with seed n plus 0.3 n random
+chords, as in ``bench_scaling.py``), whose column-0 partition MILPs do not finish in the time limit. For each
 graph the whole matrix is computed under ``--time-limit`` with ``ahead`` on and off, and the
 script prints the seconds, the open entries (m^D ≤ m^A with lower < upper), the sum and the
 largest of their widths (upper − lower), and the ratio off / on of the summed widths. Both
@@ -18,23 +18,13 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import platform
-import random
 import time
 
-import networkx as nx
 import numpy as np
+from families import leafy  # benchmarks/families.py (scripts run from their own directory)
 
 from resgame_milp.graphs import as_network
 from resgame_milp.matrix.milp import EngineOptions, milp_matrix
-
-
-def leafy(n: int) -> nx.Graph:
-    """The leafy graph of ``bench_scaling.py``: a random tree (seed n) plus 0.3 n chords."""
-    g = nx.random_labeled_tree(n, seed=n)
-    rng = random.Random(n)
-    while g.number_of_edges() < n - 1 + int(0.3 * n):
-        g.add_edge(*rng.sample(range(n), 2))
-    return g
 
 
 def run(net, options: EngineOptions, limit: float) -> tuple[float, int, int, int, object]:

@@ -5,8 +5,8 @@ with witnesses from a cold cache under ``--time-limit``. Families:
 
 * ``grid``: grid:k×k, full matrix;
 * ``3-regular``: random 3-regular graphs (seed 1), full matrix;
-* ``leafy``: random connected sparse graphs with many leaves (a random tree on n nodes plus
-  0.3 n chords, seed n; M ≈ 1.3 n), full matrix; the same graphs are also run with the
+* ``leafy``: random connected sparse graphs with many leaves (``families.leafy``: a random tree
+  on n nodes plus 0.3 n chords, seed n; M ≈ 1.3 n), full matrix; the same graphs are also run with the
   pendant reduction switched off (``EngineOptions(reduce=False)``), the engine as it was
   before the reduction, and the ratio is printed;
 * ``hypercube``: hypercube:3..5, full matrix;
@@ -34,20 +34,14 @@ import numpy as np
 
 CHILD = r"""
 import json, resource, sys, time
-import networkx as nx
 from resgame_milp.graphs import as_network, load_graph
 from resgame_milp.matrix.milp import EngineOptions, milp_matrix
 
 spec, limit, k, reduce = sys.argv[1], float(sys.argv[2]), sys.argv[3], sys.argv[4] == "1"
+sys.path.insert(0, sys.argv[5])  # benchmarks/, for families.py
 if spec.startswith("leafy:"):
-    n = int(spec.split(":")[1])
-    g = nx.random_labeled_tree(n, seed=n) if hasattr(nx, "random_labeled_tree") else nx.random_tree(n, seed=n)
-    import random
-    rng = random.Random(n)
-    while g.number_of_edges() < n - 1 + int(0.3 * n):
-        u, v = rng.sample(range(n), 2)
-        g.add_edge(u, v)
-    net = as_network(g, name=spec)
+    from families import leafy
+    net = as_network(leafy(int(spec.split(":")[1])), name=spec)
 else:
     net = load_graph(spec)
 t0 = time.perf_counter()
@@ -77,7 +71,16 @@ QUICK: dict[str, list[tuple[str, str]]] = {
 
 def run(spec: str, limit: float, k: str, reduce: bool = True) -> dict:
     out = subprocess.run(
-        [sys.executable, "-c", CHILD, spec, str(limit), k, "1" if reduce else "0"],
+        [
+            sys.executable,
+            "-c",
+            CHILD,
+            spec,
+            str(limit),
+            k,
+            "1" if reduce else "0",
+            str(Path(__file__).resolve().parent),
+        ],
         capture_output=True,
         text=True,
         timeout=limit * 3 + 300,

@@ -366,8 +366,8 @@ _TOLD: set[tuple[str, str]] = set()
 
 
 def _tell_once(path: Path, kind: str, message: str) -> None:
-    """``resgame: {kind}: ...`` on stderr, once per file and kind (commands such as compare load a
-    graph twice)."""
+    """``resgame: {kind}: ...`` on stderr, once per file and kind (a file is parsed again when it
+    changed, or when more than 8 files were loaded since; see :func:`load_graph`)."""
     if (str(path), kind) not in _TOLD:
         _TOLD.add((str(path), kind))
         print(f"resgame: {kind}: graph file {str(path)!r}: {message}", file=sys.stderr)
