@@ -281,6 +281,49 @@ def test_block_reduction_under_a_time_limit_and_resumed(tmp_path) -> None:
     assert again.is_exact and (again.values == full.values).all()
 
 
+def test_blocks_are_solved_smallest_first_so_a_paused_large_block_still_settles_targets() -> None:
+    """Under a deadline the block loop stops where the time runs out. G's target τ is settled only
+    where every block's values are exact up to its share of τ (docs/theory.md, "Reductions:
+    blocks"), so a block never started leaves all of G's targets open. The small blocks come first;
+    here the time runs out inside the largest (the Petersen graph; its own α_0 cut at 7 edges,
+    as a deadline would), and G's column 0 is still exact up to the pause, as enumeration says."""
+    from resgame_milp.matrix.milp import levels
+
+    g = nx.petersen_graph()  # 15 edges, nodes 0..9
+    g.add_edges_from([(0, 10), (10, 11), (11, 0)])  # a triangle at node 0
+    g.add_edges_from([(5, 12), (12, 13), (13, 14), (14, 12)])  # a bridge to a triangle: 2 more blocks
+    net = as_network(g)
+    parts = blocks(net)
+    assert sorted(p.net.m for p in parts) == [1, 3, 3, 15]
+    calls = []
+
+    def solve_part(part, sub, progress) -> None:
+        if calls and calls[-1] == 15:
+            return  # the deadline passed inside the large block: no block after it starts
+        calls.append(part.net.m)
+        sub_eg = EdgeGraph(part.net)
+        lim = 7 if part.net.m == 15 else None
+        levels._solve_column0(part.net, sub_eg, sub, None, progress, levels.solve_kcut, EngineOptions(), lim)
+
+    state = levels.new_level_state(0)
+    levels._by_blocks(net, EdgeGraph(net), 0, state, parts, None, None, solve_part)
+    assert calls == [1, 3, 3, 15]
+    ref = enumerate_matrix(net).values[:, 0]
+    alpha0 = [int(np.flatnonzero(ref <= -tau)[0]) for tau in range(1, net.n)]
+    # the exact prefix: every split of τ whose Petersen share has α ≤ 7 (its first 3 targets: 3, 5, 7)
+    assert len(state["alpha"]) >= 5 and state["alpha"] == alpha0[: len(state["alpha"])]
+    for tau, att in enumerate(state["attack"], start=1):
+        assert len(att) == alpha0[tau - 1] and lambda_hat_after(net.n, net.edges, att, []) == -tau
+
+
+def test_milp_matrix_takes_a_cache_directory_as_text(tmp_path) -> None:
+    net = load_graph("petersen")
+    first = milp_matrix(net, cache_dir=str(tmp_path), max_attack=3)  # a truncated run keeps its level states
+    assert first.rows_exact and list(tmp_path.glob("*level*.json"))
+    again = milp_matrix(net, cache_dir=str(tmp_path), max_attack=3)
+    assert again.stats["resumed_targets"] > 0 and (again.values_up_to(3) == first.values_up_to(3)).all()
+
+
 def test_peeling_of_a_tree_and_a_core() -> None:
     tree = load_graph("path:5")
     p = peel_leaves(tree)

@@ -376,7 +376,7 @@ def milp_matrix(
     scheduler: str | None = None,
     solver: str = "highspy",
     progress: bool = False,
-    cache_dir: Path | None = None,
+    cache_dir: str | Path | None = None,
     options: EngineOptions | None = None,
     max_attack: int | None = None,
 ) -> LambdaHatMatrix:
@@ -390,6 +390,7 @@ def milp_matrix(
     from tqdm import tqdm
 
     opts = options if options is not None else DEFAULT
+    cache_dir = Path(cache_dir) if cache_dir is not None else None
     if solver not in ("highspy", "", None):
         from .pyomo_backend import check_solver
 

@@ -1126,8 +1126,12 @@ def _by_blocks(
             on_progress(state)
 
     merged = time.perf_counter()
+    # smallest blocks first: they finish quickly, and once every other block is finished each
+    # target the largest block settles settles one of G's (merge() needs exact values of every
+    # block up to the split; a block not started leaves G's targets open from the first one)
+    order = sorted(range(len(parts)), key=lambda i: (parts[i].net.m, i))
     try:
-        for part, sub in zip(parts, subs, strict=True):
+        for part, sub in ((parts[i], subs[i]) for i in order):
             if sub["done"]:
                 continue
             rem = _remaining(deadline)
