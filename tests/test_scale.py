@@ -360,7 +360,7 @@ def test_partition_milp_cap_gives_proven_bounds() -> None:
     """With the partition MILP refused (kcut_max_pairs tiny) and the frontier DP off, column 0
     can stop early: every entry is then an interval that contains the enumerated value, and
     every entry still marked exact is exact with a valid witness."""
-    opts = EngineOptions(use_dp=False, kcut_max_pairs=1)
+    opts = EngineOptions(use_dp=False, kcut_max_pairs=1, hull=False)  # (the hull would settle some)
     bounded = 0
     for net in MIXED[:25]:
         ref = enumerate_matrix(net).values
@@ -384,22 +384,26 @@ def _tree_with_chords(seed: int, n: int = 30, m: int = 40) -> object:
     return as_network(g, name=f"tree+chords-{seed}")
 
 
-def _ahead_widths(nets: list[tuple[object, np.ndarray]]) -> dict[bool, int]:
-    """Column 0 with the partition MILP refused (use_dp off, one k-cut pair), with and without
-    the ahead record: on every (network, exact matrix) pair each interval contains the value,
-    exact entries equal it with valid witnesses; returns the summed interval width of each."""
-    on = EngineOptions(use_dp=False, kcut_max_pairs=1)
+def _widths(nets: list[tuple[object, np.ndarray]], switch: str, base: EngineOptions) -> dict[bool, int]:
+    """Column 0 with the partition MILP refused (``base``: use_dp off, one k-cut pair), with the
+    option ``switch`` on and off: on every (network, exact matrix) pair each interval contains the
+    value, exact entries equal it with valid witnesses; returns the summed interval width of each."""
     width = {True: 0, False: 0}
     for net, ref in nets:
         tri = np.tril(np.ones_like(ref, dtype=bool))
         for flag in (True, False):
-            res = milp_matrix(net, options=dataclasses.replace(on, ahead=flag))
-            assert ((res.lower <= ref) | ~tri).all() and ((ref <= res.upper) | ~tri).all(), (flag, net.edges)
+            res = milp_matrix(net, options=dataclasses.replace(base, **{switch: flag}))
+            assert ((res.lower <= ref) | ~tri).all() and ((ref <= res.upper) | ~tri).all(), (switch, flag, net.edges)
             done = res.status == OPTIMAL
             assert (res.lower[done] == ref[done]).all()
             validate_matrix(res, require_witnesses=True)
             width[flag] += int(((res.upper - res.lower) * tri).sum())
     return width
+
+
+def _ahead_widths(nets: list[tuple[object, np.ndarray]]) -> dict[bool, int]:
+    """:func:`_widths` of the ahead record, the hull off (pauses, not the hull, are tested)."""
+    return _widths(nets, "ahead", EngineOptions(use_dp=False, kcut_max_pairs=1, hull=False))
 
 
 def test_ahead_bounds_contain_the_values_and_are_narrower() -> None:
@@ -468,10 +472,22 @@ def test_ahead_bounds_through_blocks_and_peeling(monkeypatch) -> None:
     assert width[True] < width[False]
 
 
+def test_hull_bounds_under_a_paused_column0_contain_the_values_and_are_narrower() -> None:
+    """With the partition MILP refused, the hull (docs/theory.md, "Column 0's convex hull")
+    settles targets and raises the bounds of the rest, also those the ahead record carries: every
+    interval contains the exact value, witnesses stay valid, and the summed width is below the
+    run without the hull."""
+    nets = [_tree_with_chords(seed) for seed in (0, 1, 3)] + [_glued_pieces(seed) for seed in range(6)]
+    width = _widths(
+        [(net, milp_matrix(net).values) for net in nets], "hull", EngineOptions(use_dp=False, kcut_max_pairs=1)
+    )
+    assert width[True] < width[False], width
+
+
 def test_ahead_bounds_travel_to_worker_processes() -> None:
     """With --jobs 2 the levels run in worker processes and the ahead record comes back inside the
     level state: the bounds equal the serial run's and the witnesses stay valid."""
-    opts = EngineOptions(use_dp=False, kcut_max_pairs=1)
+    opts = EngineOptions(use_dp=False, kcut_max_pairs=1, hull=False)
     for net in (_tree_with_chords(0), _glued_pieces(2)):
         serial = milp_matrix(net, options=opts)
         assert not serial.is_exact  # the record is in play
@@ -486,7 +502,7 @@ def test_ahead_record_survives_the_cache_and_a_resume_ends_exact(tmp_path) -> No
     from resgame_milp.matrix.milp.levels import check_level_state
 
     net = _tree_with_chords(1)
-    first = milp_matrix(net, options=EngineOptions(use_dp=False, kcut_max_pairs=1), cache_dir=tmp_path)
+    first = milp_matrix(net, options=EngineOptions(use_dp=False, kcut_max_pairs=1, hull=False), cache_dir=tmp_path)
     assert not first.is_exact
     saved = [json.loads(p.read_text())["payload"]["level"] for p in tmp_path.glob("*level0*.json")]
     assert saved and saved[0].get("ahead")
@@ -573,7 +589,7 @@ def test_entries_left_open_without_a_time_limit_say_why() -> None:
     ("size_limit", here column 0's partition MILP under a tiny kcut_max_pairs) or from a solver
     that ends unproven; the game's refusal says which, instead of advising to drop --time-limit."""
     net = load_graph("grid:3x4")
-    opts = EngineOptions(use_dp=False, kcut_max_pairs=10)
+    opts = EngineOptions(use_dp=False, kcut_max_pairs=10, hull=False)
     res = milp_matrix(net, options=opts)
     ref = enumerate_matrix(net).values
     open_ = (res.status != OPTIMAL) & np.tril(np.ones(res.status.shape, dtype=bool))

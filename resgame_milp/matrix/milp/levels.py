@@ -808,6 +808,7 @@ def _solve_column0(
     partition"; when it meets the lower bound λ_k ≥ λ_{k−1} + 1 no MILP is needed. Otherwise
     the partition MILP (:func:`~.highs.solve_kcut`) decides, started from that partition.
     """
+    from .attack_hull import attack_hull, merge_to
     from .kcut_bounds import (
         BoundaryDP,
         best_split,
@@ -852,6 +853,17 @@ def _solve_column0(
     # node-pair variables, and far quicker: options.chain_kernel)
     # (built on first need: most large graphs never reach the MILP)
     kernel_of = functools.cache(lambda: chain_kernel(net.n, net.edges) if options.chain_kernel else None)
+    # column 0's convex hull (attack_hull.py; n max-flows per slope, leafy:400's core 1.6 s), on
+    # first need of a partition MILP: its lines raise kbound, its partitions are exact λ_k
+    hull_points: dict[int, np.ndarray] = {}
+
+    @functools.cache
+    def use_hull() -> None:
+        hull = attack_hull(net.n, eg.u, eg.v, deadline, None if limit is None else limit + 2)
+        np.maximum(kbound, hull.lower()[: kbound.size], out=kbound)
+        hull_points.update({k: lab for k, (_, lab) in hull.points.items()})
+        stats["hull"] = {"calls": hull.oracle_calls, "points": len(hull.points), "complete": hull.complete}
+
     most = net.m if limit is None else limit  # the largest attack a row needs
     while not state["done"]:
         tau = len(state["alpha"]) + 1
@@ -919,6 +931,20 @@ def _solve_column0(
                     ub, labels, cut_value, split = value, lab, value, lab
                 break
 
+            if ub > lb and options.hull:  # the convex hull: a stronger lb, maybe an exact partition
+                use_hull()
+                lb = max(lb, int(kbound[k]))
+                if limit is not None and lb > limit:
+                    _pause(state, tau, lb)
+                    return
+                other = hull_points.get(k)
+                above = [j for j in hull_points if j > k]
+                if other is None and above:  # merged down from the next hull point: often λ_k
+                    other = merge_to(eg.u, eg.v, hull_points[min(above)], k)
+                if other is not None:
+                    value = int(np.sum(other[eg.u] != other[eg.v]))
+                    if value < ub:
+                        ub, labels, cut_value, split = value, other, value, other
             if ub > lb:
                 rem = _remaining(deadline)
                 if rem is not None and rem <= 0:

@@ -21,6 +21,10 @@ class EngineOptions:
     column0: str = "partition"
     #: Try the frontier DP (column0_dp.py) for column 0 first.
     use_dp: bool = True
+    #: Column 0's lower convex hull by max-flows (attack_hull.py) before the first partition MILP:
+    #: exact λ_k at the hull's points and λ_k ≥ ⌈hull⌉ elsewhere (docs/theory.md, "Column 0's
+    #: convex hull").
+    hull: bool = True
     #: Extra randomised certificates added per integer master round (levels t >= 1).
     extra_certs: int = 8
     #: Graphs with at most this many edges solve each target's integer master by the bitmask
