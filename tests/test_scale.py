@@ -269,13 +269,18 @@ def test_block_reduction_under_a_time_limit_and_resumed(tmp_path) -> None:
     net = as_network(g)
     full = milp_matrix(net)
     assert full.is_exact and all(level["blocks"] == 12 for level in full.stats["levels"][1:])
-    cache = tmp_path / "cache"
-    part = lambda_hat_matrix(net, method="milp", time_limit=0.3, cache_dir=cache)
+    # where a short limit falls depends on the machine's load: under load level 1 may not reach
+    # its blocks in 0.3 s, so the limit doubles until it does (each try with a fresh cache)
+    for attempt in range(6):
+        cache = tmp_path / f"cache{attempt}"
+        part = lambda_hat_matrix(net, method="milp", time_limit=0.3 * 2**attempt, cache_dir=cache)
+        saved = cache_module.load(cache, net, kind="level1")
+        if saved is not None and "blocks" in saved["level"]:
+            break
     lo, up = np.asarray(part.lower), np.asarray(part.upper)
-    # unfinished, whatever the pause point: where the 0.3 s fall depends on the machine's load, and
-    # a late pause can leave every interval closed but the run still not exact (so not lo < up)
+    # unfinished, whatever the pause point (a late pause can leave every interval closed but the
+    # run still not exact, so not lo < up)
     assert not part.is_exact and ((lo <= full.values) & (full.values <= up)).all()
-    saved = cache_module.load(cache, net, kind="level1")
     assert saved is not None and len(saved["level"]["blocks"]) == 12  # the blocks' own states
     again = lambda_hat_matrix(net, method="milp", cache_dir=cache)
     assert again.is_exact and (again.values == full.values).all()
@@ -482,6 +487,41 @@ def test_hull_bounds_under_a_paused_column0_contain_the_values_and_are_narrower(
         [(net, milp_matrix(net).values) for net in nets], "hull", EngineOptions(use_dp=False, kcut_max_pairs=1)
     )
     assert width[True] < width[False], width
+
+
+def _ahead_bound(record: dict, tau: int, m: int) -> int:
+    """The fewest edges of a recorded attack forcing at least τ restorations (m + 1: none)."""
+    return min((len(att) for forced, att in record["attack"] if forced >= tau), default=m + 1)
+
+
+def test_ahead_record_takes_attacks_from_the_hull() -> None:
+    """A paused column 0 records attacks for its later targets (levels._column0_ahead); with the
+    convex hull computed, its partitions and their merges join the greedy splits. Each recorded
+    attack leaves at least τ + 1 components, the record passes the cache checks, and for every
+    target its bound is no worse than the greedy splits' alone, and better for some."""
+    from resgame_milp.matrix.milp.attack_hull import attack_hull
+    from resgame_milp.matrix.milp.levels import _check_ahead, _column0_ahead
+
+    better = 0
+    for seed in range(4):
+        net = _tree_with_chords(seed, n=60, m=80)
+        eg = EdgeGraph(net)
+        hull = {k: lab for k, (_, lab) in attack_hull(net.n, eg.u, eg.v).points.items()}
+        start = hull[min(k for k in hull if k > 2)]  # a paused partition: a hull point's
+        kbound = np.zeros(net.n + 1, dtype=np.int64)
+        tau = int(start.max())
+        plain = _column0_ahead(eg, start, tau, kbound, net.m)
+        with_hull = _column0_ahead(eg, start, tau, kbound, net.m, hull)
+        for rec in (plain, with_hull):
+            _check_ahead(rec, net.m)
+            for forced, att in rec["attack"]:
+                cut = np.zeros(net.m, dtype=bool)
+                cut[att] = True
+                assert eg.components(~cut)[0] >= forced + 1 and forced >= tau
+        for t in range(tau, net.n):
+            assert _ahead_bound(with_hull, t, net.m) <= _ahead_bound(plain, t, net.m), (seed, t)
+        better += any(_ahead_bound(with_hull, t, net.m) < _ahead_bound(plain, t, net.m) for t in range(tau, net.n))
+    assert better >= 2, better
 
 
 def test_ahead_bounds_travel_to_worker_processes() -> None:

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -164,19 +165,29 @@ def attack_hull(
     return hull
 
 
-def merge_to(u: np.ndarray, v: np.ndarray, labels: np.ndarray, k: int) -> np.ndarray:
-    """A partition of k parts from a finer one: merge, again and again, the two parts with the
-    most edges between them (each merge removes those edges from the cut). An upper bound on λ_k
-    from the next hull point above k (docs/theory.md, "Column 0's convex hull")."""
+def merges(u: np.ndarray, v: np.ndarray, labels: np.ndarray, k: int) -> Iterator[np.ndarray]:
+    """Coarser and coarser partitions from a finer one, down to k parts: each merges the two parts
+    with the most edges between them (that merge removes those edges from the cut). Yields the
+    partition after every merge (one part fewer each time)."""
     lab = np.unique(labels, return_inverse=True)[1]
     while int(lab.max()) + 1 > k:
         a, b = lab[u], lab[v]
         cross = a != b
         if not cross.any():  # pragma: no cover - a connected graph always has an edge between parts
-            break
-        lo, hi = np.minimum(a[cross], b[cross]), np.maximum(a[cross], b[cross])
-        pairs, count = np.unique(lo * (int(lab.max()) + 1) + hi, return_counts=True)
-        best = int(pairs[np.argmax(count)])
-        i, j = divmod(best, int(lab.max()) + 1)
+            return
+        width = int(lab.max()) + 1
+        pairs, count = np.unique(
+            np.minimum(a[cross], b[cross]) * width + np.maximum(a[cross], b[cross]), return_counts=True
+        )
+        i, j = divmod(int(pairs[np.argmax(count)]), width)
         lab = np.unique(np.where(lab == j, i, lab), return_inverse=True)[1]
-    return lab
+        yield lab
+
+
+def merge_to(u: np.ndarray, v: np.ndarray, labels: np.ndarray, k: int) -> np.ndarray:
+    """A partition of k parts from a finer one by :func:`merges`: an upper bound on λ_k from the
+    next hull point above k (docs/theory.md, "Column 0's convex hull")."""
+    out = np.unique(labels, return_inverse=True)[1]
+    for coarser in merges(u, v, labels, k):
+        out = coarser
+    return out

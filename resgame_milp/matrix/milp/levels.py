@@ -747,7 +747,14 @@ def _thin(records: list[list[Any]]) -> list[list[Any]]:
     return [records[i] for i in keep]
 
 
-def _column0_ahead(eg: EdgeGraph, labels: np.ndarray, tau: int, kbound: np.ndarray, top: int) -> dict[str, Any]:
+def _column0_ahead(
+    eg: EdgeGraph,
+    labels: np.ndarray,
+    tau: int,
+    kbound: np.ndarray,
+    top: int,
+    hull: dict[int, np.ndarray] | None = None,
+) -> dict[str, Any]:
     """Proven bounds on the column-0 targets after τ, recorded when column 0 stops inside τ
     (docs/theory.md, "Bounds under a time limit"), so that the later entries get intervals
     near their values instead of the flat bound of the last exact target.
@@ -756,38 +763,68 @@ def _column0_ahead(eg: EdgeGraph, labels: np.ndarray, tau: int, kbound: np.ndarr
       off the node whose split cuts the fewest edges, again and again (each partition's cut
       is an attack that leaves its parts as components, so it forces parts − 1
       restorations); attacks above ``top`` edges are not needed;
-    * lower bounds: ``kbound[k] ≤ λ_k = α_0(k − 1)`` (kcut_bounds.kcut_lower_bounds) for every
-      later target.
+    * more attacks from column 0's convex hull when it was computed (``hull``, {k: partition},
+      attack_hull.py): each hull partition, and the partitions merged down from it toward the
+      previous hull point (attack_hull.merges); of all attacks, those that no other attack forcing
+      at least as many restorations with no more edges beats are kept;
+    * lower bounds: ``kbound[k] ≤ λ_k = α_0(k − 1)`` (kcut_bounds.kcut_lower_bounds and the
+      hull) for every later target.
     """
+    from .attack_hull import merges
     from .kcut_bounds import cheapest_node_split
 
     t_end = time.perf_counter() + AHEAD_SECONDS
+    found: list[tuple[int, int, list[int]]] = []  # (restorations forced, edges, attack)
+    points = sorted(hull or {})
+    for prev, k in zip([1, *points], points, strict=False):  # the hull first, half the time
+        if k - 1 < tau:
+            continue
+        for lab in itertools.chain([hull[k]], merges(eg.u, eg.v, hull[k], max(prev + 1, tau + 1))):
+            cut = lab[eg.u] != lab[eg.v]
+            if int(cut.sum()) <= top:
+                found.append((int(lab.max()), int(cut.sum()), np.flatnonzero(cut).tolist()))
+            if time.perf_counter() > t_end - AHEAD_SECONDS / 2:
+                break
     comps, lab = eg.components(~(labels[eg.u] != labels[eg.v]))
-    records: list[list[Any]] = []
     while True:
         cut = lab[eg.u] != lab[eg.v]
         size = int(cut.sum())
         if size > top:
             break
-        if comps - 1 >= tau and (not records or comps - 1 > records[-1][0]):
-            records.append([comps - 1, np.flatnonzero(cut).tolist()])
+        if comps - 1 >= tau:
+            found.append((comps - 1, size, np.flatnonzero(cut).tolist()))
         step = cheapest_node_split(eg, lab) if time.perf_counter() < t_end else None
         if step is None:
             break
         lab = lab.copy()
         lab[step[0]] = eg.n  # a label no part has
         comps, lab = eg.components(~(lab[eg.u] != lab[eg.v]))
+    # keep the attacks that no other beats (one forcing as many restorations with fewer edges):
+    # the record's τ increase and its sizes increase
+    records: list[list[Any]] = []
+    for forced, size, att in sorted(found, key=lambda r: (-r[0], r[1])):
+        if forced >= tau and (not records or size < len(records[-1][1])):
+            records.append([forced, att])
+    records.reverse()
     k_hi = len(kbound) - 1  # kbound[k] for k = 0..n
     lower = [int(kbound[k]) for k in range(tau + 2, k_hi + 1)]
     return {"attack": _thin(records), "lower_from": tau + 1, "lower": lower}
 
 
 def _pause_column0(
-    state: dict, eg: EdgeGraph, labels: np.ndarray, tau: int, lower: int, kbound: np.ndarray, top: int, ahead: bool
+    state: dict,
+    eg: EdgeGraph,
+    labels: np.ndarray,
+    tau: int,
+    lower: int,
+    kbound: np.ndarray,
+    top: int,
+    ahead: bool,
+    hull: dict[int, np.ndarray] | None = None,
 ) -> None:
     """:func:`_pause` for column 0, with the bounds on the later targets (options.ahead)."""
     if ahead:
-        state["ahead"] = _column0_ahead(eg, labels, tau, kbound, top)
+        state["ahead"] = _column0_ahead(eg, labels, tau, kbound, top, hull)
     _pause(state, tau, lower)
 
 
@@ -948,7 +985,7 @@ def _solve_column0(
             if ub > lb:
                 rem = _remaining(deadline)
                 if rem is not None and rem <= 0:
-                    _pause_column0(state, eg, split, tau, lb, kbound, most, options.ahead)
+                    _pause_column0(state, eg, split, tau, lb, kbound, most, options.ahead, hull_points)
                     return
                 kernel = kernel_of()
                 kcut_nodes = net.n if kernel is None else len(kernel.nodes)
@@ -956,7 +993,7 @@ def _solve_column0(
                     # the partition MILP has one variable per node pair (r ≤ v): too large to
                     # build; the entry stays a proven interval [lb, ub] instead
                     stats["kcut_too_large"] = stats.get("kcut_too_large", 0) + 1
-                    _pause_column0(state, eg, split, tau, lb, kbound, most, options.ahead)
+                    _pause_column0(state, eg, split, tau, lb, kbound, most, options.ahead, hull_points)
                     return
                 c_split, lab_split = eg.components(~(split[eg.u] != split[eg.v]))
                 start = np.array([np.flatnonzero(lab_split == lab_split[x])[0] for x in range(net.n)])
@@ -964,7 +1001,9 @@ def _solve_column0(
                 stats["master"] += 1
                 if sol.status != OPTIMAL:
                     bound = sol.bound if math.isfinite(sol.bound) else lb
-                    _pause_column0(state, eg, split, tau, max(lb, math.ceil(bound - EPS)), kbound, most, options.ahead)
+                    _pause_column0(
+                        state, eg, split, tau, max(lb, math.ceil(bound - EPS)), kbound, most, options.ahead, hull_points
+                    )
                     return
                 labels, cut_value = lab, int(round(sol.objective))
         attacked = labels[eg.u] != labels[eg.v]
