@@ -19,6 +19,7 @@ would be too large, are shown hollow and not fitted).
 Usage::
 
     python benchmarks/bench_scaling.py [--time-limit 120] [--plot scaling.png] [--quick]
+    python benchmarks/bench_scaling.py --time-limit 60 --families leafy "K=3 leafy"  # rerun two families
 """
 
 from __future__ import annotations
@@ -103,8 +104,16 @@ def main() -> None:
     ap.add_argument("--json", default="benchmarks/scaling.json")
     ap.add_argument("--quick", action="store_true", help="a few small sizes only")
     ap.add_argument("--from-json", help="redo the fits and the plot from a saved --json file, without running")
+    ap.add_argument(
+        "--families",
+        nargs="+",
+        choices=list(FAMILIES),
+        help="run these families only and replace their rows in the --json file (the others are kept)",
+    )
     args = ap.parse_args()
     families = QUICK if args.quick else FAMILIES
+    if args.families:
+        families = {f: FAMILIES[f] for f in args.families}
     print(f"# {platform.machine()}, Python {platform.python_version()}, time limit {args.time_limit:g} s per run")
     print(
         f"{'family':<14} {'graph':<24} {'rows':>5} {'n':>5} {'M':>5} {'seconds':>9} {'peak MB':>8} {'exact':>6}  note"
@@ -149,6 +158,10 @@ def main() -> None:
         fa = "n/a" if a is None else f"{a:.2f}"
         fb = "n/a" if b is None else f"{b:.2f}"
         print(f"  {fam:<14} a = {fa:>5}  b = {fb:>5}  ({len(ex)} exact runs)")
+    if args.families and Path(args.json).exists():  # keep the other families' saved rows
+        kept = [r for r in json.loads(Path(args.json).read_text()) if r["family"] not in families]
+        rows = kept + rows
+        families = {f: [] for f in FAMILIES if any(r["family"] == f for r in rows)}  # the usual order
     if not args.from_json:
         Path(args.json).write_text(json.dumps(rows, indent=1))
     try:
