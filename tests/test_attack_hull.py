@@ -130,7 +130,7 @@ def test_column0_with_the_hull_equals_enumeration_and_the_engine_without_it():
         used += bool(hull and hull["complete"] and hull["points"] > 2)
         milps[0] += a["core"]["stats"]["master"]
         milps[1] += b["core"]["stats"]["master"]
-    assert used == 4 and milps[0] < milps[1], (used, milps)  # measured: 29 against 75 partition MILPs
+    assert used == 4 and milps[0] < milps[1], (used, milps)  # measured 2026-12-24: 24 against 75 MILPs
 
 
 def test_matrix_with_the_hull_under_truncation_and_jobs():
