@@ -48,21 +48,26 @@ def attack_value(
     the parts found so far are contracted to single nodes and the nodes not yet added to a sink.
     Σ_S F(S) over the final parts equals x(V), which equals 2·H.
     """
+    # a part is named by the node that created it (the last one merged into it), so the parts
+    # in increasing name are the contracted nodes 0..b−1; names stay put when other parts merge
     part = np.full(n, -1, dtype=np.int64)  # the part of each added node (parts are tight sets)
-    xval: list[int] = []  # x of each part (= F(part): tight)
-    members: list[list[int]] = []
+    xval = np.zeros(n, dtype=np.int64)  # x of each part (= F(part): tight), by name
+    alive = np.zeros(n, dtype=bool)  # the names in use
+    pos = np.full(n, -1, dtype=np.int64)  # name -> contracted node
     for i in range(n):
         if deadline is not None and time.time() > deadline:
             raise HullOutOfTime
-        b = len(members)  # contracted nodes: parts 0..b−1, i = b, sink = b + 1
+        names = np.flatnonzero(alive)
+        b = names.size  # contracted nodes: parts 0..b−1, i = b, sink = b + 1
+        pos[names] = np.arange(b)
         src, snk = b, b + 1
-        a = np.where(part[u] >= 0, part[u], np.where(u == i, src, snk))
-        c = np.where(part[v] >= 0, part[v], np.where(v == i, src, snk))
+        a = np.where(part[u] >= 0, pos[part[u]], np.where(u == i, src, snk))
+        c = np.where(part[v] >= 0, pos[part[v]], np.where(v == i, src, snk))
         keep = a != c
         rows = [a[keep], c[keep]]
         cols = [c[keep], a[keep]]
         caps = [np.full(int(keep.sum()), q, dtype=np.int64)] * 2
-        xv = np.asarray(xval, dtype=np.int64)
+        xv = xval[names]
         reward = np.flatnonzero(xv > 0)  # x > 0: a part worth taking in; costs x when left out
         cost = np.flatnonzero(xv < 0)  # x < 0: costs −x when taken in
         rows += [np.full(reward.size, src), cost]
@@ -82,17 +87,15 @@ def attack_value(
         residual.data[residual.data < 0] = 0
         residual.eliminate_zeros()
         reach = breadth_first_order(residual, src, directed=True, return_predecessors=False)
-        chosen = [int(t) for t in reach if t < b]
-        merged = [i] + [w for t in chosen for w in members[t]]
-        x_new = x_i + int(xv[chosen].sum()) if chosen else x_i  # x of the new tight part
-        drop = set(chosen)
-        members = [m for t, m in enumerate(members) if t not in drop] + [merged]
-        xval = [x for t, x in enumerate(xval) if t not in drop] + [x_new]
-        for t, m in enumerate(members):
-            part[m] = t
-    total = sum(xval)
+        chosen = names[reach[reach < b]]  # the parts that join node i
+        part[np.isin(part, chosen)] = i
+        part[i] = i
+        alive[chosen] = False
+        alive[i] = True
+        xval[i] = x_i + int(xval[chosen].sum())  # x of the new tight part
+    total = int(xval[alive].sum())
     assert total % 2 == 0, "Σ_S F(S) = 2·(q·cut − p·|P|) is even"
-    return total // 2, part
+    return total // 2, np.unique(part, return_inverse=True)[1]
 
 
 def _cut_and_parts(u: np.ndarray, v: np.ndarray, labels: np.ndarray) -> tuple[int, int]:

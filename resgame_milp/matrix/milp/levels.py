@@ -781,8 +781,9 @@ def _column0_ahead(
             continue
         for lab in itertools.chain([hull[k]], merges(eg.u, eg.v, hull[k], max(prev + 1, tau + 1))):
             cut = lab[eg.u] != lab[eg.v]
-            if int(cut.sum()) <= top:
-                found.append((int(lab.max()), int(cut.sum()), np.flatnonzero(cut).tolist()))
+            size = int(cut.sum())
+            if size <= top:
+                found.append((int(lab.max()), size, np.flatnonzero(cut).tolist()))
             if time.perf_counter() > t_end - AHEAD_SECONDS / 2:
                 break
     comps, lab = eg.components(~(labels[eg.u] != labels[eg.v]))
