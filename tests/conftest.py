@@ -64,6 +64,16 @@ def rng() -> random.Random:
     return random.Random(20261212)
 
 
+def tree_with_chords(seed: int, n: int = 30, m: int = 40) -> Network:
+    """A random labelled tree on n nodes plus random chords up to m edges (leafy, like the
+    road and power networks whose column 0 the partition MILP cannot finish)."""
+    rng = random.Random(seed)
+    g = nx.random_labeled_tree(n, seed=seed)
+    while g.number_of_edges() < m:
+        g.add_edge(*rng.sample(range(n), 2))
+    return as_network(g, name=f"tree+chords-{seed}")
+
+
 def small_networks(seed: int, count: int, max_nodes: int = 7, max_edges: int = 10) -> list[Network]:
     r = random.Random(seed)
     return [

@@ -18,7 +18,7 @@ from resgame_milp.matrix.milp.attack_hull import attack_hull, attack_value
 from resgame_milp.matrix.milp.levels import new_level_state, solve_level
 from resgame_milp.matrix.milp.options import EngineOptions
 from resgame_milp.matrix.result import validate_matrix
-from tests.conftest import small_networks
+from tests.conftest import small_networks, tree_with_chords
 
 
 def ends(net):
@@ -103,14 +103,6 @@ def test_hull_past_the_deadline_is_still_valid():
     assert (hull.lower()[2:-1] == 0).all() and hull.lower()[net.n] == net.m
 
 
-def leafy(n: int, seed: int) -> nx.Graph:
-    g = nx.random_labeled_tree(n, seed=seed)
-    r = random.Random(seed)
-    while g.number_of_edges() < n - 1 + int(0.3 * n):
-        g.add_edge(*r.sample(range(n), 2))
-    return g
-
-
 def test_column0_with_the_hull_equals_enumeration_and_the_engine_without_it():
     """The partition path (frontier DP off) with and without the hull: the same α_0, equal to
     enumeration on small graphs; on leafy graphs of 50 nodes, where the hull decides targets that
@@ -122,7 +114,7 @@ def test_column0_with_the_hull_equals_enumeration_and_the_engine_without_it():
         assert a["alpha"] == [lam[k] for k in range(2, net.n + 1)], net.edges
     used, milps = 0, [0, 0]
     for seed in range(4):
-        net = as_network(leafy(50, seed))
+        net = tree_with_chords(seed, 50, 49 + 15)  # a tree plus 0.3 n chords
         a = solve_level(net, 0, new_level_state(0), options=on)
         b = solve_level(net, 0, new_level_state(0), options=off)
         assert a["alpha"] == b["alpha"] and a["done"] and b["done"]
@@ -134,7 +126,7 @@ def test_column0_with_the_hull_equals_enumeration_and_the_engine_without_it():
 
 
 def test_matrix_with_the_hull_under_truncation_and_jobs():
-    net = as_network(leafy(40, 7))
+    net = tree_with_chords(7, 40, 39 + 12)
     ref = milp_matrix(net, options=EngineOptions(hull=False))
     for opts in (EngineOptions(), EngineOptions(use_dp=False)):
         got = milp_matrix(net, options=opts, jobs=2)

@@ -27,7 +27,7 @@ from resgame_milp.matrix.milp.graphops import EdgeGraph
 from resgame_milp.matrix.milp.kcut_bounds import boundary_profile, kcut_lower_bounds
 from resgame_milp.matrix.milp.reductions import blocks, peel_leaves
 from resgame_milp.matrix.result import OPTIMAL, from_json, validate_matrix
-from tests.conftest import small_networks
+from tests.conftest import small_networks, tree_with_chords
 
 
 def leafy_graph(rng: random.Random) -> nx.Graph:
@@ -379,16 +379,6 @@ def test_partition_milp_cap_gives_proven_bounds() -> None:
     assert bounded > 0
 
 
-def _tree_with_chords(seed: int, n: int = 30, m: int = 40) -> object:
-    """A random labelled tree on n nodes plus random chords up to m edges (leafy, like the
-    road and power networks whose column 0 the partition MILP cannot finish)."""
-    rng = random.Random(seed)
-    g = nx.random_labeled_tree(n, seed=seed)
-    while g.number_of_edges() < m:
-        g.add_edge(*rng.sample(range(n), 2))
-    return as_network(g, name=f"tree+chords-{seed}")
-
-
 def _widths(nets: list[tuple[object, np.ndarray]], switch: str, base: EngineOptions) -> dict[bool, int]:
     """Column 0 with the partition MILP refused (``base``: use_dp off, one k-cut pair), with the
     option ``switch`` on and off: on every (network, exact matrix) pair each interval contains the
@@ -419,7 +409,7 @@ def test_ahead_bounds_contain_the_values_and_are_narrower() -> None:
     the record (the flat bound of the last exact target)."""
     nets = [(net, enumerate_matrix(net).values) for net in MIXED[:12]]
     for seed in (0, 3):
-        net = _tree_with_chords(seed)
+        net = tree_with_chords(seed)
         exact = milp_matrix(net)
         assert exact.is_exact
         nets.append((net, exact.values))
@@ -482,7 +472,7 @@ def test_hull_bounds_under_a_paused_column0_contain_the_values_and_are_narrower(
     settles targets and raises the bounds of the rest, also those the ahead record carries: every
     interval contains the exact value, witnesses stay valid, and the summed width is below the
     run without the hull."""
-    nets = [_tree_with_chords(seed) for seed in (0, 1, 3)] + [_glued_pieces(seed) for seed in range(6)]
+    nets = [tree_with_chords(seed) for seed in (0, 1, 3)] + [_glued_pieces(seed) for seed in range(6)]
     width = _widths(
         [(net, milp_matrix(net).values) for net in nets], "hull", EngineOptions(use_dp=False, kcut_max_pairs=1)
     )
@@ -504,7 +494,7 @@ def test_ahead_record_takes_attacks_from_the_hull() -> None:
 
     better = 0
     for seed in range(4):
-        net = _tree_with_chords(seed, n=60, m=80)
+        net = tree_with_chords(seed, n=60, m=80)
         eg = EdgeGraph(net)
         hull = {k: lab for k, (_, lab) in attack_hull(net.n, eg.u, eg.v).points.items()}
         start = hull[min(k for k in hull if k > 2)]  # a paused partition: a hull point's
@@ -528,7 +518,7 @@ def test_ahead_bounds_travel_to_worker_processes() -> None:
     """With --jobs 2 the levels run in worker processes and the ahead record comes back inside the
     level state: the bounds equal the serial run's and the witnesses stay valid."""
     opts = EngineOptions(use_dp=False, kcut_max_pairs=1, hull=False)
-    for net in (_tree_with_chords(0), _glued_pieces(2)):
+    for net in (tree_with_chords(0), _glued_pieces(2)):
         serial = milp_matrix(net, options=opts)
         assert not serial.is_exact  # the record is in play
         pooled = milp_matrix(net, options=opts, jobs=2)
@@ -541,7 +531,7 @@ def test_ahead_record_survives_the_cache_and_a_resume_ends_exact(tmp_path) -> No
     and a second run with the partition MILP allowed resumes from it and ends exact."""
     from resgame_milp.matrix.milp.levels import check_level_state
 
-    net = _tree_with_chords(1)
+    net = tree_with_chords(1)
     first = milp_matrix(net, options=EngineOptions(use_dp=False, kcut_max_pairs=1, hull=False), cache_dir=tmp_path)
     assert not first.is_exact
     saved = [json.loads(p.read_text())["payload"]["level"] for p in tmp_path.glob("*level0*.json")]
