@@ -903,6 +903,16 @@ def _solve_column0(
         stats["hull"] = {"calls": hull.oracle_calls, "points": len(hull.points), "complete": hull.complete}
 
     most = net.m if limit is None else limit  # the largest attack a row needs
+
+    def offer(other: np.ndarray, value: int | None = None) -> None:
+        """Take the partition ``other`` as the target's upper bound and start if it cuts fewer
+        edges than the best so far (``value``: its cut, when the caller knows it)."""
+        nonlocal ub, split
+        if value is None:
+            value = int(np.sum(other[eg.u] != other[eg.v]))
+        if value < ub:
+            ub, split = value, other
+
     while not state["done"]:
         tau = len(state["alpha"]) + 1
         k = tau + 1
@@ -932,13 +942,10 @@ def _solve_column0(
             split = prev.copy()
             split[v] = -1
             ub = state["alpha"][-1] + extra
-            labels, cut_value = split, ub
             if ub > lb:  # the exact cheapest split of one part (boundary DP per part)
                 better = best_split(eg, prev, split_cache, deadline)
-                if better is not None and state["alpha"][-1] + better[0] < ub:
-                    ub = state["alpha"][-1] + better[0]
-                    labels, cut_value = better[1], ub
-                    split = better[1]
+                if better is not None:
+                    offer(better[1], state["alpha"][-1] + better[0])
             # candidate cuts from elsewhere, each computed once on first need: greedy runs from
             # other starting cuts (chains of degree-λ nodes), then every node of a small dense
             # cluster alone (a triangle of a cubic graph; up to 60,000 sets in Python, about 1 s,
@@ -952,11 +959,8 @@ def _solve_column0(
                 elif source not in candidates:
                     rem = _remaining(deadline)
                     candidates[source] = shattered_sets(eg) if rem is None or rem > 0 else {}
-                other = candidates[source].get(k)
-                if other is not None:
-                    value = int(np.sum(other[eg.u] != other[eg.v]))
-                    if value < ub:
-                        ub, labels, cut_value, split = value, other, value, other
+                if k in candidates[source]:
+                    offer(candidates[source][k])
             # an attack recorded ahead at an earlier pause (a resumed run)
             for tt, att in (state.get("ahead") or {}).get("attack", []):
                 if ub <= lb or tt < tau or len(att) >= ub:
@@ -964,9 +968,8 @@ def _solve_column0(
                 cut = np.zeros(eg.m, dtype=bool)
                 cut[att] = True
                 comps, lab = eg.components(~cut)
-                value = int(np.sum(lab[eg.u] != lab[eg.v]))
-                if comps >= k and value < ub:
-                    ub, labels, cut_value, split = value, lab, value, lab
+                if comps >= k:
+                    offer(lab)
                 break
 
             if ub > lb and options.hull:  # the convex hull: a stronger lb, maybe an exact partition
@@ -980,9 +983,8 @@ def _solve_column0(
                 if other is None and above:  # merged down from the next hull point: often λ_k
                     other = merge_to(eg.u, eg.v, hull_points[min(above)], k)
                 if other is not None:
-                    value = int(np.sum(other[eg.u] != other[eg.v]))
-                    if value < ub:
-                        ub, labels, cut_value, split = value, other, value, other
+                    offer(other)
+            labels, cut_value = split, ub  # the best candidate; the MILP below may replace it
             if ub > lb:
                 rem = _remaining(deadline)
                 if rem is not None and rem <= 0:
