@@ -302,7 +302,7 @@ def test_blocks_are_solved_smallest_first_so_a_paused_large_block_still_settles_
     assert sorted(p.net.m for p in parts) == [1, 3, 3, 15]
     calls = []
 
-    def solve_part(part, sub, progress) -> None:
+    def solve_part(part, sub, progress, until) -> None:
         if calls and calls[-1] == 15:
             return  # the deadline passed inside the large block: no block after it starts
         calls.append(part.net.m)
@@ -319,6 +319,56 @@ def test_blocks_are_solved_smallest_first_so_a_paused_large_block_still_settles_
     assert len(state["alpha"]) >= 5 and state["alpha"] == alpha0[: len(state["alpha"])]
     for tau, att in enumerate(state["attack"], start=1):
         assert len(att) == alpha0[tau - 1] and lambda_hat_after(net.n, net.edges, att, []) == -tau
+
+
+def test_block_shares_start_every_hard_block_and_resume_them() -> None:
+    """Under a time limit each block first gets an equal share of the time left, smallest first,
+    the last block all that is left, then the unfinished blocks a second turn up to the deadline
+    (options.block_shares). Two hard blocks (K4 and the Petersen graph at a shared node) each
+    pause in their first turn, here by a truncation after their first targets as a deadline would,
+    and both resume in the second: G's column 0 ends equal to enumeration. Without shares each
+    block runs once, to the deadline."""
+    import time
+
+    from resgame_milp.matrix.milp import levels
+
+    g = nx.petersen_graph()  # 15 edges, nodes 0..9
+    g.add_edges_from((u, v) for u in (0, 10, 11, 12) for v in (0, 10, 11, 12) if u < v)  # K4 at node 0
+    net = as_network(g)
+    parts = blocks(net)
+    assert sorted(p.net.m for p in parts) == [6, 15]
+    ref = enumerate_matrix(net).values[:, 0]
+    alpha0 = [int(np.flatnonzero(ref <= -tau)[0]) for tau in range(1, net.n)]
+    for shares in (True, False):
+        calls: list[tuple[int, float]] = []
+        seen: set[int] = set()
+
+        def solve_part(part, sub, progress, until, seen=seen, calls=calls, shares=shares) -> None:
+            calls.append((part.net.m, until))
+            first = part.net.m not in seen
+            seen.add(part.net.m)
+            # the share ends inside a target: K4 keeps α_0(1) = 3 (α_0(2) = 5), the Petersen graph
+            # α_0(1..2) = 3, 5 (α_0(3) = 7)
+            lim = (4 if part.net.m == 6 else 6) if first and shares else None
+            levels._solve_column0(
+                part.net, EdgeGraph(part.net), sub, None, progress, levels.solve_kcut, EngineOptions(), lim
+            )
+
+        state = levels.new_level_state(0)
+        start = time.time()
+        deadline = start + 1000.0
+        levels._by_blocks(net, EdgeGraph(net), 0, state, parts, deadline, None, solve_part, None, shares)
+        assert state["done"] and state["alpha"] == alpha0
+        sizes = [m for m, _ in calls]
+        if shares:
+            assert sizes == [6, 15, 6, 15]
+            # the first turn: K4 half the time left, the Petersen graph the rest; then the deadline
+            assert start + 499 < calls[0][1] < start + 501
+            assert all(until == deadline for _, until in calls[1:])
+        else:
+            assert sizes == [6, 15] and all(until == deadline for _, until in calls)
+        for tau, att in enumerate(state["attack"], start=1):
+            assert lambda_hat_after(net.n, net.edges, att, []) == -tau
 
 
 def test_milp_matrix_takes_a_cache_directory_as_text(tmp_path) -> None:

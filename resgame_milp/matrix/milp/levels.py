@@ -489,12 +489,12 @@ def solve_level(
         parts = blocks(net)
         if len(parts) > 1:  # a cut vertex: each block's level t on its own, then convolved
 
-            def level(part: Any, sub: dict[str, Any], progress: Any) -> None:
+            def level(part: Any, sub: dict[str, Any], progress: Any, until: float | None) -> None:
                 solve_level(  # which builds the block's EdgeGraph, stopping at the deadline
                     part.net,
                     t,
                     sub,
-                    deadline,
+                    until,
                     progress,
                     master_factory,
                     kcut_factory,
@@ -505,7 +505,7 @@ def solve_level(
                 )
 
             try:
-                _by_blocks(net, eg, t, state, parts, deadline, on_progress, level, limit)
+                _by_blocks(net, eg, t, state, parts, deadline, on_progress, level, limit, options.block_shares)
             finally:
                 stats["seconds"] = stats.get("seconds", 0.0) + time.perf_counter() - t0
             return state
@@ -867,12 +867,12 @@ def _solve_column0(
         parts = blocks(net) if options.blocks else []
         if len(parts) > 1:
 
-            def column0(part: Any, sub: dict[str, Any], progress: Any) -> None:
+            def column0(part: Any, sub: dict[str, Any], progress: Any, until: float | None) -> None:
                 sub_eg = EdgeGraph(part.net)
-                sub_eg.stop_at = eg.stop_at  # the block's DP and searches stop where the level's do
-                _solve_column0(part.net, sub_eg, sub, deadline, progress, kcut_factory, options, limit)
+                sub_eg.stop_at = until  # the block's DP and searches stop where its turn does
+                _solve_column0(part.net, sub_eg, sub, until, progress, kcut_factory, options, limit)
 
-            _by_blocks(net, eg, 0, state, parts, deadline, on_progress, column0, limit)
+            _by_blocks(net, eg, 0, state, parts, deadline, on_progress, column0, limit, options.block_shares)
             return
     if column0_dp_into(eg, state, options, limit) or state["stats"].get("column0") in PAUSED_DP:
         if on_progress is not None:
@@ -1106,6 +1106,7 @@ def _by_blocks(
     on_progress: Callable[[dict[str, Any]], None] | None,
     solve_part: Callable[..., None],
     limit: int | None = None,
+    shares: bool = True,
 ) -> None:
     """Level t of a graph with a cut vertex from its blocks (docs/theory.md, "Reductions:
     blocks"). A spanning subgraph is (t + 1)-edge-connected iff its part in every block is, and
@@ -1115,7 +1116,8 @@ def _by_blocks(
     state lives inside this one (key "blocks"), so an interrupted run resumes it. A block left
     unfinished (deadline, size limit, truncation) contributes its proven lower bounds; the targets
     of G that they cannot decide stay open, with the convolution of the bounds as their proven
-    lower bound. ``solve_part(block, its state, progress)`` advances one block."""
+    lower bound. ``solve_part(block, its state, progress, deadline)`` advances one block until
+    ``deadline``; ``shares``: see options.block_shares."""
     if state["done"]:
         return
     if t == 0:
@@ -1198,21 +1200,31 @@ def _by_blocks(
     # target the largest block settles settles one of G's (merge() needs exact values of every
     # block up to the split; a block not started leaves G's targets open from the first one)
     order = sorted(range(len(parts)), key=lambda i: (parts[i].net.m, i))
+    # under a time limit each block first gets an equal share of the time left (options.block_shares):
+    # a block that finishes early hands its rest on, the last one gets all that is left, and a
+    # second turn gives what remains to the blocks still unfinished (two hard blocks both start,
+    # instead of the second never starting)
+    turns = ("share", "rest") if deadline is not None and shares else ("rest",)
     try:
-        for part, sub in ((parts[i], subs[i]) for i in order):
-            if sub["done"]:
-                continue
-            rem = _remaining(deadline)
-            if rem is not None and rem <= 0:
-                break
-            solve_part(part, sub, progress)
-            # G's prefix (a convolution over all blocks, O(n²)) at most once a second: hundreds
-            # of small blocks would otherwise spend their time merging
-            if time.perf_counter() - merged > 1.0:
-                merge()
-                merged = time.perf_counter()
-                if on_progress is not None:
-                    on_progress(state)
+        for turn in turns:
+            for pos, i in enumerate(order):
+                if subs[i]["done"]:
+                    continue
+                rem = _remaining(deadline)
+                if rem is not None and rem <= 0:
+                    break
+                until = deadline
+                waiting = sum(1 for j in order[pos:] if not subs[j]["done"])
+                if turn == "share" and rem is not None and waiting > 1:
+                    until = time.time() + rem / waiting
+                solve_part(parts[i], subs[i], progress, until)
+                # G's prefix (a convolution over all blocks, O(n²)) at most once a second:
+                # hundreds of small blocks would otherwise spend their time merging
+                if time.perf_counter() - merged > 1.0:
+                    merge()
+                    merged = time.perf_counter()
+                    if on_progress is not None:
+                        on_progress(state)
     finally:
         merge()
 

@@ -120,6 +120,13 @@ class EngineOptions:
     #: (random-regular:4:600:1, K = 10, 60 s: level 2 spent 57.5 s on one target that its LP cannot
     #: move, level 1 got none).
     level_shares: bool = True
+    #: Under a time limit, give each block of a graph with cut vertices (levels._by_blocks) a
+    #: first turn with an equal share of the time left (smallest block first; one that finishes
+    #: early hands its rest to the next, the last gets all that is left), then a second turn to
+    #: the blocks still unfinished. Without it the blocks run to the end one after the other, and
+    #: behind one hard block a second hard block never starts, so G's targets stay open from the
+    #: first one that needs it.
+    block_shares: bool = True
 
     def __post_init__(self) -> None:
         if self.column0 not in ("partition", "trees"):
