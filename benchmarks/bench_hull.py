@@ -1,5 +1,7 @@
 """Column 0 with and without its convex hull (``EngineOptions.hull``; docs/theory.md, "Column
-0's convex hull"), in the same run.
+0's convex hull"), in the same run; ``--without kernel_search`` compares the kernel search
+instead (docs/theory.md, "Column 0: searching the kernel's partitions"): any boolean engine
+option can be switched off against the default engine.
 
 Leafy graphs (``families.leafy``), λ = 1, whose column 0 is the bottleneck of their matrices.
 Per graph and variant: column 0 alone (``solve_level`` at level 0) under ``--time-limit`` — seconds,
@@ -8,6 +10,7 @@ entries (m^D ≤ m^A with lower < upper) and their summed width. Prints the rati
 Both variants' column 0 must agree on every target both settled. Usage::
 
     python benchmarks/bench_hull.py [--time-limit 300] [--matrix-limit 60] [--sizes 100 150 200]
+                                    [--without hull | kernel_search | ...]
 """
 
 from __future__ import annotations
@@ -51,15 +54,19 @@ def main() -> None:
     ap.add_argument("--time-limit", type=float, default=300.0, help="seconds for column 0 alone")
     ap.add_argument("--matrix-limit", type=float, default=60.0, help="seconds for the whole matrix")
     ap.add_argument("--sizes", type=int, nargs="+", default=[100, 150, 200])
+    ap.add_argument("--without", default="hull", help="the boolean engine option switched off (default: hull)")
     args = ap.parse_args()
+    if not isinstance(getattr(EngineOptions(), args.without, None), bool):
+        ap.error(f"--without must name a boolean field of EngineOptions, got {args.without!r}")
     print(
-        f"python {platform.python_version()}, column 0 limit {args.time_limit:g} s, matrix limit {args.matrix_limit:g} s"
+        f"python {platform.python_version()}, column 0 limit {args.time_limit:g} s, matrix limit {args.matrix_limit:g} s, "
+        f"default engine against {args.without}=False"
     )
     print(
-        f"{'graph':10} {'M':>4} | {'hull s':>7} {'tgts':>4} {'MILPs':>5} {'open':>6} {'width':>7} | "
-        f"{'plain s':>7} {'tgts':>4} {'MILPs':>5} {'open':>6} {'width':>7} | {'time':>5} {'width':>5}"
+        f"{'graph':10} {'M':>4} | {'default s':>9} {'tgts':>4} {'MILPs':>5} {'open':>6} {'width':>7} | "
+        f"{'without s':>9} {'tgts':>4} {'MILPs':>5} {'open':>6} {'width':>7} | {'time':>5} {'width':>5}"
     )
-    on, off = EngineOptions(), dataclasses.replace(EngineOptions(), hull=False)
+    on, off = EngineOptions(), dataclasses.replace(EngineOptions(), **{args.without: False})
     for n in args.sizes:
         net = as_network(leafy(n), name=f"leafy:{n}")
         s1, a1, k1 = column0(net, on, args.time_limit)
@@ -69,8 +76,8 @@ def main() -> None:
         o1, w1 = matrix(net, on, args.matrix_limit)
         o0, w0 = matrix(net, off, args.matrix_limit)
         print(
-            f"{net.name:10} {net.m:4d} | {s1:7.1f} {len(a1):4d} {k1:5d} {o1:6d} {w1:7d} | "
-            f"{s0:7.1f} {len(a0):4d} {k0:5d} {o0:6d} {w0:7d} | {s0 / s1:5.1f} {_ratio(w0, w1):>5}",
+            f"{net.name:10} {net.m:4d} | {s1:9.1f} {len(a1):4d} {k1:5d} {o1:6d} {w1:7d} | "
+            f"{s0:9.1f} {len(a0):4d} {k0:5d} {o0:6d} {w0:7d} | {s0 / s1:5.1f} {_ratio(w0, w1):>5}",
             flush=True,
         )
 

@@ -107,7 +107,8 @@ def test_column0_with_the_hull_equals_enumeration_and_the_engine_without_it():
     """The partition path (frontier DP off) with and without the hull: the same α_0, equal to
     enumeration on small graphs; on leafy graphs of 50 nodes, where the hull decides targets that
     would need a partition MILP, against the engine without the hull."""
-    on, off = EngineOptions(use_dp=False), EngineOptions(use_dp=False, hull=False)
+    on = EngineOptions(use_dp=False, kernel_search=False)  # the hull alone: what this test measures
+    off = EngineOptions(use_dp=False, hull=False, kernel_search=False)
     for net in GRAPHS:
         lam = column0(net)
         a = solve_level(net, 0, new_level_state(0), options=on)

@@ -367,7 +367,9 @@ def test_cubic_graphs_with_triangles_get_column0_from_shattered_clusters(monkeyp
     from resgame_milp.graphs import as_network
     from resgame_milp.matrix.milp import kcut_bounds, milp_matrix
 
-    off = EngineOptions(use_dp=False, kcut_max_pairs=0, hull=False)  # (the hull is a way in too)
+    off = EngineOptions(
+        use_dp=False, kcut_max_pairs=0, hull=False, kernel_search=False
+    )  # (the hull and the kernel search are ways in too)
     tried = 0
     for seed in range(200):
         g = nx.random_regular_graph(3, 30, seed=seed)
@@ -401,7 +403,9 @@ def test_chain_graphs_column0_exact_without_the_partition_milp():
 
     from resgame_milp.graphs import as_network
 
-    opts = EngineOptions(use_dp=False, kcut_max_pairs=0, hull=False)  # (the hull is a way in too)
+    opts = EngineOptions(
+        use_dp=False, kcut_max_pairs=0, hull=False, kernel_search=False
+    )  # (the hull and the kernel search are ways in too)
     for seed in range(6):
         r = random.Random(seed)
         n = 120

@@ -415,7 +415,9 @@ def test_partition_milp_cap_gives_proven_bounds() -> None:
     """With the partition MILP refused (kcut_max_pairs tiny) and the frontier DP off, column 0
     can stop early: every entry is then an interval that contains the enumerated value, and
     every entry still marked exact is exact with a valid witness."""
-    opts = EngineOptions(use_dp=False, kcut_max_pairs=1, hull=False)  # (the hull would settle some)
+    opts = EngineOptions(
+        use_dp=False, kcut_max_pairs=1, hull=False, kernel_search=False
+    )  # (the hull and the kernel search would settle some)
     bounded = 0
     for net in MIXED[:25]:
         ref = enumerate_matrix(net).values
@@ -448,7 +450,7 @@ def _widths(nets: list[tuple[object, np.ndarray]], switch: str, base: EngineOpti
 
 def _ahead_widths(nets: list[tuple[object, np.ndarray]]) -> dict[bool, int]:
     """:func:`_widths` of the ahead record, the hull off (pauses, not the hull, are tested)."""
-    return _widths(nets, "ahead", EngineOptions(use_dp=False, kcut_max_pairs=1, hull=False))
+    return _widths(nets, "ahead", EngineOptions(use_dp=False, kcut_max_pairs=1, hull=False, kernel_search=False))
 
 
 def test_ahead_bounds_contain_the_values_and_are_narrower() -> None:
@@ -567,7 +569,7 @@ def test_ahead_record_takes_attacks_from_the_hull() -> None:
 def test_ahead_bounds_travel_to_worker_processes() -> None:
     """With --jobs 2 the levels run in worker processes and the ahead record comes back inside the
     level state: the bounds equal the serial run's and the witnesses stay valid."""
-    opts = EngineOptions(use_dp=False, kcut_max_pairs=1, hull=False)
+    opts = EngineOptions(use_dp=False, kcut_max_pairs=1, hull=False, kernel_search=False)
     for net in (tree_with_chords(0), _glued_pieces(2)):
         serial = milp_matrix(net, options=opts)
         assert not serial.is_exact  # the record is in play
@@ -582,7 +584,9 @@ def test_ahead_record_survives_the_cache_and_a_resume_ends_exact(tmp_path) -> No
     from resgame_milp.matrix.milp.levels import check_level_state
 
     net = tree_with_chords(1)
-    first = milp_matrix(net, options=EngineOptions(use_dp=False, kcut_max_pairs=1, hull=False), cache_dir=tmp_path)
+    first = milp_matrix(
+        net, options=EngineOptions(use_dp=False, kcut_max_pairs=1, hull=False, kernel_search=False), cache_dir=tmp_path
+    )
     assert not first.is_exact
     saved = [json.loads(p.read_text())["payload"]["level"] for p in tmp_path.glob("*level0*.json")]
     assert saved and saved[0].get("ahead")
@@ -669,7 +673,7 @@ def test_entries_left_open_without_a_time_limit_say_why() -> None:
     ("size_limit", here column 0's partition MILP under a tiny kcut_max_pairs) or from a solver
     that ends unproven; the game's refusal says which, instead of advising to drop --time-limit."""
     net = load_graph("grid:3x4")
-    opts = EngineOptions(use_dp=False, kcut_max_pairs=10, hull=False)
+    opts = EngineOptions(use_dp=False, kcut_max_pairs=10, hull=False, kernel_search=False)
     res = milp_matrix(net, options=opts)
     ref = enumerate_matrix(net).values
     open_ = (res.status != OPTIMAL) & np.tril(np.ones(res.status.shape, dtype=bool))

@@ -856,6 +856,7 @@ def _solve_column0(
         multistart_splits,
         shattered_sets,
     )
+    from .kernel_search import KernelSearch
     from .reductions import blocks, chain_kernel, peel_leaves
 
     stats = state["stats"]
@@ -891,6 +892,8 @@ def _solve_column0(
     # node-pair variables, and far quicker: options.chain_kernel)
     # (built on first need: most large graphs never reach the MILP)
     kernel_of = functools.cache(lambda: chain_kernel(net.n, net.edges) if options.chain_kernel else None)
+    # the search over the kernel's partitions (kernel_search.py), built on first need
+    searcher = functools.cache(lambda: KernelSearch(net.n, net.edges, kernel_of()))
     # column 0's convex hull (attack_hull.py; n max-flows per slope, leafy:400's core 1.6 s), on
     # first need of a partition MILP: its lines raise kbound, its partitions are exact λ_k
     hull_points: dict[int, np.ndarray] = {}
@@ -984,6 +987,21 @@ def _solve_column0(
                     other = merge_to(eg.u, eg.v, hull_points[min(above)], k)
                 if other is not None:
                     offer(other)
+            if ub > lb and options.kernel_search:  # a local search over the kernel's partitions
+                rem = _remaining(deadline)
+                if rem is None or rem > 0:
+                    cap = time.time() + options.kernel_search_seconds
+                    starts = [split, prev, *(hull_points[j] for j in sorted(hull_points))]
+                    found = searcher().search(
+                        starts, k, lb, options.kernel_search_rounds, seed=k, deadline=min(cap, deadline or cap)
+                    )
+                    searched = stats.setdefault("kernel_search", {"calls": 0, "better": 0, "settled": 0})
+                    searched["calls"] += 1
+                    before = ub
+                    if found is not None:
+                        offer(found)
+                    searched["better"] += ub < before
+                    searched["settled"] += ub <= lb
             labels, cut_value = split, ub  # the best candidate; the MILP below may replace it
             if ub > lb:
                 rem = _remaining(deadline)

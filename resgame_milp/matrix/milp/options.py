@@ -25,6 +25,16 @@ class EngineOptions:
     #: exact λ_k at the hull's points and λ_k ≥ ⌈hull⌉ elsewhere (docs/theory.md, "Column 0's
     #: convex hull").
     hull: bool = True
+    #: Before a partition MILP, a local search over partitions of the chain kernel's nodes, each
+    #: priced exactly (kernel_search.py; docs/theory.md, "Column 0: searching the kernel's
+    #: partitions"): up to ``kernel_search_rounds`` perturbations, at most
+    #: ``kernel_search_seconds``, stopping once it meets the proven lower bound (then no MILP).
+    #: Measured (2026-12-24, the 2-core blocks of leafy:100 and leafy:200): every target the search
+    #: settled took at most 50 descents (0.27 s); where it did not, the hull's bound was below
+    #: λ_k and all rounds were spent for nothing, so the rounds stay few.
+    kernel_search: bool = True
+    kernel_search_rounds: int = 60
+    kernel_search_seconds: float = 1.0
     #: Extra randomised certificates added per integer master round (levels t >= 1).
     extra_certs: int = 8
     #: Graphs with at most this many edges solve each target's integer master by the bitmask
