@@ -126,3 +126,20 @@ def test_kernel_search_on_graphs_with_chains_equals_enumeration_in_whole_matrice
             got = milp_matrix(net, options=opts)
             assert got.is_exact and (got.values == ref.values).all(), net.edges
             validate_matrix(got, require_witnesses=True)
+
+
+def test_kernel_search_options_are_checked():
+    import pytest
+
+    from resgame_milp.errors import InputError
+
+    for bad, rule in (
+        ({"kernel_search_rounds": -1}, "kernel_search_rounds must be an integer >= 0"),
+        ({"kernel_search_rounds": 2.5}, "kernel_search_rounds must be an integer >= 0"),
+        ({"kernel_search_seconds": -0.5}, "kernel_search_seconds must be a number >= 0"),
+        ({"kernel_search_seconds": float("nan")}, "kernel_search_seconds must be a number >= 0"),
+        ({"kernel_search_seconds": "1"}, "kernel_search_seconds must be a number >= 0"),
+    ):
+        with pytest.raises(InputError, match=rule):
+            EngineOptions(**bad)
+    assert EngineOptions(kernel_search_rounds=0, kernel_search_seconds=0).kernel_search_rounds == 0

@@ -143,6 +143,10 @@ class EngineOptions:
             raise InputError(f"column0 must be 'partition' or 'trees', got {self.column0!r}")
         if self.automorphisms not in ("auto", "nauty", "search"):
             raise InputError(f"automorphisms must be 'auto', 'nauty' or 'search', got {self.automorphisms!r}")
+        if not (isinstance(self.kernel_search_rounds, int) and self.kernel_search_rounds >= 0):
+            raise InputError(f"kernel_search_rounds must be an integer >= 0, got {self.kernel_search_rounds!r}")
+        if not (isinstance(self.kernel_search_seconds, int | float) and self.kernel_search_seconds >= 0):
+            raise InputError(f"kernel_search_seconds must be a number >= 0, got {self.kernel_search_seconds!r}")
 
     @classmethod
     def with_changes(cls, **changes: Any) -> EngineOptions:
