@@ -19,8 +19,8 @@ import platform
 import time
 
 import networkx as nx
-import numpy as np
 from bench_blocks import glued  # benchmarks/bench_blocks.py (scripts run from their own directory)
+from bench_hull import open_and_width
 from families import leafy
 
 from resgame_milp.graphs import as_network
@@ -46,10 +46,7 @@ def run(net, options: EngineOptions, limit: float) -> tuple[float, list[int], in
     began = time.perf_counter()
     res = milp_matrix(net, time_limit=limit, options=options)
     seconds = time.perf_counter() - began
-    tri = np.tril(np.ones((net.m + 1, net.m + 1), dtype=bool))
-    lo, up = np.asarray(res.lower), np.asarray(res.upper)
-    alpha0 = list(res.stats["levels"][0]["alpha"])
-    return seconds, alpha0, int(((lo < up) & tri).sum()), int(((up - lo) * tri).sum())
+    return seconds, list(res.stats["levels"][0]["alpha"]), *open_and_width(res)
 
 
 def main() -> None:

@@ -37,10 +37,15 @@ def column0(net, options: EngineOptions, limit: float) -> tuple[float, list[int]
     return time.perf_counter() - t0, list(state["alpha"]), masters
 
 
+def open_and_width(res) -> tuple[int, int]:
+    """The entries m^D ≤ m^A of a matrix result with lower < upper, and their summed width."""
+    tri = np.tril(np.ones(np.shape(res.lower), dtype=bool))
+    lo, up = np.asarray(res.lower), np.asarray(res.upper)
+    return int(((lo < up) & tri).sum()), int(((up - lo) * tri).sum())
+
+
 def matrix(net, options: EngineOptions, limit: float) -> tuple[int, int]:
-    res = milp_matrix(net, time_limit=limit, options=options)
-    tri = np.tril(np.ones((net.m + 1, net.m + 1), dtype=bool))
-    return int(((res.lower < res.upper) & tri).sum()), int(((res.upper - res.lower) * tri).sum())
+    return open_and_width(milp_matrix(net, time_limit=limit, options=options))
 
 
 def _ratio(plain: int, hull: int) -> str:

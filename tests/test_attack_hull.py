@@ -12,13 +12,13 @@ import numpy as np
 import pytest
 
 from resgame_milp.graphs import as_network
-from resgame_milp.matrix.enumeration import enumerate_matrix
 from resgame_milp.matrix.milp import milp_matrix
 from resgame_milp.matrix.milp.attack_hull import attack_hull, attack_value
 from resgame_milp.matrix.milp.levels import new_level_state, solve_level
 from resgame_milp.matrix.milp.options import EngineOptions
 from resgame_milp.matrix.result import validate_matrix
 from tests.conftest import small_networks, tree_with_chords
+from tests.test_column0 import min_kcuts_from_enumeration
 
 
 def ends(net):
@@ -54,9 +54,8 @@ GRAPHS = [as_network(g) for g in structured(3)] + small_networks(2026, 30, max_n
 
 
 def column0(net) -> dict[int, int]:
-    """λ_k for k = 1..n from the enumerated matrix (F2: v(a, 0) = −(components − 1))."""
-    col = enumerate_matrix(net).values[:, 0]
-    return {1: 0, **{k: int(np.flatnonzero(col <= -(k - 1))[0]) for k in range(2, net.n + 1)}}
+    """λ_k for k = 1..n from the enumerated matrix (F2), keyed by k."""
+    return {1: 0, **dict(zip(range(2, net.n + 1), min_kcuts_from_enumeration(net), strict=True))}
 
 
 @pytest.mark.parametrize("net", GRAPHS[:20], ids=lambda n: n.name)

@@ -28,6 +28,7 @@ from resgame_milp.matrix.milp.kcut_bounds import boundary_profile, kcut_lower_bo
 from resgame_milp.matrix.milp.reductions import blocks, peel_leaves
 from resgame_milp.matrix.result import OPTIMAL, from_json, validate_matrix
 from tests.conftest import small_networks, tree_with_chords
+from tests.test_column0 import min_kcuts_from_enumeration
 
 
 def leafy_graph(rng: random.Random) -> nx.Graph:
@@ -313,8 +314,7 @@ def test_blocks_are_solved_smallest_first_so_a_paused_large_block_still_settles_
     state = levels.new_level_state(0)
     levels._by_blocks(net, EdgeGraph(net), 0, state, parts, None, None, solve_part)
     assert calls == [1, 3, 3, 15]
-    ref = enumerate_matrix(net).values[:, 0]
-    alpha0 = [int(np.flatnonzero(ref <= -tau)[0]) for tau in range(1, net.n)]
+    alpha0 = min_kcuts_from_enumeration(net)  # α_0(τ) = λ_{τ+1}, τ = 1..n − 1 (F2)
     # the exact prefix: every split of τ whose Petersen share has α ≤ 7 (its first 3 targets: 3, 5, 7)
     assert len(state["alpha"]) >= 5 and state["alpha"] == alpha0[: len(state["alpha"])]
     for tau, att in enumerate(state["attack"], start=1):
@@ -337,8 +337,7 @@ def test_block_shares_start_every_hard_block_and_resume_them() -> None:
     net = as_network(g)
     parts = blocks(net)
     assert sorted(p.net.m for p in parts) == [6, 15]
-    ref = enumerate_matrix(net).values[:, 0]
-    alpha0 = [int(np.flatnonzero(ref <= -tau)[0]) for tau in range(1, net.n)]
+    alpha0 = min_kcuts_from_enumeration(net)  # α_0(τ) = λ_{τ+1}, τ = 1..n − 1 (F2)
     for shares in (True, False):
         calls: list[tuple[int, float]] = []
         seen: set[int] = set()

@@ -60,27 +60,29 @@ class KernelSearch:
         """The kernel partition of a partition of G's nodes (labels 0..p−1 on the kernel nodes)."""
         return np.unique(np.asarray(labels)[self.nodes], return_inverse=True)[1].astype(np.int64)
 
-    def _allocation(self, klab: np.ndarray, k: int) -> tuple[int, np.ndarray]:
+    def _allocation(self, klab: np.ndarray, k: int, links: bool = True) -> tuple[int, np.ndarray | None]:
         """(price, s): the fewest edges over all uses of the links that give the kernel partition
-        ``klab`` at least k components, and the extra components s_c taken from each link
-        (docs/theory.md, "Column 0: searching the kernel's partitions"). Crossing links are cut
-        anyway, and each further cut on one buys a component for one edge: they go first. A link
-        inside a part buys up to L_c components for L_c + 1 edges, one more than their number:
-        the fewest such links, longest first."""
+        ``klab`` at least k components, and the extra components s_c taken from each link (only
+        with ``links``: the search needs the price alone) (docs/theory.md, "Column 0: searching
+        the kernel's partitions"). Crossing links are cut anyway, and each further cut on one
+        buys a component for one edge: they go first. A link inside a part buys up to L_c
+        components for L_c + 1 edges, one more than their number: the fewest such links,
+        longest first."""
         cross = klab[self.a] != klab[self.b]
         parts = int(klab.max()) + 1 if klab.size else 0
         want = max(0, k - parts)
-        s = np.zeros(self.a.size, dtype=np.int64)
+        s = np.zeros(self.a.size, dtype=np.int64) if links else None
         price = int(cross.sum()) + want
         if want == 0:
             return price, s
         cap = np.where(cross, self.inner, 0)
-        room = np.cumsum(cap)
-        if room.size and room[-1] >= want:
-            s[:] = np.clip(want - (room - cap), 0, cap)  # fill the crossing links in index order
+        total = int(cap.sum())
+        if total >= want:
+            if s is not None:  # fill the crossing links in index order
+                room = np.cumsum(cap)
+                s[:] = np.clip(want - (room - cap), 0, cap)
             return price, s
-        s[:] = cap
-        left = want - (int(room[-1]) if room.size else 0)
+        left = want - total
         inside = np.flatnonzero(~cross & (self.inner > 0))
         inside = inside[np.argsort(-self.inner[inside], kind="stable")]
         got = np.cumsum(self.inner[inside])
@@ -88,23 +90,25 @@ class KernelSearch:
             # less the fewer are missing, so that the search can climb towards k components
             return INFEASIBLE + left - (int(got[-1]) if got.size else 0), s
         used = int(np.searchsorted(got, left)) + 1  # the fewest longest links that cover the rest
-        take = inside[:used]
-        s[take] = self.inner[take]
-        s[take[-1]] -= int(got[used - 1]) - left  # the last one only as far as needed
+        if s is not None:
+            s[:] = cap
+            take = inside[:used]
+            s[take] = self.inner[take]
+            s[take[-1]] -= int(got[used - 1]) - left  # the last one only as far as needed
         return price + used, s
 
     def cost(self, klab: np.ndarray, k: int) -> int:
         """The fewest edges whose removal leaves at least k components with the kernel nodes
         split as ``klab`` or finer (at least INFEASIBLE, plus the components still missing, when
         the links cannot make up the difference)."""
-        return self._allocation(klab, k)[0]
+        return self._allocation(klab, k, links=False)[0]
 
     def expand(self, klab: np.ndarray, k: int) -> np.ndarray:
         """A partition of G's nodes with the price of ``klab`` as its cut and at least k parts:
         on each link with s_c extra components its first s_c inner nodes (from its first end)
         are parts of their own, the others join the part of its second end."""
         price, s = self._allocation(klab, k)
-        if price >= INFEASIBLE:
+        if price >= INFEASIBLE or s is None:
             raise ValueError(f"no use of the links gives {k} components")
         labels = np.full(self.n, -1, dtype=np.int64)
         labels[self.nodes] = klab

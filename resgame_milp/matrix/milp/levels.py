@@ -1225,17 +1225,20 @@ def _by_blocks(
     turns = ("share", "rest") if deadline is not None and shares else ("rest",)
     try:
         for turn in turns:
-            for pos, i in enumerate(order):
+            # the unfinished blocks from here on, this one included (a block's turn changes no
+            # other block's state, so passing one takes one off)
+            waiting = sum(not sub["done"] for sub in subs)
+            for i in order:
                 if subs[i]["done"]:
                     continue
                 rem = _remaining(deadline)
                 if rem is not None and rem <= 0:
                     break
                 until = deadline
-                waiting = sum(1 for j in order[pos:] if not subs[j]["done"])
                 if turn == "share" and rem is not None and waiting > 1:
                     until = time.time() + rem / waiting
                 solve_part(parts[i], subs[i], progress, until)
+                waiting -= 1
                 # G's prefix (a convolution over all blocks, O(n²)) at most once a second:
                 # hundreds of small blocks would otherwise spend their time merging
                 if time.perf_counter() - merged > 1.0:
