@@ -856,7 +856,7 @@ def cmd_harden(args: argparse.Namespace) -> int:
     import functools
     import time
 
-    from .graphs import _read_edge_list, load_graph, pair_text
+    from .graphs import load_graph, pair_text, read_edge_list_file
     from .harden import harden, profile_columns, protected_for_search
     from .matrix import lambda_hat_matrix
     from .scenarios import load_scenario
@@ -871,7 +871,7 @@ def cmd_harden(args: argparse.Namespace) -> int:
         path = Path(args.candidates)
         if not path.is_file():
             raise InputError(f"--candidates: file {args.candidates!r} does not exist")
-        cands = _read_edge_list(path)
+        cands = read_edge_list_file(path, "--candidates")
     deadline = None if args.time_limit is None else time.time() + args.time_limit
 
     def get(g: Any) -> Any:  # every matrix of the search shares the one --time-limit

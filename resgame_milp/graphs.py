@@ -29,6 +29,7 @@ from __future__ import annotations
 import ast
 import csv
 import hashlib
+import io
 import json
 import math
 import shlex
@@ -346,13 +347,12 @@ def named_graph(spec: str) -> nx.Graph:
     raise GraphError(f"unknown graph {spec!r}; named graphs are: {NAMED_GRAPHS_HELP}, or a file path")
 
 
-def _read_text(path: Path) -> str:
+def _read_text(path: Path, data: bytes) -> str:
+    """The file's contents ``data`` (read once by :func:`load_graph`) as UTF-8 text."""
     try:
-        return path.read_bytes().decode("utf-8")
+        return data.decode("utf-8")
     except UnicodeDecodeError as exc:
         raise GraphError(f"graph file {str(path)!r} is not UTF-8 text (byte {exc.start})") from None
-    except OSError as exc:
-        raise GraphError(f"graph file {str(path)!r} cannot be read: {exc.strerror or exc}") from None
 
 
 def _is_number(text: str) -> bool:
@@ -392,7 +392,17 @@ def _header(parts: list[str]) -> tuple[int, int] | None:
     return None
 
 
-def _read_edge_list(path: Path) -> list[tuple[Any, Any]]:
+def read_edge_list_file(path: Path, argument: str) -> list[tuple[Any, Any]]:
+    """The node pairs of an edge-list file (as :func:`_read_edge_list`), such as ``harden
+    --candidates``; an unreadable file is an InputError naming ``argument``."""
+    try:
+        data = path.read_bytes()
+    except OSError as exc:
+        raise InputError(f"{argument}: file {str(path)!r} cannot be read: {exc.strerror or exc}") from None
+    return _read_edge_list(path, data)
+
+
+def _read_edge_list(path: Path, data: bytes) -> list[tuple[Any, Any]]:
     """Edge list: one edge per line, two node names separated by spaces, tabs or a comma.
 
     Node names are strings exactly as written ("01" and "1" are two nodes); a name with spaces,
@@ -408,7 +418,7 @@ def _read_edge_list(path: Path) -> list[tuple[Any, Any]]:
     columns: tuple[int, int, int] | None = None  # (source, target, fields) of a table
     comma = False
     where = f"graph file {str(path)!r}"
-    for lineno, raw in enumerate(_read_text(path).splitlines(), start=1):
+    for lineno, raw in enumerate(_read_text(path, data).splitlines(), start=1):
         if columns is not None and comma:
             if not raw.strip() or raw.lstrip().startswith("#"):
                 continue
@@ -437,10 +447,10 @@ def _read_edge_list(path: Path) -> list[tuple[Any, Any]]:
             continue
         elif len(parts) > 2 and parts[2].startswith("{"):
             try:
-                data = ast.literal_eval(raw[raw.index("{") :].strip())
+                attrs = ast.literal_eval(raw[raw.index("{") :].strip())
             except (ValueError, SyntaxError, MemoryError, RecursionError):
-                data = None
-            if not isinstance(data, dict):
+                attrs = None
+            if not isinstance(attrs, dict):
                 raise GraphError(
                     f"{where} line {lineno}: the third field must be a dict of edge data, as networkx writes it, in {raw!r}"
                 )
@@ -467,12 +477,12 @@ def _read_edge_list(path: Path) -> list[tuple[Any, Any]]:
     return edges
 
 
-def _read_adjlist(path: Path) -> nx.Graph:
+def _read_adjlist(path: Path, data: bytes) -> nx.Graph:
     """Adjacency list (``.adjlist``, as networkx's ``write_adjlist``): a node, then its neighbours,
     on each line; ``#`` starts a comment. An edge written twice is a parallel edge (rejected, as
     in edge lists), and a node alone on its line is kept, so a graph with it is not connected."""
     g = nx.Graph()
-    for lineno, raw in enumerate(_read_text(path).splitlines(), start=1):
+    for lineno, raw in enumerate(_read_text(path, data).splitlines(), start=1):
         parts = raw.split("#", 1)[0].split()
         if not parts:
             continue
@@ -486,20 +496,20 @@ def _read_adjlist(path: Path) -> nx.Graph:
     return g
 
 
-def _node_link(path: Path) -> nx.Graph:
+def _node_link(path: Path, data: bytes) -> nx.Graph:
     """Node-link JSON, with every node id checked before networkx could merge equal ones."""
     try:
-        data = json.loads(_read_text(path))
+        doc = json.loads(_read_text(path, data))
     except (ValueError, RecursionError) as exc:
         raise GraphError(f"graph file {str(path)!r} is not valid JSON: {type(exc).__name__}") from None
     where = f"graph file {str(path)!r}"
-    if not isinstance(data, dict) or not isinstance(data.get("nodes"), list):
+    if not isinstance(doc, dict) or not isinstance(doc.get("nodes"), list):
         raise GraphError(f"{where}: node-link JSON needs a 'nodes' list")
-    key = "links" if "links" in data else "edges"
-    if not isinstance(data.get(key), list):
+    key = "links" if "links" in doc else "edges"
+    if not isinstance(doc.get(key), list):
         raise GraphError(f"{where}: node-link JSON needs a 'links' (or 'edges') list")
     ids: list[Any] = []
-    for node in data["nodes"]:
+    for node in doc["nodes"]:
         if not isinstance(node, dict) or "id" not in node:
             raise GraphError(f"{where}: every node needs an 'id'")
         x = node["id"]
@@ -509,24 +519,24 @@ def _node_link(path: Path) -> nx.Graph:
     if len(set(ids)) != len(ids):
         raise GraphError(f"{where}: node ids must be distinct")
     known = set(ids)
-    for link in data[key]:
+    for link in doc[key]:
         if not isinstance(link, dict) or link.get("source") not in known or link.get("target") not in known:
             raise GraphError(f"{where}: every link needs a 'source' and a 'target' among the node ids")
         for end in ("source", "target"):
             if isinstance(link[end], bool):
                 raise GraphError(f"{where}: link ends must not be booleans")
-    return nx.node_link_graph(data, edges=key)
+    return nx.node_link_graph(doc, edges=key)
 
 
-def _gml(path: Path) -> nx.Graph:
+def _gml(path: Path, data: bytes) -> nx.Graph:
     """GML, its nodes named by their ``label``; by their ``id`` when some label is missing or
     repeated (as in many Internet Topology Zoo files), with a warning on stderr."""
     try:
-        return nx.read_gml(path, label="label")
+        return nx.read_gml(io.BytesIO(data), label="label")
     except nx.NetworkXError as exc:
         if "label" not in str(exc):
             raise
-        g = nx.read_gml(path, label="id")
+        g = nx.read_gml(io.BytesIO(data), label="id")
         _tell_once(path, "warning", f"{exc}; nodes are named by their GML ids")
         return g
 
@@ -549,14 +559,16 @@ def load_graph(spec: str | Path | nx.Graph | Network) -> Network:
             raise GraphError(f"graph file {text!r} is larger than {MAX_FILE_BYTES:,} bytes (the limit)")
         # a scenario, its x0 draw and the command each load the same file: parse it once (keyed by
         # its contents, so an edited file is read again; a Network is immutable, so sharing is safe)
+        # the bytes are read once and parsed from memory, so the key always matches what was parsed
         try:
-            key = (str(path.resolve()), hashlib.sha256(path.read_bytes()).hexdigest())
+            data = path.read_bytes()
+            key = (str(path.resolve()), hashlib.sha256(data).hexdigest())
         except OSError as exc:
             raise GraphError(f"graph file {text!r} could not be read: {type(exc).__name__}: {exc}") from None
         if key not in _LOADED:
             if len(_LOADED) >= 8:
                 _LOADED.pop(next(iter(_LOADED)))
-            _LOADED[key] = _load_file(path, text)
+            _LOADED[key] = _load_file(path, text, data)
         return _LOADED[key]
     if any(ch in text for ch in "/\\") or path.suffix.lower() in {
         ".graphml",
@@ -577,24 +589,24 @@ def load_graph(spec: str | Path | nx.Graph | Network) -> Network:
 _LOADED: dict[tuple[str, str], Network] = {}
 
 
-def _load_file(path: Path, text: str) -> Network:
-    """Parse and validate one graph file (:func:`load_graph`)."""
+def _load_file(path: Path, text: str, data: bytes) -> Network:
+    """Parse and validate one graph file (:func:`load_graph`) from its contents ``data``."""
     suffix = path.suffix.lower()
     try:
         if suffix == ".graphml":
-            g: Any = nx.read_graphml(path)
+            g: Any = nx.read_graphml(io.BytesIO(data))
         elif suffix == ".gml":
-            g = _gml(path)
+            g = _gml(path, data)
         elif suffix == ".json":
-            g = _node_link(path)
+            g = _node_link(path, data)
         elif suffix == ".adjlist":
-            g = _read_adjlist(path)
+            g = _read_adjlist(path, data)
         elif suffix in (".net", ".pajek"):
-            g = nx.read_pajek(path)  # *Edges: a MultiGraph (parallel edges are then rejected)
+            g = nx.read_pajek(io.BytesIO(data))  # *Edges: a MultiGraph (parallel edges are then rejected)
             if g.number_of_edges() == 0:
                 raise GraphError(f"graph file {text!r} has no *Edges or *Arcs lines (not a Pajek network?)")
         else:
-            return as_network(_read_edge_list(path), name=path.name)
+            return as_network(_read_edge_list(path, data), name=path.name)
     except GraphError:
         raise
     except Exception as exc:  # parser errors of networkx/json/xml

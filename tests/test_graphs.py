@@ -66,7 +66,7 @@ def test_a_file_is_parsed_once_until_it_changes(tmp_path, monkeypatch):
 
     calls = []
     real = graphs._load_file
-    monkeypatch.setattr(graphs, "_load_file", lambda path, text: calls.append(path) or real(path, text))
+    monkeypatch.setattr(graphs, "_load_file", lambda path, text, data: calls.append(path) or real(path, text, data))
     f = tmp_path / "g.txt"
     f.write_text("a b\nb c\nc a\n")
     first = load_graph(f)
@@ -75,6 +75,46 @@ def test_a_file_is_parsed_once_until_it_changes(tmp_path, monkeypatch):
     second = load_graph(f)
     assert len(calls) == 2 and second.m == 3 and sorted(second.edge_labels()) == [("a", "b"), ("b", "c"), ("c", "d")]
     assert second.key != first.key
+
+
+def test_a_graph_file_is_read_once_per_load(tmp_path, monkeypatch):
+    """load_graph hashes and parses the same bytes: one read of the file per load, so a file
+    edited between the hash and the parse cannot be cached under the old contents' key."""
+    import pathlib
+
+    reads = []
+    real = pathlib.Path.read_bytes
+    monkeypatch.setattr(pathlib.Path, "read_bytes", lambda self: reads.append(self.name) or real(self))
+    for name, write in (
+        ("r.txt", lambda f: f.write_text("a b\nb c\nc a\n")),
+        ("r.gml", lambda f: nx.write_gml(nx.cycle_graph(4), f)),
+        ("r.graphml", lambda f: nx.write_graphml(nx.cycle_graph(5), f)),
+        ("r.net", lambda f: nx.write_pajek(nx.cycle_graph(6), f)),
+    ):
+        f = tmp_path / name
+        write(f)
+        reads.clear()
+        net = load_graph(f)
+        assert reads == [name], (name, reads)
+        assert net.m == {"r.txt": 3, "r.gml": 4, "r.graphml": 5, "r.net": 6}[name]
+
+
+def test_an_unreadable_candidates_file_names_its_argument(tmp_path, monkeypatch):
+    import pathlib
+
+    from resgame_milp.errors import InputError
+    from resgame_milp.graphs import read_edge_list_file
+
+    f = tmp_path / "cands.txt"
+    f.write_text("1 2\n2 3\n")
+    assert read_edge_list_file(f, "--candidates") == [("1", "2"), ("2", "3")]
+
+    def refuse(self):
+        raise PermissionError(13, "Permission denied")
+
+    monkeypatch.setattr(pathlib.Path, "read_bytes", refuse)
+    with pytest.raises(InputError, match="--candidates: file .*cands.txt' cannot be read: Permission denied"):
+        read_edge_list_file(f, "--candidates")
 
 
 def test_gml_with_repeated_or_missing_labels_is_read_by_ids(tmp_path, capsys):
