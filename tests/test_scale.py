@@ -57,6 +57,9 @@ def leafy_graph(rng: random.Random) -> nx.Graph:
 
 LEAFY = [as_network(leafy_graph(random.Random(9000 + i)), name=f"leafy-{i}") for i in range(40)]
 MIXED = small_networks(901, 60, max_nodes=7, max_edges=11)
+#: Column 0 that can pause without a time limit: the partition MILP refused (one node pair) and
+#: the frontier DP off, and neither the hull nor the kernel search, which would settle some targets
+PARTITION_MILP_REFUSED = EngineOptions(use_dp=False, kcut_max_pairs=1, hull=False, kernel_search=False)
 
 
 @pytest.mark.parametrize("k", [0, 1, 2, 4])
@@ -414,9 +417,7 @@ def test_partition_milp_cap_gives_proven_bounds() -> None:
     """With the partition MILP refused (kcut_max_pairs tiny) and the frontier DP off, column 0
     can stop early: every entry is then an interval that contains the enumerated value, and
     every entry still marked exact is exact with a valid witness."""
-    opts = EngineOptions(
-        use_dp=False, kcut_max_pairs=1, hull=False, kernel_search=False
-    )  # (the hull and the kernel search would settle some)
+    opts = PARTITION_MILP_REFUSED
     bounded = 0
     for net in MIXED[:25]:
         ref = enumerate_matrix(net).values
@@ -449,7 +450,7 @@ def _widths(nets: list[tuple[object, np.ndarray]], switch: str, base: EngineOpti
 
 def _ahead_widths(nets: list[tuple[object, np.ndarray]]) -> dict[bool, int]:
     """:func:`_widths` of the ahead record, the hull off (pauses, not the hull, are tested)."""
-    return _widths(nets, "ahead", EngineOptions(use_dp=False, kcut_max_pairs=1, hull=False, kernel_search=False))
+    return _widths(nets, "ahead", PARTITION_MILP_REFUSED)
 
 
 def test_ahead_bounds_contain_the_values_and_are_narrower() -> None:
@@ -568,7 +569,7 @@ def test_ahead_record_takes_attacks_from_the_hull() -> None:
 def test_ahead_bounds_travel_to_worker_processes() -> None:
     """With --jobs 2 the levels run in worker processes and the ahead record comes back inside the
     level state: the bounds equal the serial run's and the witnesses stay valid."""
-    opts = EngineOptions(use_dp=False, kcut_max_pairs=1, hull=False, kernel_search=False)
+    opts = PARTITION_MILP_REFUSED
     for net in (tree_with_chords(0), _glued_pieces(2)):
         serial = milp_matrix(net, options=opts)
         assert not serial.is_exact  # the record is in play
@@ -583,9 +584,7 @@ def test_ahead_record_survives_the_cache_and_a_resume_ends_exact(tmp_path) -> No
     from resgame_milp.matrix.milp.levels import check_level_state
 
     net = tree_with_chords(1)
-    first = milp_matrix(
-        net, options=EngineOptions(use_dp=False, kcut_max_pairs=1, hull=False, kernel_search=False), cache_dir=tmp_path
-    )
+    first = milp_matrix(net, options=PARTITION_MILP_REFUSED, cache_dir=tmp_path)
     assert not first.is_exact
     saved = [json.loads(p.read_text())["payload"]["level"] for p in tmp_path.glob("*level0*.json")]
     assert saved and saved[0].get("ahead")
