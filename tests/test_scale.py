@@ -273,13 +273,16 @@ def test_block_reduction_under_a_time_limit_and_resumed(tmp_path) -> None:
     net = as_network(g)
     full = milp_matrix(net)
     assert full.is_exact and all(level["blocks"] == 12 for level in full.stats["levels"][1:])
-    # where a short limit falls depends on the machine's load: under load level 1 may not reach
-    # its blocks in 0.3 s, so the limit doubles until it does (each try with a fresh cache)
-    for attempt in range(6):
+    # where a short limit falls depends on the machine's load: level 1 reaches its blocks after
+    # about 0.1 s here and is done about 0.13 s later, and the witnesses may still finish the
+    # matrix within their 1 s past the limit. So the limit grows by 1.4 (less than the ratio of
+    # the window's end to its start) until a run pauses inside level 1's blocks and is not exact
+    # (each try with a fresh cache); a doubling limit once jumped past the window under load
+    for attempt in range(14):
         cache = tmp_path / f"cache{attempt}"
-        part = lambda_hat_matrix(net, method="milp", time_limit=0.3 * 2**attempt, cache_dir=cache)
+        part = lambda_hat_matrix(net, method="milp", time_limit=0.1 * 1.4**attempt, cache_dir=cache)
         saved = cache_module.load(cache, net, kind="level1")
-        if saved is not None and "blocks" in saved["level"]:
+        if saved is not None and "blocks" in saved["level"] and not part.is_exact:
             break
     lo, up = np.asarray(part.lower), np.asarray(part.upper)
     # unfinished, whatever the pause point (a late pause can leave every interval closed but the
