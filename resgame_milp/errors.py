@@ -32,3 +32,9 @@ class OutputError(ResgameError):
 
 class SchedulerError(ResgameError):
     """The Dask scheduler given with --scheduler is malformed or cannot be reached."""
+
+
+def os_reason(exc: OSError) -> str:
+    """The reason an operating-system call failed, as the messages of every layer word it
+    ("Permission denied", "Is a directory"), without the errno and path that ``str`` adds."""
+    return exc.strerror or str(exc)

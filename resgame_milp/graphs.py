@@ -43,7 +43,7 @@ from typing import Any
 import networkx as nx
 import numpy as np
 
-from .errors import GraphError, InputError
+from .errors import GraphError, InputError, os_reason
 
 #: The graph of the paper's Fig. 1: edges e12, e13, e23, e34, e14.
 PAPER_FIG1_EDGES: tuple[tuple[int, int], ...] = ((1, 2), (1, 3), (2, 3), (3, 4), (1, 4))
@@ -398,7 +398,7 @@ def read_edge_list_file(path: Path, argument: str) -> list[tuple[Any, Any]]:
     try:
         data = path.read_bytes()
     except OSError as exc:
-        raise InputError(f"{argument}: file {str(path)!r} cannot be read: {exc.strerror or exc}") from None
+        raise InputError(f"{argument}: file {str(path)!r} cannot be read: {os_reason(exc)}") from None
     return _read_edge_list(path, data)
 
 
@@ -564,7 +564,7 @@ def load_graph(spec: str | Path | nx.Graph | Network) -> Network:
             data = path.read_bytes()
             key = (str(path.resolve()), hashlib.sha256(data).hexdigest())
         except OSError as exc:
-            raise GraphError(f"graph file {text!r} could not be read: {type(exc).__name__}: {exc}") from None
+            raise GraphError(f"graph file {text!r} cannot be read: {os_reason(exc)}") from None
         if key not in _LOADED:
             if len(_LOADED) >= 8:
                 _LOADED.pop(next(iter(_LOADED)))
@@ -610,7 +610,7 @@ def _load_file(path: Path, text: str, data: bytes) -> Network:
     except GraphError:
         raise
     except Exception as exc:  # parser errors of networkx/json/xml
-        raise GraphError(f"graph file {text!r} could not be read: {type(exc).__name__}: {exc}") from None
+        raise GraphError(f"graph file {text!r} cannot be read: {os_reason(exc)}") from None
     _check_size(text, g.number_of_nodes(), g.number_of_edges())
     return as_network(g, name=path.name)
 

@@ -30,7 +30,7 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
-from .errors import OutputError
+from .errors import OutputError, os_reason
 
 #: The file that marks a directory as written by ``resgame reproduce``.
 MARKER = ".resgame-results.json"
@@ -39,17 +39,13 @@ _PARTIAL = ".resgame-partial-"
 _OLD = ".resgame-old-"
 
 
-def _os_reason(exc: OSError) -> str:
-    return exc.strerror or str(exc)
-
-
 def _probe_directory(directory: Path, option: str) -> None:
     """Create and remove a file in ``directory``: the only reliable writability test (root
     ignores permission bits; a read-only file system does not)."""
     try:
         fd, name = tempfile.mkstemp(prefix=f"{_TMP_PREFIX}probe-", dir=directory)
     except OSError as exc:
-        raise OutputError(f"{option}: cannot write in directory {str(directory)!r}: {_os_reason(exc)}") from None
+        raise OutputError(f"{option}: cannot write in directory {str(directory)!r}: {os_reason(exc)}") from None
     os.close(fd)
     with contextlib.suppress(OSError):
         os.unlink(name)
@@ -65,7 +61,7 @@ def check_output_file(path: str | os.PathLike[str], option: str) -> Path:
         real = Path(os.path.realpath(p))
         st = os.stat(real) if real.exists() else None
     except OSError as exc:
-        raise OutputError(f"{option}: cannot use {text!r}: {_os_reason(exc)}") from None
+        raise OutputError(f"{option}: cannot use {text!r}: {os_reason(exc)}") from None
     if p.is_symlink() and st is None:
         raise OutputError(f"{option}: {text!r} is a symbolic link to a missing file")
     if st is not None:
@@ -96,7 +92,7 @@ def write_atomic(path: Path, write: Callable[[Path], None], option: str = "outpu
         os.chmod(tmp, _mode_for(target))
         os.replace(tmp, target)
     except OSError as exc:
-        raise OutputError(f"{option}: could not write {str(path)!r}: {_os_reason(exc)}") from None
+        raise OutputError(f"{option}: could not write {str(path)!r}: {os_reason(exc)}") from None
     finally:
         with contextlib.suppress(OSError):
             os.unlink(tmp)
@@ -171,7 +167,7 @@ def staged_results_dir(out: Path, force: bool, meta: dict[str, Any], option: str
     try:
         stage.mkdir()
     except OSError as exc:
-        raise OutputError(f"{option}: cannot create {str(stage)!r}: {_os_reason(exc)}") from None
+        raise OutputError(f"{option}: cannot create {str(stage)!r}: {os_reason(exc)}") from None
     try:
         yield stage
         (stage / MARKER).write_text(json.dumps({**meta, "written": time.strftime("%Y-%m-%dT%H:%M:%S")}))
@@ -190,7 +186,7 @@ def staged_results_dir(out: Path, force: bool, meta: dict[str, Any], option: str
     except OSError as exc:
         code = errno.errorcode.get(exc.errno or 0, "")
         raise OutputError(
-            f"{option}: could not write the results into {str(out)!r}: {_os_reason(exc)}{f' ({code})' if code else ''}"
+            f"{option}: could not write the results into {str(out)!r}: {os_reason(exc)}{f' ({code})' if code else ''}"
         ) from None
     finally:
         shutil.rmtree(stage, ignore_errors=True)

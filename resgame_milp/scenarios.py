@@ -45,7 +45,7 @@ from typing import Any
 import numpy as np
 
 from .energy import PlayerParams
-from .errors import InputError
+from .errors import InputError, os_reason
 
 MODELS_DIR = Path(__file__).resolve().parent.parent / "models"
 _TOP_KEYS = {"name", "description", "graph", "epsilon", "x0", "horizon", "attacker", "defender", "weights"}
@@ -190,7 +190,7 @@ def load_scenario(spec: str | Path) -> Scenario:
     except UnicodeDecodeError as exc:
         raise InputError(f"{where}: not UTF-8 text (byte {exc.start})") from None
     except OSError as exc:
-        raise InputError(f"{where}: cannot be read: {exc.strerror or exc}") from None
+        raise InputError(f"{where}: cannot be read: {os_reason(exc)}") from None
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

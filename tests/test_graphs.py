@@ -255,3 +255,40 @@ def test_edge_list_and_adjacency_list_errors(tmp_path, name, text, match):
     (tmp_path / name).write_text(text)
     with pytest.raises(GraphError, match=match):
         load_graph(tmp_path / name)
+
+
+def test_every_loader_words_an_unreadable_file_the_same_way(tmp_path, monkeypatch):
+    """Graph, scenario, matrix and candidates files: '<what> cannot be read: <reason>', the
+    reason without errno or path, and bytes that are not UTF-8 named as such."""
+    import pathlib
+
+    from resgame_milp.errors import InputError
+    from resgame_milp.graphs import load_graph
+    from resgame_milp.matrix import load_matrix_file
+    from resgame_milp.scenarios import load_scenario
+
+    graph = tmp_path / "g.txt"
+    graph.write_text("1 2\n2 3\n3 1\n")
+    scenario = tmp_path / "s.toml"
+    scenario.write_text("[graph]\nspec = 'paper-fig1'\n")
+    matrix = tmp_path / "m.json"
+    matrix.write_text("{}")
+    loaders = [
+        (lambda: load_graph(str(graph)), "graph file .*g.txt' cannot be read: Permission denied$"),
+        (lambda: load_scenario(scenario), "scenario s.toml: cannot be read: Permission denied$"),
+        (lambda: load_matrix_file(matrix), "matrix file .*m.json' cannot be read: Permission denied$"),
+    ]
+
+    def refuse(self):
+        raise PermissionError(13, "Permission denied")
+
+    with monkeypatch.context() as patch:
+        patch.setattr(pathlib.Path, "read_bytes", refuse)
+        for load, message in loaders:
+            with pytest.raises(InputError, match=message):
+                load()
+    for path in (graph, scenario, matrix):
+        path.write_bytes(b"\xff\xfe 1 2\n")
+    for load, _ in loaders:
+        with pytest.raises(InputError, match=r"not UTF-8 text \(byte 0\)"):
+            load()

@@ -18,6 +18,7 @@ from __future__ import annotations
 import random
 import time
 from collections.abc import Sequence
+from typing import Literal
 
 import numpy as np
 
@@ -33,8 +34,11 @@ class KernelSearch:
     components. A graph without a kernel (no degree-2 node, a cycle, or a pendant node) is its
     own kernel: every node a kernel node, every edge a link without inner nodes."""
 
-    def __init__(self, n: int, edges: Sequence[tuple[int, int]], kernel: ChainKernel | None = None):
-        ker = kernel if kernel is not None else chain_kernel(n, edges)
+    def __init__(
+        self, n: int, edges: Sequence[tuple[int, int]], kernel: ChainKernel | None | Literal["compute"] = "compute"
+    ):
+        # ``kernel``: the graph's chain_kernel when the caller has it (None: it has none)
+        ker = chain_kernel(n, edges) if isinstance(kernel, str) else kernel
         if ker is None:
             ker = ChainKernel(
                 tuple(range(n)),

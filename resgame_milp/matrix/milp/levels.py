@@ -891,9 +891,10 @@ def _solve_column0(
     # the partition MILP runs on the chain kernel when there are degree-2 nodes (exact; fewer
     # node-pair variables, and far quicker: options.chain_kernel)
     # (built on first need: most large graphs never reach the MILP)
-    kernel_of = functools.cache(lambda: chain_kernel(net.n, net.edges) if options.chain_kernel else None)
+    graph_kernel = functools.cache(lambda: chain_kernel(net.n, net.edges))  # None: no degree-2 chains
+    kernel_of = (lambda: graph_kernel()) if options.chain_kernel else (lambda: None)
     # the search over the kernel's partitions (kernel_search.py), built on first need
-    searcher = functools.cache(lambda: KernelSearch(net.n, net.edges, kernel_of()))
+    searcher = functools.cache(lambda: KernelSearch(net.n, net.edges, graph_kernel()))
     # column 0's convex hull (attack_hull.py; n max-flows per slope, leafy:400's core 1.6 s), on
     # first need of a partition MILP: its lines raise kbound, its partitions are exact λ_k
     hull_points: dict[int, np.ndarray] = {}
