@@ -96,18 +96,23 @@ def _print_json(doc: Any) -> None:
     print(json.dumps(doc, allow_nan=False))
 
 
-def _positive(name: str, hi: float = 1e9):  # argparse type factory naming the option in its message
+def _positive(name: str, hi: float = 1e9):
+    """An argparse type for a positive number up to ``hi``. argparse puts "argument NAME:" before
+    the message, so the message states the rule only ("argument --beta-a: must be > 0, got -1");
+    ``name`` labels the converter in argparse's own "invalid ... value" fallback."""
+
     def conv(text: str) -> float:
         try:
             v = float(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
+            raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
         if not math.isfinite(v) or v <= 0:
-            raise argparse.ArgumentTypeError(f"{name} must be > 0, got {text}")
+            raise argparse.ArgumentTypeError(f"must be > 0, got {text}")
         if v > hi:
-            raise argparse.ArgumentTypeError(f"{name} must be at most {hi:g}, got {text}")
+            raise argparse.ArgumentTypeError(f"must be at most {hi:g}, got {text}")
         return v
 
+    conv.__name__ = name
     return conv
 
 

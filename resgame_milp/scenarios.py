@@ -160,8 +160,9 @@ def _initial_state(where: str, x0: Any, graph: str) -> list[float]:
 
         return uniform_state(load_graph(graph).n, low, high, seed)
     if not isinstance(x0, list) or not x0:
+        got = "an empty array" if x0 == [] else _toml_type(x0)
         raise InputError(
-            f"{where}: x0 must be a non-empty array of numbers or a table {{ seed, low, high }}, got {_toml_type(x0)}"
+            f"{where}: x0 must be a non-empty array of numbers or a table {{ seed, low, high }}, got {got}"
         )
     x0v = [_number(where, f"x0[{i}]", v) for i, v in enumerate(x0)]
     big = next((i for i, v in enumerate(x0v) if abs(v) > MAX_STATE), None)

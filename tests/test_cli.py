@@ -113,7 +113,7 @@ def test_argparse_errors_exit_2(capsys):
     with pytest.raises(SystemExit) as exc:
         main(["game", "paper-fig1", "--beta-a", "-1"])
     assert exc.value.code == 2
-    assert "--beta-a must be > 0" in capsys.readouterr().err
+    assert "argument --beta-a: must be > 0, got -1" in capsys.readouterr().err
 
 
 def test_argparse_errors_name_the_command_once(capsys):

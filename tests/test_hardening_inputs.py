@@ -124,7 +124,7 @@ def test_argparse_errors_are_one_line(capsys):
         (["matrix"], "the following arguments are required: graph"),
         (["matrix", "petersen", "--format", "xml"], "invalid choice: 'xml'"),
         (["nonsense"], "invalid choice: 'nonsense'"),
-        (["game", "paper-fig1", "--beta-a", "-1"], "--beta-a must be > 0"),
+        (["game", "paper-fig1", "--beta-a", "-1"], "argument --beta-a: must be > 0, got -1"),
     ]:
         code, out, err = run(argv, capsys)
         assert_one_line_error(code, out, err, match)

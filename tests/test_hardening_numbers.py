@@ -63,6 +63,7 @@ def _toml(**changes) -> str:
         ({"x0": "{ seed = true }"}, "x0.seed must be an integer"),
         ({"x0": "{ high = 1e308 }"}, "x0 needs -1e+12 <= low < high <= 1e+12"),
         ({"x0": '"random"'}, "x0 must be a non-empty array of numbers or a table { seed, low, high }, got a string"),
+        ({"x0": "[]"}, "x0 must be a non-empty array of numbers or a table { seed, low, high }, got an empty array"),
     ],
 )
 def test_scenario_values_are_checked_with_the_key_named(changes, match, tmp_path, capsys):
