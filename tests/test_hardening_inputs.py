@@ -28,8 +28,19 @@ def _edit(doc, fn):
 @pytest.mark.parametrize(
     "edit,match",
     [
-        (lambda d: d["lower"][3].__setitem__(1, 99) or d["upper"][3].__setitem__(1, 99), "outside [-(n-1), λ]"),
-        (lambda d: d["lower"][4].__setitem__(2, 0) or d["upper"][4].__setitem__(2, 0), "witness at (4,2) gives"),
+        # an entry edited consistently in 'lower', 'upper' and 'matrix': the values are checked
+        (lambda d: [d[k][3].__setitem__(1, 99) for k in ("lower", "upper", "matrix")], "outside [-(n-1), λ]"),
+        (lambda d: [d[k][4].__setitem__(2, 0) for k in ("lower", "upper", "matrix")], "witness at (4,2) gives"),
+        # ... edited in one place only: the document contradicts itself
+        (lambda d: d["matrix"][4].__setitem__(2, 0), "'matrix' (4,2) is 0; it must be 'lower' there, 1"),
+        (lambda d: d["matrix"][1].__setitem__(3, 5), "'matrix' (1,3) is 5; it must be 0 above the diagonal"),
+        (lambda d: d["joint_value"][4].__setitem__(2, 2), "joint witness at (4,2) gives λ̂ = 1, not 2"),
+        (lambda d: d.__setitem__("exact", False), "'exact' is False, but 'status' makes it True"),
+        (lambda d: d.__setitem__("complete", None), "'complete' is None, but 'status' makes it True"),
+        (lambda d: d["edges"].__setitem__(0, [2, 4]), "'edges' must list the edges of 'graph.edges'"),
+        (lambda d: d["graph"]["nodes"].append(5), "'graph.nodes' must list each endpoint"),
+        (lambda d: d.__setitem__("format", "resgame-sweep"), "'format' must be 'resgame-matrix', got 'resgame-sweep'"),
+        (lambda d: d.__setitem__("version", 3), "'version' must be 2, got 3"),
         (lambda d: d["lower"].pop(), "must be a 6 x 6 list"),
         (lambda d: d["upper"][2].__setitem__(0, -3), "bounds crossed at (2,0)"),
         (lambda d: d["lower"][2].__setitem__(0, 1.5), "entries must be integers"),
@@ -37,6 +48,7 @@ def _edit(doc, fn):
         (lambda d: d["status"][1].__setitem__(0, "great"), "status (1,0) must be one of"),
         (lambda d: d["graph"].__setitem__("edges", [[1, 2], [2, 3]]), "'max_attack' must be an integer in 0..2"),
         (lambda d: d["witnesses"]["attack_sets"][1].append(9), "edge indices in 0..4"),
+        (lambda d: d["witnesses"]["attack_sets"][1].append(d["witnesses"]["attack_sets"][1][0]), "lists an edge twice"),
         (lambda d: d["witnesses"]["attack_index"][2].__setitem__(0, 999), "refers to a set that does not exist"),
         # entry (2,0) pointed at the empty attack: padded, it removes e12 and e13, which leaves G connected
         (lambda d: d["witnesses"]["attack_index"][2].__setitem__(0, 0), "witness at (2,0) gives λ̂ = 1"),
@@ -128,3 +140,54 @@ def test_argparse_errors_are_one_line(capsys):
     ]:
         code, out, err = run(argv, capsys)
         assert_one_line_error(code, out, err, match)
+
+
+def test_matrix_document_without_restated_keys_is_read(saved, tmp_path, capsys):
+    """'format', 'version', 'exact', 'complete', 'matrix', 'edges' and 'graph.nodes' restate the
+    rest; a hand-written document may leave them out and gives the same game."""
+    full = tmp_path / "full.json"
+    full.write_text(json.dumps(saved))
+    code, expected, _ = run(["game", "--matrix", str(full), "--format", "json"], capsys)
+    assert code == 0
+
+    def strip(d):
+        for key in ("format", "version", "exact", "complete", "matrix", "edges"):
+            del d[key]
+        del d["graph"]["nodes"]
+
+    f = tmp_path / "m.json"
+    f.write_text(json.dumps(_edit(saved, strip)))
+    code, out, err = run(["game", "--matrix", str(f), "--format", "json"], capsys)
+    assert code == 0, err
+    assert json.loads(out) == json.loads(expected)
+
+
+def test_full_form_witness_that_contradicts_the_grids_is_refused(tmp_path, capsys):
+    code, out, _ = run(["matrix", "paper-fig1", "--no-cache", "--format", "json", "--witnesses", "full"], capsys)
+    assert code == 0
+    doc = json.loads(out)
+    entry = next(w for w in doc["witnesses"] if (w["m_attack"], w["m_recover"]) == (3, 1))
+    f = tmp_path / "m.json"
+
+    def refused(edit, match):
+        edited = json.loads(json.dumps(doc))
+        edit(next(w for w in edited["witnesses"] if (w["m_attack"], w["m_recover"]) == (3, 1)), edited)
+        f.write_text(json.dumps(edited))
+        code, out, err = run(["game", "--matrix", str(f)], capsys)
+        assert_one_line_error(code, out, err, match)
+
+    assert len(entry["attacked_edges"]) == 3 and len(entry["recovered_edges"]) == 1
+    refused(lambda w, _: w.update(lower=0, upper=0), "witness (3,1) has lower 0, but 'lower' says 1")
+    refused(
+        lambda w, _: w.update(status="time_limit"), "witness (3,1) has status 'time_limit', but 'status' says 'optimal'"
+    )
+    # the full form lists whole sets: no padding, no repeats, the recovery among the attacked edges
+    refused(lambda w, _: w["attacked_edges"].pop(), "witness (3,1) attacked_edges must be 3 distinct edges, got 2")
+    refused(
+        lambda w, _: w["attacked_edges"].__setitem__(2, w["attacked_edges"][0]),
+        "witness (3,1) attacked_edges must be 3 distinct edges, got 3",
+    )
+    refused(
+        lambda w, _: w["recovered_edges"].clear(), "witness (3,1) recovered_edges must be 1 distinct attacked edges"
+    )
+    refused(lambda w, d: d["witnesses"].append(w), "witness (3,1) is listed twice")

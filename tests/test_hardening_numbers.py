@@ -83,12 +83,12 @@ def test_non_utf8_scenario(tmp_path, capsys):
 @pytest.mark.parametrize(
     "argv,match",
     [
-        (["simulate", "paper-fig1-set1", "--horizon", "1e308"], "--horizon must be at most"),
+        (["simulate", "paper-fig1-set1", "--horizon", "1e308"], "argument --horizon: must be at most 1e+09, got 1e308"),
         (["simulate", "paper-fig1-set1", "--horizon", "1e6"], "at most 100000 are simulated"),
         (["game", "paper-fig1", "--gamma-d", "1e-300"], "gamma_D must be in"),
-        (["game", "paper-fig1", "--energy-a", "1e308"], "--energy-a must be at most"),
-        (["game", "paper-fig1", "--beta-a", "nan"], "--beta-a must be > 0"),
-        (["matrix", "petersen", "--time-limit", "inf"], "--time-limit must be > 0"),
+        (["game", "paper-fig1", "--energy-a", "1e308"], "argument --energy-a: must be at most 1e+09, got 1e308"),
+        (["game", "paper-fig1", "--beta-a", "nan"], "argument --beta-a: must be > 0, got nan"),
+        (["matrix", "petersen", "--time-limit", "inf"], "argument --time-limit: must be > 0, got inf"),
     ],
 )
 def test_option_values_are_checked(argv, match, capsys):

@@ -31,6 +31,10 @@ Witness = tuple[int, ...]
 OPTIMAL = "optimal"
 #: JSON witness forms of ``resgame matrix --witnesses``.
 WITNESS_FORMS = ("compact", "full", "none")
+#: The "format" and "version" keys of a matrix document (documents written before compact
+#: witnesses carry neither and are still read).
+FORMAT = "resgame-matrix"
+VERSION = 2
 
 
 #: A rate −λ̂_G(m,0)/m counts as below β^A only when g(m) < β^A m (1 − RATE_MARGIN): near-ties pay.
@@ -348,8 +352,8 @@ class LambdaHatMatrix:
         exact = self.rows_exact
         matrix = [[int(self.lower[a, d]) if d <= a else 0 for d in range(rows)] for a in range(rows)]
         doc: dict[str, Any] = {
-            "format": "resgame-matrix",
-            "version": 2,
+            "format": FORMAT,
+            "version": VERSION,
             "graph": self.network.to_json(),
             "method": self.method,
             "exact": self.is_exact,
@@ -453,7 +457,7 @@ def _only_ints(seq: list[Any]) -> bool:
 
 def _int_grid(data: Any, name: str, size: int) -> np.ndarray:
     if not isinstance(data, list) or len(data) != size or not all(isinstance(r, list) and len(r) == size for r in data):
-        raise InputError(f"matrix document: {name!r} must be a {size} x {size} list of lists (|E| + 1 = {size})")
+        raise InputError(f"matrix document: {name!r} must be a {size} x {size} list of lists (max_attack + 1 = {size})")
     for row in data:
         if not _only_ints(row):
             bad = next(x for x in row if type(x) is not int)
@@ -492,6 +496,8 @@ def _compact_table(data: Any, m: int, rows: int, where: str) -> WitnessTable:
             arr = np.asarray(seq, dtype=np.int64) if isinstance(seq, list) and _only_ints(seq) and seq else None
             if not (isinstance(seq, list) and (not seq or (arr is not None and arr.min() >= 0 and arr.max() < m))):
                 raise InputError(f"matrix document: {where}.{key} entries must be edge indices in 0..{m - 1}")
+            if arr is not None and len(np.unique(arr)) != len(arr):
+                raise InputError(f"matrix document: {where}.{key} has a set that lists an edge twice")
             out.append(np.zeros(0, dtype=np.int32) if arr is None else arr.astype(np.int32))
         sets[key] = out
     refs = []
@@ -522,6 +528,12 @@ def from_json(data: Any) -> LambdaHatMatrix:
 
     if not isinstance(data, dict):
         raise InputError("matrix document must be a JSON object")
+    # documents before version 2 carry neither key; a present one must be ours
+    if data.get("format", FORMAT) != FORMAT:
+        raise InputError(f"matrix document: 'format' must be {FORMAT!r}, got {data.get('format')!r}")
+    version = data.get("version", VERSION)
+    if isinstance(version, bool) or version != VERSION:
+        raise InputError(f"matrix document: 'version' must be {VERSION}, got {version!r}")
     g = data.get("graph")
     if not isinstance(g, dict):
         raise InputError("matrix document: 'graph' must be an object with 'edges'")
@@ -575,6 +587,21 @@ def from_json(data: Any) -> LambdaHatMatrix:
     elif isinstance(raw, list):  # the full form (one object per entry; also earlier versions)
         attack, recovery, j_att, j_rec = {}, {}, {}, {}
         jv = np.zeros((size, size), dtype=np.int64)
+        seen_entries: set[tuple[int, int]] = set()
+
+        def entry_sets(w: dict[str, Any], a: int, d: int, kind: str) -> tuple[Witness, Witness]:
+            # the full form lists each entry's sets whole (the padding rule is the compact form's)
+            where = f"witness ({a},{d}) {kind}"
+            att = idx(w[f"{kind}attacked_edges"], f"{where}attacked_edges")
+            rec = idx(w.get(f"{kind}recovered_edges", []), f"{where}recovered_edges")
+            if len(att) != a or len(set(att)) != a:
+                raise InputError(f"matrix document: {where}attacked_edges must be {a} distinct edges, got {len(att)}")
+            if len(rec) != d or len(set(rec)) != d or not set(rec) <= set(att):
+                raise InputError(
+                    f"matrix document: {where}recovered_edges must be {d} distinct attacked edges, got {len(rec)}"
+                )
+            return att, rec
+
         for w in raw:
             if not isinstance(w, dict):
                 raise InputError("matrix document: every witness must be an object")
@@ -583,12 +610,13 @@ def from_json(data: Any) -> LambdaHatMatrix:
                 raise InputError(
                     f"matrix document: witness counts must satisfy 0 <= m_recover <= m_attack <= {k}, got {a}, {d}"
                 )
+            if (a, d) in seen_entries:
+                raise InputError(f"matrix document: witness ({a},{d}) is listed twice")
+            seen_entries.add((a, d))
             if "attacked_edges" in w:
-                attack[a, d] = idx(w["attacked_edges"], f"witness ({a},{d}) attacked_edges")
-                recovery[a, d] = idx(w.get("recovered_edges", []), f"witness ({a},{d}) recovered_edges")
+                attack[a, d], recovery[a, d] = entry_sets(w, a, d, "")
             if "joint_attacked_edges" in w:
-                j_att[a, d] = idx(w["joint_attacked_edges"], f"witness ({a},{d}) joint_attacked_edges")
-                j_rec[a, d] = idx(w.get("joint_recovered_edges", []), f"witness ({a},{d}) joint_recovered_edges")
+                j_att[a, d], j_rec[a, d] = entry_sets(w, a, d, "joint_")
                 value = w.get("joint_value")
                 if isinstance(value, bool) or not isinstance(value, int):
                     raise InputError(f"matrix document: witness ({a},{d}) joint_value must be an integer")
@@ -604,7 +632,7 @@ def from_json(data: Any) -> LambdaHatMatrix:
             joint = dataclasses.replace(joint, protected=tuple(sorted(set(protected))))
     method = data.get("method", "json")
     stats = data.get("stats", {})
-    return LambdaHatMatrix(
+    result = LambdaHatMatrix(
         network=net,
         lower=lower,
         upper=upper,
@@ -616,6 +644,48 @@ def from_json(data: Any) -> LambdaHatMatrix:
         stats=stats if isinstance(stats, dict) else {},
         protected=tuple(sorted(set(protected))),
     )
+    _check_restated(data, result, g)
+    return result
+
+
+def _check_restated(data: dict[str, Any], result: LambdaHatMatrix, graph: dict[str, Any]) -> None:
+    """The keys that restate what ``graph``, ``lower``, ``upper`` and ``status`` already say
+    ("exact", "complete", "matrix", "edges", "graph.nodes", and each full-form witness's status
+    and bounds) must agree with them: an edited file that contradicts itself is refused, never
+    read one way while it says another. Absent keys are fine (hand-written documents)."""
+    written = result.to_json("none")
+    for key in ("exact", "complete"):
+        if key in data and data[key] is not written[key]:
+            raise InputError(f"matrix document: {key!r} is {data[key]!r}, but 'status' makes it {written[key]}")
+    if data.get("matrix") is not None:
+        if written["matrix"] is None:
+            raise InputError("matrix document: 'matrix' must be null, as some entry is not exact ('status')")
+        given = _int_grid(data["matrix"], "matrix", result.rows)
+        bad = np.argwhere(given != np.asarray(written["matrix"]))
+        if len(bad):
+            a, d = (int(x) for x in bad[0])
+            rule = "0 above the diagonal" if d > a else f"'lower' there, {written['matrix'][a][d]}"
+            raise InputError(f"matrix document: 'matrix' ({a},{d}) is {int(given[a, d])}; it must be {rule}")
+    if "edges" in data:
+        pairs = _edge_pairs(data["edges"], "edges")
+        if len(pairs) != result.network.m or {frozenset(e) for e in pairs} != {
+            frozenset(e) for e in result.network.edge_labels()
+        }:
+            raise InputError("matrix document: 'edges' must list the edges of 'graph.edges'")
+    if "nodes" in graph:
+        nodes = graph["nodes"]
+        labels = {json.dumps(x) for x in result.network.labels}
+        if not isinstance(nodes, list) or len(nodes) != len(labels) or {json.dumps(x) for x in nodes} != labels:
+            raise InputError("matrix document: 'graph.nodes' must list each endpoint of 'graph.edges' once")
+    if isinstance(data.get("witnesses"), list):
+        for w in data["witnesses"]:
+            a, d = w["m_attack"], w["m_recover"]
+            for key, grid in (("status", result.status), ("lower", result.lower), ("upper", result.upper)):
+                said = str(grid[a, d]) if key == "status" else int(grid[a, d])
+                if key in w and w[key] != said:
+                    raise InputError(
+                        f"matrix document: witness ({a},{d}) has {key} {w[key]!r}, but '{key}' says {said!r}"
+                    )
 
 
 class MatrixInvalid(AssertionError):
@@ -635,6 +705,8 @@ def validate_matrix(result: LambdaHatMatrix, require_witnesses: bool = False) ->
       [−(n − 1), λ] and λ̂_G(0, 0) = λ (recomputed from the graph);
     * every witnessed exact entry equals λ̂ recomputed from its witness edge sets
       (|E^A| = a, E^D ⊆ E^A, |E^D| = d); with ``require_witnesses`` every exact entry has one;
+    * every joint witness (enumeration's, for the simulation) is an attack of a edges attaining
+      λ̂_G(a, 0) with a recovery of d of them that yields its stated joint value ≥ λ̂_G(a, d);
     * monotonicity (docs/theory.md, F4) on exact entries: v(a,d) ≤ v(a,d+1), v(a+1,d) ≤ v(a,d),
       v(a,d) ≤ v(a+1,d+1), v(a,a) = λ, v(a,d) ≥ v(a−d,0).
     """
@@ -683,6 +755,22 @@ def validate_matrix(result: LambdaHatMatrix, require_witnesses: bool = False) ->
                 got = value_after(att, rec)
                 if st[a, d] == OPTIMAL:
                     _require(got == lo[a, d], f"witness at ({a},{d}) gives λ̂ = {got}, the matrix says {lo[a, d]}")
+            j = result.joint.get(a, d) if result.joint is not None and result.joint_values is not None else None
+            if j is not None:  # the simulation's joint witness (enumeration): see the class docstring
+                att, rec = j
+                jv = int(result.joint_values[a, d])  # type: ignore[index]
+                _require(
+                    len(set(att)) == a and len(set(rec)) == d and set(rec) <= set(att),
+                    f"bad joint witness at ({a},{d}): sizes {len(set(att))}, {len(set(rec))}",
+                )
+                _require(
+                    value_after(att, rec) == jv,
+                    f"joint witness at ({a},{d}) gives λ̂ = {value_after(att, rec)}, not {jv}",
+                )
+                if st[a, 0] == OPTIMAL:
+                    _require(value_after(att, ()) == lo[a, 0], f"joint attack at ({a},{d}) does not attain λ̂_G({a},0)")
+                if st[a, d] == OPTIMAL:
+                    _require(jv >= lo[a, d], f"joint value at ({a},{d}) is {jv}, below λ̂_G({a},{d}) = {lo[a, d]}")
     exact = st == OPTIMAL
     if exact[0, 0]:
         _require(lo[0, 0] == lam_g, f"λ̂_G(0,0) must be λ(G) = {lam_g}, got {lo[0, 0]}")
