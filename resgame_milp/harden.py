@@ -404,7 +404,7 @@ def harden(
     if not base.is_exact:
         raise InputError(
             f"λ̂_G of {net.name} itself was not finished within the time limit, and every bound of the search "
-            "needs it: rerun with more time (its finished levels are cached and resumed)"
+            "needs it: rerun with more time (its finished levels are cached and resumed, unless --no-cache)"
         )
     x0: list[float] | None = None
     x0_rule = None

@@ -173,7 +173,9 @@ class LambdaHatMatrix:
             why = set(st[tri].tolist()) - {OPTIMAL}
             advice = []
             if why & {"time_limit", "interrupted"}:
-                advice.append("rerun without --time-limit (finished work is resumed from the cache)")
+                advice.append(
+                    "rerun with a longer --time-limit or none (finished work is resumed from the cache, unless --no-cache)"
+                )
             if "size_limit" in why:
                 advice.append(
                     "column 0's partition MILP is too large to build on this graph (more node pairs than "
