@@ -35,8 +35,9 @@ def _edit(doc, fn):
         (lambda d: d["matrix"][4].__setitem__(2, 0), "'matrix' (4,2) is 0; it must be 'lower' there, 1"),
         (lambda d: d["matrix"][1].__setitem__(3, 5), "'matrix' (1,3) is 5; it must be 0 above the diagonal"),
         (lambda d: d["joint_value"][4].__setitem__(2, 2), "joint witness at (4,2) gives λ̂ = 1, not 2"),
-        (lambda d: d.__setitem__("exact", False), "'exact' is False, but 'status' makes it True"),
-        (lambda d: d.__setitem__("complete", None), "'complete' is None, but 'status' makes it True"),
+        (lambda d: d.__setitem__("exact", False), "'exact' is false, but 'status' makes it true"),
+        (lambda d: d.__setitem__("exact", "True"), "'exact' is \"True\", but 'status' makes it true"),
+        (lambda d: d.__setitem__("complete", None), "'complete' is null, but 'status' makes it true"),
         (lambda d: d["edges"].__setitem__(0, [2, 4]), "'edges' must list the edges of 'graph.edges'"),
         (lambda d: d["graph"]["nodes"].append(5), "'graph.nodes' must list each endpoint"),
         (lambda d: d.__setitem__("format", "resgame-sweep"), "'format' must be 'resgame-matrix', got 'resgame-sweep'"),
@@ -48,6 +49,7 @@ def _edit(doc, fn):
         (lambda d: d["status"][1].__setitem__(0, "great"), "status (1,0) must be one of"),
         (lambda d: d["graph"].__setitem__("edges", [[1, 2], [2, 3]]), "'max_attack' must be an integer in 0..2"),
         (lambda d: d["witnesses"]["attack_sets"][1].append(9), "edge indices in 0..4"),
+        (lambda d: d["witnesses"]["attack_sets"][1].append(10**30), "edge indices in 0..4"),
         (lambda d: d["witnesses"]["attack_sets"][1].append(d["witnesses"]["attack_sets"][1][0]), "lists an edge twice"),
         (lambda d: d["witnesses"]["attack_index"][2].__setitem__(0, 999), "refers to a set that does not exist"),
         # entry (2,0) pointed at the empty attack: padded, it removes e12 and e13, which leaves G connected
@@ -191,3 +193,4 @@ def test_full_form_witness_that_contradicts_the_grids_is_refused(tmp_path, capsy
         lambda w, _: w["recovered_edges"].clear(), "witness (3,1) recovered_edges must be 1 distinct attacked edges"
     )
     refused(lambda w, d: d["witnesses"].append(w), "witness (3,1) is listed twice")
+    refused(lambda w, _: w.update(joint_value=10**30), "witness (3,1) joint_value must be an integer in -4..5, got 1")

@@ -495,8 +495,9 @@ def _compact_table(data: Any, m: int, rows: int, where: str) -> WitnessTable:
             raise InputError(f"matrix document: {where}.{key} must be a list of edge-index lists")
         out = []
         for seq in raw:
-            arr = np.asarray(seq, dtype=np.int64) if isinstance(seq, list) and _only_ints(seq) and seq else None
-            if not (isinstance(seq, list) and (not seq or (arr is not None and arr.min() >= 0 and arr.max() < m))):
+            ints = isinstance(seq, list) and _only_ints(seq) and bool(seq) and 0 <= min(seq) and max(seq) < m
+            arr = np.asarray(seq, dtype=np.int64) if ints else None  # in range, so int64 is safe
+            if not (isinstance(seq, list) and (not seq or arr is not None)):
                 raise InputError(f"matrix document: {where}.{key} entries must be edge indices in 0..{m - 1}")
             if arr is not None and len(np.unique(arr)) != len(arr):
                 raise InputError(f"matrix document: {where}.{key} has a set that lists an edge twice")
@@ -620,8 +621,12 @@ def from_json(data: Any) -> LambdaHatMatrix:
             if "joint_attacked_edges" in w:
                 j_att[a, d], j_rec[a, d] = entry_sets(w, a, d, "joint_")
                 value = w.get("joint_value")
-                if isinstance(value, bool) or not isinstance(value, int):
-                    raise InputError(f"matrix document: witness ({a},{d}) joint_value must be an integer")
+                if isinstance(value, bool) or not isinstance(value, int) or not -net.n <= value <= net.m:
+                    # (λ̂ lies in [−(n − 1), λ]; the exact range is validate_matrix's, this one keeps int64 safe)
+                    raise InputError(
+                        f"matrix document: witness ({a},{d}) joint_value must be an integer in {-net.n}..{net.m}, "
+                        f"got {value!r}"[:200]
+                    )
                 jv[a, d] = value
         table = witnesses_from_entries(net.m, size, attack, recovery)
         if j_att:
@@ -658,7 +663,8 @@ def _check_restated(data: dict[str, Any], result: LambdaHatMatrix, graph: dict[s
     written = result.to_json("none")
     for key in ("exact", "complete"):
         if key in data and data[key] is not written[key]:
-            raise InputError(f"matrix document: {key!r} is {data[key]!r}, but 'status' makes it {written[key]}")
+            said = json.dumps(data[key])[:40]
+            raise InputError(f"matrix document: {key!r} is {said}, but 'status' makes it {json.dumps(written[key])}")
     if data.get("matrix") is not None:
         if written["matrix"] is None:
             raise InputError("matrix document: 'matrix' must be null, as some entry is not exact ('status')")
