@@ -37,4 +37,4 @@ class SchedulerError(ResgameError):
 def os_reason(exc: OSError) -> str:
     """The reason an operating-system call failed, as the messages of every layer word it
     ("Permission denied", "Is a directory"), without the errno and path that ``str`` adds."""
-    return exc.strerror or str(exc)
+    return getattr(exc, "strerror", None) or str(exc)

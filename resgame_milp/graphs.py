@@ -609,8 +609,8 @@ def _load_file(path: Path, text: str, data: bytes) -> Network:
             return as_network(_read_edge_list(path, data), name=path.name)
     except GraphError:
         raise
-    except Exception as exc:  # parser errors of networkx/json/xml
-        raise GraphError(f"graph file {text!r} cannot be read: {os_reason(exc)}") from None
+    except Exception as exc:  # parser errors of networkx/json/xml (not OSErrors: the bytes are in memory)
+        raise GraphError(f"graph file {text!r} cannot be parsed: {type(exc).__name__}: {exc}") from None
     _check_size(text, g.number_of_nodes(), g.number_of_edges())
     return as_network(g, name=path.name)
 

@@ -292,3 +292,30 @@ def test_every_loader_words_an_unreadable_file_the_same_way(tmp_path, monkeypatc
     for load, _ in loaders:
         with pytest.raises(InputError, match=r"not UTF-8 text \(byte 0\)"):
             load()
+
+
+@pytest.mark.parametrize(
+    "name,text,match",
+    [
+        ("bad.gml", "graph [\n node [ id 0 \n", "graph file 'bad.gml' cannot be parsed: NetworkXError: expected ']'"),
+        (
+            "bad.graphml",
+            '<graphml><graph><node id="a"/></graph',
+            "graph file 'bad.graphml' cannot be parsed: ParseError",
+        ),
+        ("bad.net", '*Vertices 2\n1 "a"\n*Edges\n1 x y\n', "graph file 'bad.net' cannot be parsed: ValueError"),
+        ("bad.json", '{"nodes": [', "graph file 'bad.json' is not valid JSON"),
+    ],
+)
+def test_a_graph_file_that_does_not_parse_is_one_line(name, text, match, tmp_path, monkeypatch, capsys):
+    """A parser's exception (not an OSError: the bytes were read already) names the file and the
+    parser's complaint; exit 2, one line."""
+    from resgame_milp.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / name).write_text(text)
+    assert main(["matrix", name, "--no-cache"]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    lines = captured.err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("resgame: error: ") and match in lines[0], captured.err
