@@ -581,6 +581,8 @@ def load_graph(spec: str | Path | nx.Graph | Network) -> Network:
         ".net",
         ".pajek",
     }:
+        if path.exists():  # a directory, a FIFO, a device: not a file to read a graph from
+            raise GraphError(f"graph file {text!r} is not a regular file")
         raise GraphError(f"graph file {text!r} does not exist")
     return as_network(named_graph(text), name=text)
 

@@ -319,3 +319,14 @@ def test_a_graph_file_that_does_not_parse_is_one_line(name, text, match, tmp_pat
     assert captured.out == ""
     lines = captured.err.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("resgame: error: ") and match in lines[0], captured.err
+
+
+def test_a_directory_named_as_a_graph_file_is_not_a_regular_file(tmp_path):
+    from resgame_milp.errors import GraphError
+    from resgame_milp.graphs import load_graph
+
+    (tmp_path / "g.txt").mkdir()
+    with pytest.raises(GraphError, match="graph file '.*g.txt' is not a regular file"):
+        load_graph(str(tmp_path / "g.txt"))
+    with pytest.raises(GraphError, match="graph file '.*h.txt' does not exist"):
+        load_graph(str(tmp_path / "h.txt"))
