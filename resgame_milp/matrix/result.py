@@ -660,19 +660,20 @@ def _check_restated(data: dict[str, Any], result: LambdaHatMatrix, graph: dict[s
     ("exact", "complete", "matrix", "edges", "graph.nodes", and each full-form witness's status
     and bounds) must agree with them: an edited file that contradicts itself is refused, never
     read one way while it says another. Absent keys are fine (hand-written documents)."""
-    written = result.to_json("none")
-    for key in ("exact", "complete"):
-        if key in data and data[key] is not written[key]:
+    # the same properties to_json writes these keys from (no document is built to compare with)
+    for key, value in (("exact", result.is_exact), ("complete", result.is_complete)):
+        if key in data and data[key] is not value:
             said = json.dumps(data[key])[:40]
-            raise InputError(f"matrix document: {key!r} is {said}, but 'status' makes it {json.dumps(written[key])}")
+            raise InputError(f"matrix document: {key!r} is {said}, but 'status' makes it {json.dumps(value)}")
     if data.get("matrix") is not None:
-        if written["matrix"] is None:
+        if not result.rows_exact:
             raise InputError("matrix document: 'matrix' must be null, as some entry is not exact ('status')")
         given = _int_grid(data["matrix"], "matrix", result.rows)
-        bad = np.argwhere(given != np.asarray(written["matrix"]))
+        expected = np.tril(result.lower)  # to_json's "matrix": λ̂ on and below the diagonal, 0 above
+        bad = np.argwhere(given != expected)
         if len(bad):
             a, d = (int(x) for x in bad[0])
-            rule = "0 above the diagonal" if d > a else f"'lower' there, {written['matrix'][a][d]}"
+            rule = "0 above the diagonal" if d > a else f"'lower' there, {int(expected[a, d])}"
             raise InputError(f"matrix document: 'matrix' ({a},{d}) is {int(given[a, d])}; it must be {rule}")
     if "edges" in data:
         pairs = _edge_pairs(data["edges"], "edges")
@@ -771,10 +772,8 @@ def validate_matrix(result: LambdaHatMatrix, require_witnesses: bool = False) ->
                     len(set(att)) == a and len(set(rec)) == d and set(rec) <= set(att),
                     f"bad joint witness at ({a},{d}): sizes {len(set(att))}, {len(set(rec))}",
                 )
-                _require(
-                    value_after(att, rec) == jv,
-                    f"joint witness at ({a},{d}) gives λ̂ = {value_after(att, rec)}, not {jv}",
-                )
+                got = value_after(att, rec)
+                _require(got == jv, f"joint witness at ({a},{d}) gives λ̂ = {got}, not {jv}")
                 if st[a, 0] == OPTIMAL:
                     _require(value_after(att, ()) == lo[a, 0], f"joint attack at ({a},{d}) does not attain λ̂_G({a},0)")
                 if st[a, d] == OPTIMAL:
