@@ -322,6 +322,7 @@ def test_seeded_orbits_prove_bounds_and_equal_enumeration():
         seed_orbit_min_group=2,
         seed_orbit_after=-1.0,
         seed_orbit_start=1,  # one orbit to start with, so that orbit separation has work to do
+        seed_solo_tries=0,  # the union only (single orbits: the next test)
         orbital_min_group=2,
         mip_first_seconds=0.0,
         local_steps=0,
@@ -341,6 +342,132 @@ def test_seeded_orbits_prove_bounds_and_equal_enumeration():
     assert seeded >= 5
     assert proved > 0
     assert separated > 0  # a solution of the seed model brought in an orbit that it violates
+
+
+def test_single_orbits_prove_bounds_and_equal_enumeration():
+    """Single candidate orbits tried alone before the seed model (levels._seed_solo) prove some
+    lower bounds, others are found weak, and the matrices stay those of enumeration. It fails if
+    a single orbit's solution were read as a proof: some orbits do admit an attack of lb edges."""
+    opts = EngineOptions(
+        small_master_edges=0,
+        seed_orbit_min_group=2,
+        seed_orbit_after=-1.0,
+        orbital_min_group=2,
+        mip_first_seconds=0.0,
+        local_steps=0,
+        seed_solo_seconds=0.5,
+    )
+    solo_proved = weak = strong = 0
+    graphs = ["petersen", "hypercube:3", "complete:5", "complete:6", nx.circulant_graph(9, [1, 2])]
+    for spec in graphs + [nx.complete_bipartite_graph(4, 5), nx.circulant_graph(10, [1, 3])]:
+        net = load_graph(spec)
+        res = milp_matrix(net, options=opts)
+        assert (res.values == enumerate_matrix(net).values).all(), spec
+        validate_matrix(res, require_witnesses=True)
+        for st in _level_states(net, opts):
+            solo_proved += st["stats"].get("seed_solo_proved", 0)
+            times = st.get("seed_solo") or []
+            assert len(times) == len(st.get("seed_reps", []))
+            weak += sum(t == -1 for t in times)
+            strong += sum(isinstance(t, list) and t[1] for t in times)
+    assert solo_proved > 0 and strong > 0
+    assert weak > 0
+
+
+def test_single_orbits_are_tried_strongest_first_and_weak_ones_dropped(monkeypatch):
+    """The order and budgets of levels._seed_solo: untried orbits are first challenged to beat
+    seed_solo_challenge times the champion's last seconds (a weak one hands on to the next;
+    losing does not count), then the proven ones go fastest first with seed_solo_growth times
+    their last seconds, then the untried ones with the slowest target's seconds times the
+    growth, then those whose budget ran out; a weak orbit (it admitted a y that is no attack) is
+    not tried again; after seed_solo_tries budgets ran out the call gives up (the union then
+    decides); a y that may be an attack ends the call without marking the orbit."""
+    from resgame_milp.matrix.milp.highs import INFEASIBLE, OPTIMAL, TIME_LIMIT, Solve
+
+    calls = []
+    verdicts = {}
+
+    def augment(m, rows, rhs, budget, cutoff=None, order=None):
+        i = len(rows) - 1  # orbit i has i + 1 rows below, so its size names it
+        calls.append((i, budget))
+        return Solve(verdicts[i], 0.0, 0.0, np.zeros(m))
+
+    class Ctx:
+        pass
+
+    ctx = Ctx()
+    ctx.state = {"seed_reps": [[0]] * 5, "seed_solo": [None, [2.0, True], -1, [0.5, True], None]}
+    ctx.options = EngineOptions(seed_solo_seconds=1.0, seed_solo_growth=4.0, seed_solo_tries=2)
+    ctx.tau, ctx.deadline, ctx.augment, ctx.k = 2, None, augment, 2
+    ctx.stats = {"slowest_target": 3.0}
+    ctx.eg = type("E", (), {"m": 5})()
+    restored = {"n": 1}  # how many edges the restoration heuristic needs for a y
+    monkeypatch.setattr(levels, "restoration_heuristic", lambda eg, y, k: np.arange(5) < restored["n"])
+
+    def orbit(i):
+        return np.zeros((i + 1, 1), dtype=np.int64)
+
+    verdicts.update({0: TIME_LIMIT, 3: TIME_LIMIT, 1: OPTIMAL, 4: INFEASIBLE})
+    assert levels._seed_solo(ctx, 4, orbit, None)
+    # the challenge (0 against half the champion 3's 0.5 s), then 3 and 1 by their seconds, then 4;
+    # 2 is weak and skipped; the lost challenge and 1's weak y do not count as budgets run out
+    assert calls == [(0, 0.25), (3, 2.0), (1, 8.0), (4, 12.0)]
+    solo = ctx.state["seed_solo"]
+    assert solo[0] == [0.25, False] and solo[3] == [2.0, False]  # larger budgets next time
+    assert solo[1] == -1  # it admitted a y that is no attack: weak from now on
+    assert solo[4][1] is True and ctx.stats["seed_solo_proved"] == 1
+    calls.clear()
+    verdicts.update({4: TIME_LIMIT, 0: TIME_LIMIT})
+    assert not levels._seed_solo(ctx, 4, orbit, None)
+    assert [i for i, _ in calls] == [4, 0]  # no untried one left to challenge; two ran out: 3 waits
+    calls.clear()
+    verdicts.update({0: OPTIMAL})
+    restored["n"] = 2  # this y needs τ restorations: perhaps a true attack
+    assert solo[0] == solo[4] == [1.0, False]  # a tie: the lower index first
+    assert not levels._seed_solo(ctx, 4, orbit, None)
+    assert [i for i, _ in calls] == [0] and solo[0] == [1.0, False]  # not marked weak
+    # a weak challenger hands the challenge on to the next untried orbit
+    calls.clear()
+    ctx.state["seed_solo"] = [None, None, [1.0, True]]
+    ctx.state["seed_reps"] = [[0]] * 3
+    verdicts.update({0: OPTIMAL, 1: INFEASIBLE})
+    restored["n"] = 1
+    assert levels._seed_solo(ctx, 4, orbit, None)
+    assert calls == [(0, 0.5), (1, 0.5)] and ctx.state["seed_solo"][0] == -1
+    # no champion: an untried orbit before one whose budget ran out
+    calls.clear()
+    ctx.state["seed_solo"] = [[5.0, False], None]
+    ctx.state["seed_reps"] = [[0]] * 2
+    verdicts.update({0: TIME_LIMIT, 1: TIME_LIMIT})
+    assert not levels._seed_solo(ctx, 4, orbit, None)
+    assert calls == [(1, 12.0), (0, 20.0)]
+    # a cached state from before single orbits: every candidate starts untried
+    calls.clear()
+    del ctx.state["seed_solo"]
+    assert not levels._seed_solo(ctx, 4, orbit, None)
+    assert ctx.state["seed_solo"] == [[12.0, False], [12.0, False]] and [i for i, _ in calls] == [0, 1]
+
+
+@pytest.mark.parametrize(
+    "solo",
+    [
+        [None, -1],  # one entry per candidate orbit
+        [None, -1, 2.5],  # a bare number (the form of no version)
+        [None, -1, [2.5]],
+        [None, -1, [-0.5, True]],  # negative seconds
+        [None, -1, [1.0, 1]],  # proved must be a bool
+        [None, -2, [1.0, True]],
+        "weak",
+    ],
+)
+def test_malformed_single_orbit_records_are_refused(solo):
+    st = levels.new_level_state(1)
+    st["seed_reps"], st["seed_used"] = [[0, 1], [1, 2], [0, 2]], [0]
+    st["seed_solo"] = [None, -1, [1.5, False]]
+    levels.check_level_state(st, 1, 3, 3)  # the good form
+    st["seed_solo"] = solo
+    with pytest.raises(ValueError, match="seed_solo"):
+        levels.check_level_state(st, 1, 3, 3)
 
 
 def _level_states(net, opts):

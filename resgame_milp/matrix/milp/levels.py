@@ -74,6 +74,17 @@ def _int_lists(x: Any, limit: int, what: str) -> None:
         raise ValueError(f"level state: {what} must be lists of indices below {limit}")
 
 
+def _solo_entry(v: Any) -> bool:
+    return (
+        isinstance(v, list)
+        and len(v) == 2
+        and isinstance(v[0], int | float)
+        and not isinstance(v[0], bool)
+        and 0 <= v[0] < 1e9
+        and isinstance(v[1], bool)
+    )
+
+
 def check_level_state(state: Any, t: int, n: int, m: int) -> None:
     """Structure of a cached level state (ValueError when it does not fit level t of this graph)."""
     if not isinstance(state, dict) or state.get("t") != t:
@@ -91,6 +102,13 @@ def check_level_state(state: Any, t: int, n: int, m: int) -> None:
     if "seed_reps" in state:  # the candidate orbits of _seed_orbits, by one member each
         _int_lists(state["seed_reps"], m, "seed_reps")
         _int_lists([state.get("seed_used")], len(state["seed_reps"]), "seed_used")
+        solo = state.get("seed_solo")  # per candidate: None untried, -1 weak, [seconds, proved]
+        if solo is not None and not (
+            isinstance(solo, list)
+            and len(solo) == len(state["seed_reps"])
+            and all(v is None or (v == -1 and isinstance(v, int)) or _solo_entry(v) for v in solo)
+        ):
+            raise ValueError("level state: seed_solo must hold, per candidate orbit, null, -1 or [seconds, proved]")
     if len(state["attack"]) != len(alpha) or len(state["restore"]) != len(alpha):
         raise ValueError("level state: one attack and one restoration per alpha")
     if any(len(a) != k for a, k in zip(state["attack"], alpha, strict=True)):
@@ -547,6 +565,8 @@ def solve_level(
             started = time.time()
             status = _solve_tau(eg, k, tau, lb, state, master, orbit, until, stats, augment, options, limit)
             last = time.time() - started
+            # the slowest target so far budgets the first try of a candidate orbit (_seed_solo)
+            stats["slowest_target"] = round(max(stats.get("slowest_target", 0.0), last), 3)
             if status == TIME_LIMIT:
                 break
             if on_progress is not None:
@@ -577,6 +597,7 @@ def _seed_orbits(
     reps = [rows for _, rows in found if len(rows) <= options.seed_orbit_rows]
     state["seed_reps"] = [rows[0].tolist() for rows in reps]
     state["seed_used"] = []
+    state["seed_solo"] = [None] * len(reps)
     total = 0
     for i, rows in enumerate(reps):  # the smallest orbits first, at least one
         if total and total + len(rows) > options.seed_orbit_start:
@@ -603,7 +624,8 @@ def _seed_proof(ctx: _Target, lb: int) -> bool:
     often a far easier MILP for HiGHS. When it has a solution y (Σ y ≤ lb), the candidate orbit
     with the member that y meets fewest times (below τ) joins it and it is solved again: row
     generation over orbits, ending in a proof, in a y that every candidate orbit admits, at
-    options.seed_orbit_rows rows, or at the deadline. Solved as min Σ y with the cutoff lb + 1."""
+    options.seed_orbit_rows rows, or at the deadline. Solved as min Σ y with the cutoff lb + 1.
+    Single candidate orbits are tried alone first (:func:`_seed_solo`)."""
     reps, used = ctx.state.get("seed_reps"), ctx.state.get("seed_used")
     if not reps or used is None:
         return False
@@ -623,6 +645,9 @@ def _seed_proof(ctx: _Target, lb: int) -> bool:
     lex = ctx.options.lex_min_group and len(perms) >= ctx.options.lex_min_group
     order = lex_leader_pairs(perms, ctx.deadline) if lex else None
     ctx.stats["seed_proofs"] = ctx.stats.get("seed_proofs", 0) + 1
+    if ctx.options.seed_solo_tries and _seed_solo(ctx, lb, orbit, order):
+        ctx.stats["seed_proved"] = ctx.stats.get("seed_proved", 0) + 1
+        return True
     while used:
         rem = _remaining(ctx.deadline)
         if rem is not None and rem <= 0:
@@ -646,6 +671,85 @@ def _seed_proof(ctx: _Target, lb: int) -> bool:
         _use_orbit(ctx.state, ctx.master, ctx.orbit, best, orbit(best))
         ctx.stats["seed_orbit_rows"] = len(rows) + len(orbit(best))
         ctx.stats["seed_separations"] = ctx.stats.get("seed_separations", 0) + 1
+    return False
+
+
+def _seed_solo(ctx: _Target, lb: int, orbit: Callable[[int], np.ndarray], order: np.ndarray | None) -> bool:
+    """True when one candidate orbit alone proves α_t(τ) > lb (fact (b) of docs/theory.md,
+    "Symmetry: seeding a level with whole orbits", holds for any set of certificates, and fact (c)
+    lets the lex-leader rows stay). A single orbit is a far smaller MILP than the union, and on
+    hypercube:5 the strong ones prove what the union cannot in the same time (docs/design.md,
+    item 10).
+
+    Per candidate, ``state["seed_solo"]`` keeps None (untried), -1 (weak: it admitted a y of lb
+    edges that is no attack, shown by a restoration of fewer than τ edges; not tried again in
+    this level) or [seconds, proved]: its last proof's seconds, or the budget that ran out.
+    The order: the *champion* (the fastest last proof) and the other proven ones by their
+    seconds, then the untried ones, then those whose budget ran out, until
+    options.seed_solo_tries budgets have run out in this call (finding a weak one does not
+    count: each is found once per level). A budget is options.seed_solo_growth times the
+    orbit's last seconds (an untried one's: the level's slowest target so far), at least
+    options.seed_solo_seconds, since proofs grow with τ and a budget too small for them is spent
+    for nothing. Before the champion, untried orbits are *challenged*, one after another until one
+    is not weak, to beat options.seed_solo_challenge times the champion's last seconds (strong
+    orbits differ several times over at some targets and it shows only in their times), so each
+    call costs at most that much more. A y that may be an attack ends the call: then
+    perhaps α_t(τ) = lb, every orbit admits one, and the exact search decides. This only orders
+    and budgets the work: a failed or skipped try decides nothing."""
+    reps, opts, tau, m = ctx.state["seed_reps"], ctx.options, ctx.tau, ctx.eg.m
+    times = ctx.state.get("seed_solo")
+    if not isinstance(times, list) or len(times) != len(reps):  # a state from before solos
+        times = ctx.state["seed_solo"] = [None] * len(reps)
+
+    def attempt(i: int, budget: float) -> str:
+        """Orbit i alone for at most ``budget`` seconds: "proved", "weak", "attack" or "out"."""
+        rows = [r.astype(np.int64) for r in orbit(i)]
+        started = time.perf_counter()
+        sol = ctx.augment(m, rows, np.full(len(rows), float(tau)), budget, cutoff=lb + 1, order=order)
+        spent = time.perf_counter() - started
+        ctx.stats["seed_solo_tries"] = ctx.stats.get("seed_solo_tries", 0) + 1
+        if sol.status == INFEASIBLE:
+            times[i] = [round(spent, 3), True]
+            ctx.stats["seed_solo_proved"] = ctx.stats.get("seed_solo_proved", 0) + 1
+            return "proved"
+        if sol.status == OPTIMAL:
+            if int(restoration_heuristic(ctx.eg, sol.x > 0.5, ctx.k).sum()) >= ctx.tau:
+                return "attack"  # perhaps a true attack: it says nothing about the orbit
+            times[i] = -1
+            return "weak"
+        times[i] = [round(max(budget, spent), 3), False]  # a larger budget next time
+        return "out"
+
+    def budget_left(budget: float) -> float | None:
+        rem = _remaining(ctx.deadline)
+        return None if rem is not None and rem <= 0 else budget if rem is None else min(budget, rem)
+
+    proved = sorted((t[0], i) for i, t in enumerate(times) if isinstance(t, list) and t[1])
+    ran_out = sorted((t[0], i) for i, t in enumerate(times) if isinstance(t, list) and not t[1])
+    untried = [i for i, t in enumerate(times) if t is None]
+    if proved and opts.seed_solo_challenge > 0:  # untried orbits against the champion's time
+        while untried:
+            budget = budget_left(opts.seed_solo_challenge * proved[0][0])
+            if budget is None:
+                return False
+            verdict = attempt(untried.pop(0), budget)
+            if verdict in ("proved", "attack"):
+                return verdict == "proved"
+            if verdict == "out":  # the challenge is lost (it does not count as a budget run out)
+                break
+    slowest = float(ctx.stats.get("slowest_target", 0.0))
+    queue = [(opts.seed_solo_growth * t, i) for t, i in proved]
+    queue += [(opts.seed_solo_growth * slowest, i) for i in untried]
+    queue += [(opts.seed_solo_growth * t, i) for t, i in ran_out]
+    timeouts = 0
+    for budget, i in queue:
+        left = budget_left(max(opts.seed_solo_seconds, budget))
+        if timeouts >= opts.seed_solo_tries or left is None:
+            return False
+        verdict = attempt(i, left)
+        if verdict in ("proved", "attack"):
+            return verdict == "proved"
+        timeouts += verdict == "out"
     return False
 
 

@@ -65,6 +65,15 @@ class EngineOptions:
     seed_orbit_tries: int = 2000
     seed_orbit_min_group: int = 48
     seed_orbit_after: float = 5.0
+    #: Before the seed model, try single candidate orbits alone (levels._seed_solo), each for
+    #: seed_solo_growth times its last proof's seconds (an untried one: the slowest target's) and
+    #: at least seed_solo_seconds, until seed_solo_tries budgets ran out on one lower bound
+    #: (0 = off); first an untried one for seed_solo_challenge times the fastest one's last
+    #: seconds (0 = no challenge). Measured in docs/design.md, item 10.
+    seed_solo_tries: int = 1
+    seed_solo_seconds: float = 10.0
+    seed_solo_growth: float = 4.0
+    seed_solo_challenge: float = 0.5
     #: Exact separation of the LP relaxation (min-weight certificate MILP) once a target's first
     #: integer candidate fails, and the most LP rounds it may take.
     exact_lp: bool = True
