@@ -420,6 +420,7 @@ def test_single_orbits_are_tried_strongest_first_and_weak_ones_dropped(monkeypat
     verdicts.update({4: TIME_LIMIT, 0: TIME_LIMIT})
     assert not levels._seed_solo(ctx, 4, orbit, None)
     assert [i for i, _ in calls] == [4, 0]  # no untried one left to challenge; two ran out: 3 waits
+    assert ctx.stats["seed_solo_lost"] == 1  # the first call proved: only this one is lost
     calls.clear()
     verdicts.update({0: OPTIMAL})
     restored["n"] = 2  # this y needs τ restorations: perhaps a true attack
@@ -446,6 +447,36 @@ def test_single_orbits_are_tried_strongest_first_and_weak_ones_dropped(monkeypat
     del ctx.state["seed_solo"]
     assert not levels._seed_solo(ctx, 4, orbit, None)
     assert ctx.state["seed_solo"] == [[12.0, False], [12.0, False]] and [i for i, _ in calls] == [0, 1]
+
+
+def test_single_orbits_stop_after_the_lost_lower_bounds(monkeypatch):
+    """After options.seed_solo_losses lost calls of levels._seed_solo a level tries the union
+    only; the matrix stays that of enumeration."""
+    seen = []
+
+    def lost(ctx, lb, orbit, order):
+        seen.append((ctx.tau, lb))
+        ctx.stats["seed_solo_lost"] = ctx.stats.get("seed_solo_lost", 0) + 1
+        return False
+
+    monkeypatch.setattr(levels, "_seed_solo", lost)
+    net = load_graph(nx.complete_bipartite_graph(4, 5))
+    for losses in (1, 2):
+        opts = EngineOptions(
+            small_master_edges=0,
+            seed_orbit_min_group=2,
+            seed_orbit_after=-1.0,
+            orbital_min_group=2,
+            mip_first_seconds=0.0,
+            local_steps=0,
+            seed_solo_losses=losses,
+        )
+        seen.clear()
+        states = _level_states(net, opts)
+        proofs = sum(st["stats"].get("seed_proofs", 0) for st in states)
+        tried = [st for st in states if st["stats"].get("seed_proofs", 0)]
+        assert proofs > len(seen) and len(seen) == sum(min(losses, st["stats"]["seed_proofs"]) for st in tried)
+        assert (milp_matrix(net, options=opts).values == enumerate_matrix(net).values).all()
 
 
 @pytest.mark.parametrize(

@@ -645,7 +645,8 @@ def _seed_proof(ctx: _Target, lb: int) -> bool:
     lex = ctx.options.lex_min_group and len(perms) >= ctx.options.lex_min_group
     order = lex_leader_pairs(perms, ctx.deadline) if lex else None
     ctx.stats["seed_proofs"] = ctx.stats.get("seed_proofs", 0) + 1
-    if ctx.options.seed_solo_tries and _seed_solo(ctx, lb, orbit, order):
+    solo = ctx.options.seed_solo_tries and ctx.stats.get("seed_solo_lost", 0) < ctx.options.seed_solo_losses
+    if solo and _seed_solo(ctx, lb, orbit, order):
         ctx.stats["seed_proved"] = ctx.stats.get("seed_proved", 0) + 1
         return True
     while used:
@@ -693,7 +694,9 @@ def _seed_solo(ctx: _Target, lb: int, orbit: Callable[[int], np.ndarray], order:
     for nothing. Before the champion, untried orbits are *challenged*, one after another until one
     is not weak, to beat options.seed_solo_challenge times the champion's last seconds (strong
     orbits differ several times over at some targets and it shows only in their times), so each
-    call costs at most that much more. A y that may be an attack ends the call: then
+    call costs at most that much more. A call that ends with a budget run out is *lost*; after
+    options.seed_solo_losses lost calls the level uses the union only (:func:`_seed_proof`), since
+    on some levels no single orbit keeps up with it. A y that may be an attack ends the call: then
     perhaps α_t(τ) = lb, every orbit admits one, and the exact search decides. This only orders
     and budgets the work: a failed or skipped try decides nothing."""
     reps, opts, tau, m = ctx.state["seed_reps"], ctx.options, ctx.tau, ctx.eg.m
@@ -744,12 +747,16 @@ def _seed_solo(ctx: _Target, lb: int, orbit: Callable[[int], np.ndarray], order:
     timeouts = 0
     for budget, i in queue:
         left = budget_left(max(opts.seed_solo_seconds, budget))
-        if timeouts >= opts.seed_solo_tries or left is None:
+        if left is None:
             return False
+        if timeouts >= opts.seed_solo_tries:
+            break
         verdict = attempt(i, left)
         if verdict in ("proved", "attack"):
             return verdict == "proved"
         timeouts += verdict == "out"
+    if timeouts:  # a lost lower bound: after options.seed_solo_losses of them, the union only
+        ctx.stats["seed_solo_lost"] = ctx.stats.get("seed_solo_lost", 0) + 1
     return False
 
 

@@ -69,8 +69,10 @@ class EngineOptions:
     #: seed_solo_growth times its last proof's seconds (an untried one: the slowest target's) and
     #: at least seed_solo_seconds, until seed_solo_tries budgets ran out on one lower bound
     #: (0 = off); first an untried one for seed_solo_challenge times the fastest one's last
-    #: seconds (0 = no challenge). Measured in docs/design.md, item 10.
+    #: seconds (0 = no challenge). After seed_solo_losses lower bounds on which a budget ran out,
+    #: the level tries the union only. Measured in docs/design.md, item 10.
     seed_solo_tries: int = 1
+    seed_solo_losses: int = 1
     seed_solo_seconds: float = 10.0
     seed_solo_growth: float = 4.0
     seed_solo_challenge: float = 0.5
