@@ -314,31 +314,49 @@ def test_invariant_certificates_are_certificates_with_whole_orbits():
     assert checked >= 20
 
 
-def test_seeded_orbits_prove_bounds_and_equal_enumeration():
-    """The seed model (whole orbits, grown by orbit separation) alone settles some lower bounds
-    (levels._seed_proof), and the matrices stay those of enumeration."""
-    opts = EngineOptions(
-        small_master_edges=0,
-        seed_orbit_min_group=2,
-        seed_orbit_after=-1.0,
-        seed_orbit_start=1,  # one orbit to start with, so that orbit separation has work to do
-        seed_solo_tries=0,  # the union only (single orbits: the next test)
-        orbital_min_group=2,
-        mip_first_seconds=0.0,
-        local_steps=0,
-    )
-    proved = seeded = separated = 0
-    graphs = ["petersen", "hypercube:3", "complete:5", "complete:6", nx.circulant_graph(9, [1, 2])]
-    # K4,5 (20 edges): its level 1 has bounds that the seeded orbits alone prove
-    for spec in graphs + [nx.complete_bipartite_graph(4, 5), nx.circulant_graph(10, [1, 3])]:
+#: Seeding from a level's first target on, with orbital B&B and no shortcuts before it
+SEEDING = dict(
+    small_master_edges=0,
+    seed_orbit_min_group=2,
+    seed_orbit_after=-1.0,
+    orbital_min_group=2,
+    mip_first_seconds=0.0,
+    local_steps=0,
+)
+#: Symmetric graphs whose levels give the seeds work (K4,5, 20 edges: its level 1 has bounds that
+#: the seeded orbits alone prove)
+SEEDED_GRAPHS = [
+    "petersen",
+    "hypercube:3",
+    "complete:5",
+    "complete:6",
+    nx.circulant_graph(9, [1, 2]),
+    nx.complete_bipartite_graph(4, 5),
+    nx.circulant_graph(10, [1, 3]),
+]
+
+
+def _seeded_states(opts):
+    """Every level state of SEEDED_GRAPHS, after checking each matrix against enumeration."""
+    for spec in SEEDED_GRAPHS:
         net = load_graph(spec)
         res = milp_matrix(net, options=opts)
         assert (res.values == enumerate_matrix(net).values).all(), spec
         validate_matrix(res, require_witnesses=True)
-        for st in _level_states(net, opts):
-            seeded += st["stats"].get("seed_orbit_rows", 0) > 0
-            proved += st["stats"].get("seed_proved", 0)
-            separated += st["stats"].get("seed_separations", 0)
+        yield from _level_states(net, opts)
+
+
+def test_seeded_orbits_prove_bounds_and_equal_enumeration():
+    """The seed model (whole orbits, grown by orbit separation) alone settles some lower bounds
+    (levels._seed_proof), and the matrices stay those of enumeration."""
+    # one orbit to start with, so that orbit separation has work to do; the union only (single
+    # orbits: the next test)
+    opts = EngineOptions(**SEEDING, seed_orbit_start=1, seed_solo_tries=0)
+    proved = seeded = separated = 0
+    for st in _seeded_states(opts):
+        seeded += st["stats"].get("seed_orbit_rows", 0) > 0
+        proved += st["stats"].get("seed_proved", 0)
+        separated += st["stats"].get("seed_separations", 0)
     assert seeded >= 5
     assert proved > 0
     assert separated > 0  # a solution of the seed model brought in an orbit that it violates
@@ -348,28 +366,14 @@ def test_single_orbits_prove_bounds_and_equal_enumeration():
     """Single candidate orbits tried alone before the seed model (levels._seed_solo) prove some
     lower bounds, others are found weak, and the matrices stay those of enumeration. It fails if
     a single orbit's solution were read as a proof: some orbits do admit an attack of lb edges."""
-    opts = EngineOptions(
-        small_master_edges=0,
-        seed_orbit_min_group=2,
-        seed_orbit_after=-1.0,
-        orbital_min_group=2,
-        mip_first_seconds=0.0,
-        local_steps=0,
-        seed_solo_seconds=0.5,
-    )
+    opts = EngineOptions(**SEEDING, seed_solo_seconds=0.5)
     solo_proved = weak = strong = 0
-    graphs = ["petersen", "hypercube:3", "complete:5", "complete:6", nx.circulant_graph(9, [1, 2])]
-    for spec in graphs + [nx.complete_bipartite_graph(4, 5), nx.circulant_graph(10, [1, 3])]:
-        net = load_graph(spec)
-        res = milp_matrix(net, options=opts)
-        assert (res.values == enumerate_matrix(net).values).all(), spec
-        validate_matrix(res, require_witnesses=True)
-        for st in _level_states(net, opts):
-            solo_proved += st["stats"].get("seed_solo_proved", 0)
-            times = st.get("seed_solo") or []
-            assert len(times) == len(st.get("seed_reps", []))
-            weak += sum(t == -1 for t in times)
-            strong += sum(isinstance(t, list) and t[1] for t in times)
+    for st in _seeded_states(opts):
+        solo_proved += st["stats"].get("seed_solo_proved", 0)
+        times = st.get("seed_solo") or []
+        assert len(times) == len(st.get("seed_reps", []))
+        weak += sum(t == -1 for t in times)
+        strong += sum(isinstance(t, list) and t[1] for t in times)
     assert solo_proved > 0 and strong > 0
     assert weak > 0
 
@@ -462,15 +466,7 @@ def test_single_orbits_stop_after_the_lost_lower_bounds(monkeypatch):
     monkeypatch.setattr(levels, "_seed_solo", lost)
     net = load_graph(nx.complete_bipartite_graph(4, 5))
     for losses in (1, 2):
-        opts = EngineOptions(
-            small_master_edges=0,
-            seed_orbit_min_group=2,
-            seed_orbit_after=-1.0,
-            orbital_min_group=2,
-            mip_first_seconds=0.0,
-            local_steps=0,
-            seed_solo_losses=losses,
-        )
+        opts = EngineOptions(**SEEDING, seed_solo_losses=losses)
         seen.clear()
         states = _level_states(net, opts)
         proofs = sum(st["stats"].get("seed_proofs", 0) for st in states)
