@@ -34,6 +34,15 @@ class SchedulerError(ResgameError):
     """The Dask scheduler given with --scheduler is malformed or cannot be reached."""
 
 
+def utf8_text(data: bytes, subject: str, error: type[InputError] = InputError) -> str:
+    """``data`` decoded as UTF-8, or ``error`` "<subject> is not UTF-8 text (byte N)" naming the
+    first byte that is not (the one wording for graph, scenario and matrix files)."""
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise error(f"{subject} is not UTF-8 text (byte {exc.start})") from None
+
+
 def os_reason(exc: OSError) -> str:
     """The reason an operating-system call failed, as the messages of every layer word it
     ("Permission denied", "Is a directory"), without the errno and path that ``str`` adds."""

@@ -43,7 +43,7 @@ from typing import Any
 import networkx as nx
 import numpy as np
 
-from .errors import GraphError, InputError, os_reason
+from .errors import GraphError, InputError, os_reason, utf8_text
 
 #: The graph of the paper's Fig. 1: edges e12, e13, e23, e34, e14.
 PAPER_FIG1_EDGES: tuple[tuple[int, int], ...] = ((1, 2), (1, 3), (2, 3), (3, 4), (1, 4))
@@ -349,10 +349,7 @@ def named_graph(spec: str) -> nx.Graph:
 
 def _read_text(path: Path, data: bytes) -> str:
     """The file's contents ``data`` (read once by :func:`load_graph`) as UTF-8 text."""
-    try:
-        return data.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise GraphError(f"graph file {str(path)!r} is not UTF-8 text (byte {exc.start})") from None
+    return utf8_text(data, f"graph file {str(path)!r}", GraphError)
 
 
 def _is_number(text: str) -> bool:

@@ -45,7 +45,7 @@ from typing import Any
 import numpy as np
 
 from .energy import PlayerParams
-from .errors import InputError, os_reason
+from .errors import InputError, os_reason, utf8_text
 
 MODELS_DIR = Path(__file__).resolve().parent.parent / "models"
 _TOP_KEYS = {"name", "description", "graph", "epsilon", "x0", "horizon", "attacker", "defender", "weights"}
@@ -187,11 +187,10 @@ def load_scenario(spec: str | Path) -> Scenario:
     path = scenario_path(spec)
     where = f"scenario {path.name}"
     try:
-        text = path.read_bytes().decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise InputError(f"{where}: not UTF-8 text (byte {exc.start})") from None
+        data = path.read_bytes()
     except OSError as exc:
         raise InputError(f"{where}: cannot be read: {os_reason(exc)}") from None
+    text = utf8_text(data, where)
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

@@ -18,7 +18,7 @@ from typing import Any
 
 import networkx as nx
 
-from ..errors import InputError, os_reason
+from ..errors import InputError, os_reason, utf8_text
 from ..graphs import Network, load_graph
 from . import cache as _cache
 from .enumeration import enumerate_matrix
@@ -190,11 +190,10 @@ def load_matrix_file(path: str | Path) -> LambdaHatMatrix:
     (:func:`~.result.from_json`) and checked with :func:`~.result.validate_matrix`, the validator
     the engines' tests use (consistency, witnesses recomputed; the matrix is not recomputed)."""
     try:
-        text = Path(path).read_bytes().decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise InputError(f"matrix file {str(path)!r} is not UTF-8 text (byte {exc.start})") from None
+        data = Path(path).read_bytes()
     except OSError as exc:
         raise InputError(f"matrix file {str(path)!r} cannot be read: {os_reason(exc)}") from None
+    text = utf8_text(data, f"matrix file {str(path)!r}")
     try:
         data: Any = json.loads(text)
     except (ValueError, RecursionError) as exc:
