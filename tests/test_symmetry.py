@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import itertools
 import random
+import time
 
 import networkx as nx
 import numpy as np
@@ -446,6 +447,13 @@ def test_single_orbits_are_tried_strongest_first_and_weak_ones_dropped(monkeypat
     verdicts.update({0: TIME_LIMIT, 1: TIME_LIMIT})
     assert not levels._seed_solo(ctx, 4, orbit, None)
     assert calls == [(1, 12.0), (0, 20.0)]
+    # a try cut short by the deadline is not a lost lower bound
+    calls.clear()
+    ctx.state["seed_solo"], ctx.deadline = [None, None], time.time() + 3.0
+    lost = ctx.stats.get("seed_solo_lost", 0)
+    assert not levels._seed_solo(ctx, 4, orbit, None)
+    assert len(calls) == 1 and calls[0][1] <= 3.0 and ctx.stats.get("seed_solo_lost", 0) == lost
+    ctx.deadline = None
     # a cached state from before single orbits: every candidate starts untried
     calls.clear()
     del ctx.state["seed_solo"]

@@ -746,7 +746,8 @@ def _seed_solo(ctx: _Target, lb: int, orbit: Callable[[int], np.ndarray], order:
     queue += [(opts.seed_solo_growth * t, i) for t, i in ran_out]
     timeouts = 0
     for budget, i in queue:
-        left = budget_left(max(opts.seed_solo_seconds, budget))
+        budget = max(opts.seed_solo_seconds, budget)
+        left = budget_left(budget)
         if left is None:
             return False
         if timeouts >= opts.seed_solo_tries:
@@ -754,6 +755,8 @@ def _seed_solo(ctx: _Target, lb: int, orbit: Callable[[int], np.ndarray], order:
         verdict = attempt(i, left)
         if verdict in ("proved", "attack"):
             return verdict == "proved"
+        if verdict == "out" and left < budget:  # the deadline, not the budget: nothing is lost
+            return False
         timeouts += verdict == "out"
     if timeouts:  # a lost lower bound: after options.seed_solo_losses of them, the union only
         ctx.stats["seed_solo_lost"] = ctx.stats.get("seed_solo_lost", 0) + 1
