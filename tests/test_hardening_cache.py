@@ -10,6 +10,8 @@ import subprocess
 import sys
 import time
 
+import pytest
+
 import resgame_milp.matrix.cache as cache
 from resgame_milp.graphs import load_graph
 from resgame_milp.matrix import lambda_hat_matrix
@@ -220,3 +222,32 @@ def test_sigterm_inside_a_destructor_still_terminates_quietly(monkeypatch, capsy
     assert code == cli.EXIT_TERM, err
     assert "Traceback" not in err and "Exception ignored" not in err
     assert err.strip() == "resgame: terminated; finished work is kept in the cache"
+
+
+def test_an_exception_right_after_the_temporary_is_created_leaves_none(tmp_path, monkeypatch):
+    """A SIGTERM handler's exception may land anywhere, also between the temporary's creation
+    and the moment save() knows its name (inside mkstemp, before this was fixed: 1 of 150 random
+    SIGTERMs left a temporary, measured 2026-12-24). Raised right after the file is opened, it
+    leaves no temporary, and the cache file of an earlier save stays whole."""
+
+    class Term(Exception):
+        pass
+
+    net = load_graph("cycle:5")
+    first = cache.save(tmp_path, net, {"x": [1, 2, 3]}, kind="level1")
+    before = first.read_bytes()
+    real_open = os.open
+
+    def open_then_raise(path, flags, *args, **kwargs):
+        fd = real_open(path, flags, *args, **kwargs)
+        if ".resgame-tmp-" in str(path):
+            os.close(fd)
+            raise Term
+        return fd
+
+    monkeypatch.setattr(os, "open", open_then_raise)
+    with pytest.raises(Term):
+        cache.save(tmp_path, net, {"x": [4, 5, 6]}, kind="level1")
+    monkeypatch.undo()
+    assert not list(tmp_path.glob(".resgame-tmp-*"))
+    assert first.read_bytes() == before

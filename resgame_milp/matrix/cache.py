@@ -23,8 +23,8 @@ import contextlib
 import hashlib
 import json
 import os
+import secrets
 import sys
-import tempfile
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -111,7 +111,11 @@ def save(cache_dir: Path, net: Network, payload: dict[str, Any], kind: str = "ma
     try:
         cache_dir.mkdir(parents=True, exist_ok=True)
         _remove_stale_temporaries(cache_dir)
-        fd, tmp = tempfile.mkstemp(prefix=f"{_TMP}{os.getpid()}-", suffix=".json", dir=cache_dir)
+        # the name first, then the file: an exception at any point after it exists (a SIGTERM
+        # handler's, which may land anywhere) finds it in the finally below; inside mkstemp it
+        # would not, and 1 of 150 random SIGTERMs left a temporary (measured 2026-12-24)
+        tmp = str(cache_dir / f"{_TMP}{os.getpid()}-{secrets.token_hex(8)}.json")
+        fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
             fh.write(doc)
         if path.is_dir():
