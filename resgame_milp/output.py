@@ -22,9 +22,9 @@ import contextlib
 import errno
 import json
 import os
+import secrets
 import shutil
 import stat
-import tempfile
 import time
 from collections.abc import Callable, Iterator
 from pathlib import Path
@@ -42,13 +42,14 @@ _OLD = ".resgame-old-"
 def _probe_directory(directory: Path, option: str) -> None:
     """Create and remove a file in ``directory``: the only reliable writability test (root
     ignores permission bits; a read-only file system does not)."""
-    try:
-        fd, name = tempfile.mkstemp(prefix=f"{_TMP_PREFIX}probe-", dir=directory)
+    name = str(Path(directory) / f"{_TMP_PREFIX}probe-{secrets.token_hex(8)}")
+    try:  # (the name first, as in write_atomic: the finally removes it whatever interrupts)
+        os.close(os.open(name, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600))
     except OSError as exc:
         raise OutputError(f"{option}: cannot write in directory {str(directory)!r}: {os_reason(exc)}") from None
-    os.close(fd)
-    with contextlib.suppress(OSError):
-        os.unlink(name)
+    finally:
+        with contextlib.suppress(OSError):
+            os.unlink(name)
 
 
 def check_output_file(path: str | os.PathLike[str], option: str) -> Path:
@@ -83,9 +84,11 @@ def check_output_file(path: str | os.PathLike[str], option: str) -> Path:
 def write_atomic(path: Path, write: Callable[[Path], None], option: str = "output") -> Path:
     """Run ``write(temporary path)`` and rename the result over ``path`` (see module docstring)."""
     target = check_output_file(path, option)
-    fd, tmp = tempfile.mkstemp(prefix=_TMP_PREFIX, suffix=target.suffix, dir=target.parent)
-    os.close(fd)
+    # the name first, then the file, inside the try: an exception at any point after it exists
+    # (a SIGTERM handler's, which may land anywhere) finds it in the finally (matrix/cache.save)
+    tmp = str(target.parent / f"{_TMP_PREFIX}{secrets.token_hex(8)}{target.suffix}")
     try:
+        os.close(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600))
         write(Path(tmp))
         with open(tmp, "rb+") as fh:
             os.fsync(fh.fileno())

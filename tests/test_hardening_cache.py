@@ -251,3 +251,32 @@ def test_an_exception_right_after_the_temporary_is_created_leaves_none(tmp_path,
     monkeypatch.undo()
     assert not list(tmp_path.glob(".resgame-tmp-*"))
     assert first.read_bytes() == before
+
+
+def test_output_files_and_probes_leave_no_temporary_when_interrupted(tmp_path, monkeypatch):
+    """The same for results (output.write_atomic, and the writability probe before any work):
+    an exception right after the temporary is created leaves none, and the target is untouched."""
+    from resgame_milp import output
+
+    class Term(Exception):
+        pass
+
+    target = tmp_path / "out.json"
+    target.write_text("earlier")
+    real_open = os.open
+
+    def open_then_raise(path, flags, *args, **kwargs):
+        fd = real_open(path, flags, *args, **kwargs)
+        if ".resgame-tmp-" in str(path):
+            os.close(fd)
+            raise Term
+        return fd
+
+    monkeypatch.setattr(os, "open", open_then_raise)
+    with pytest.raises(Term):
+        output.write_atomic(target, lambda p: p.write_text("new"))
+    with pytest.raises(Term):
+        output.check_output_file(tmp_path / "other.json", "--output")
+    monkeypatch.undo()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out.json"]
+    assert target.read_text() == "earlier"
