@@ -224,29 +224,34 @@ def test_sigterm_inside_a_destructor_still_terminates_quietly(monkeypatch, capsy
     assert err.strip() == "resgame: terminated; finished work is kept in the cache"
 
 
-def test_an_exception_right_after_the_temporary_is_created_leaves_none(tmp_path, monkeypatch):
-    """A SIGTERM handler's exception may land anywhere, also between the temporary's creation
-    and the moment save() knows its name (inside mkstemp, before this was fixed: 1 of 150 random
-    SIGTERMs left a temporary, measured 2026-12-24). Raised right after the file is opened, it
-    leaves no temporary, and the cache file of an earlier save stays whole."""
+class _Term(Exception):
+    """Stands for the exception a SIGTERM handler raises (cli._Terminated)."""
 
-    class Term(Exception):
-        pass
 
-    net = load_graph("cycle:5")
-    first = cache.save(tmp_path, net, {"x": [1, 2, 3]}, kind="level1")
-    before = first.read_bytes()
+def _raise_once_a_temporary_exists(monkeypatch):
+    """os.open that raises _Term right after it has created a ``.resgame-tmp-*`` file."""
     real_open = os.open
 
     def open_then_raise(path, flags, *args, **kwargs):
         fd = real_open(path, flags, *args, **kwargs)
         if ".resgame-tmp-" in str(path):
             os.close(fd)
-            raise Term
+            raise _Term
         return fd
 
     monkeypatch.setattr(os, "open", open_then_raise)
-    with pytest.raises(Term):
+
+
+def test_an_exception_right_after_the_temporary_is_created_leaves_none(tmp_path, monkeypatch):
+    """A SIGTERM handler's exception may land anywhere, also between the temporary's creation
+    and the moment save() knows its name (inside mkstemp, before this was fixed: 1 of 150 random
+    SIGTERMs left a temporary, measured 2026-12-24). Raised right after the file is opened, it
+    leaves no temporary, and the cache file of an earlier save stays whole."""
+    net = load_graph("cycle:5")
+    first = cache.save(tmp_path, net, {"x": [1, 2, 3]}, kind="level1")
+    before = first.read_bytes()
+    _raise_once_a_temporary_exists(monkeypatch)
+    with pytest.raises(_Term):
         cache.save(tmp_path, net, {"x": [4, 5, 6]}, kind="level1")
     monkeypatch.undo()
     assert not list(tmp_path.glob(".resgame-tmp-*"))
@@ -258,24 +263,12 @@ def test_output_files_and_probes_leave_no_temporary_when_interrupted(tmp_path, m
     an exception right after the temporary is created leaves none, and the target is untouched."""
     from resgame_milp import output
 
-    class Term(Exception):
-        pass
-
     target = tmp_path / "out.json"
     target.write_text("earlier")
-    real_open = os.open
-
-    def open_then_raise(path, flags, *args, **kwargs):
-        fd = real_open(path, flags, *args, **kwargs)
-        if ".resgame-tmp-" in str(path):
-            os.close(fd)
-            raise Term
-        return fd
-
-    monkeypatch.setattr(os, "open", open_then_raise)
-    with pytest.raises(Term):
+    _raise_once_a_temporary_exists(monkeypatch)
+    with pytest.raises(_Term):
         output.write_atomic(target, lambda p: p.write_text("new"))
-    with pytest.raises(Term):
+    with pytest.raises(_Term):
         output.check_output_file(tmp_path / "other.json", "--output")
     monkeypatch.undo()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out.json"]
