@@ -39,12 +39,28 @@ _PARTIAL = ".resgame-partial-"
 _OLD = ".resgame-old-"
 
 
+def temporary_name(directory: str | os.PathLike[str], prefix: str, suffix: str = "") -> str:
+    """A fresh, unused name for a temporary in ``directory``, to create with :func:`create_new`.
+
+    The name comes first and the file second, so a caller that assigns the name before creating
+    the file can always find the file in its cleanup, whatever interrupts it. With ``mkstemp`` a
+    SIGTERM handler's exception could land after the file existed but before its name was
+    returned, and the file was left behind: 1 of 150 random SIGTERMs into cache saves did this
+    (measured 2026-12-24)."""
+    return str(Path(directory) / f"{prefix}{secrets.token_hex(8)}{suffix}")
+
+
+def create_new(name: str) -> int:
+    """Create ``name`` for writing, only if it does not exist (O_EXCL, mode 0o600); its fd."""
+    return os.open(name, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
+
+
 def _probe_directory(directory: Path, option: str) -> None:
     """Create and remove a file in ``directory``: the only reliable writability test (root
     ignores permission bits; a read-only file system does not)."""
-    name = str(Path(directory) / f"{_TMP_PREFIX}probe-{secrets.token_hex(8)}")
-    try:  # (the name first, as in write_atomic: the finally removes it whatever interrupts)
-        os.close(os.open(name, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600))
+    name = temporary_name(directory, f"{_TMP_PREFIX}probe-")
+    try:
+        os.close(create_new(name))
     except OSError as exc:
         raise OutputError(f"{option}: cannot write in directory {str(directory)!r}: {os_reason(exc)}") from None
     finally:
@@ -84,11 +100,9 @@ def check_output_file(path: str | os.PathLike[str], option: str) -> Path:
 def write_atomic(path: Path, write: Callable[[Path], None], option: str = "output") -> Path:
     """Run ``write(temporary path)`` and rename the result over ``path`` (see module docstring)."""
     target = check_output_file(path, option)
-    # the name first, then the file, inside the try: an exception at any point after it exists
-    # (a SIGTERM handler's, which may land anywhere) finds it in the finally (matrix/cache.save)
-    tmp = str(target.parent / f"{_TMP_PREFIX}{secrets.token_hex(8)}{target.suffix}")
+    tmp = temporary_name(target.parent, _TMP_PREFIX, target.suffix)
     try:
-        os.close(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600))
+        os.close(create_new(tmp))
         write(Path(tmp))
         with open(tmp, "rb+") as fh:
             os.fsync(fh.fileno())

@@ -23,13 +23,13 @@ import contextlib
 import hashlib
 import json
 import os
-import secrets
 import sys
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 from ..graphs import Network
+from ..output import create_new, temporary_name
 from .result import json_default
 
 #: Bump when an engine change could alter cached results (older entries become misses).
@@ -111,11 +111,8 @@ def save(cache_dir: Path, net: Network, payload: dict[str, Any], kind: str = "ma
     try:
         cache_dir.mkdir(parents=True, exist_ok=True)
         _remove_stale_temporaries(cache_dir)
-        # the name first, then the file: an exception at any point after it exists (a SIGTERM
-        # handler's, which may land anywhere) finds it in the finally below; inside mkstemp it
-        # would not, and 1 of 150 random SIGTERMs left a temporary (measured 2026-12-24)
-        tmp = str(cache_dir / f"{_TMP}{os.getpid()}-{secrets.token_hex(8)}.json")
-        fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
+        tmp = temporary_name(cache_dir, f"{_TMP}{os.getpid()}-", ".json")  # (before it exists)
+        fd = create_new(tmp)
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
             fh.write(doc)
         if path.is_dir():
