@@ -139,3 +139,39 @@ def test_ctrl_c_reaches_a_long_highs_solve():
     assert proc.returncode == 0, (proc.returncode, proc.stdout, proc.stderr)
     assert proc.stdout.startswith("interrupted"), proc.stdout
     assert "terminate called" not in proc.stderr
+
+
+_LONG_COVER = r"""
+import os, signal, sys, threading
+import numpy as np
+from resgame_milp.matrix.milp import highs
+
+# a random covering problem like the seed models of a symmetric level, far from solved in the
+# second the interruption takes to arrive (40 columns, 400 rows of 12, each met 4 times: a gap
+# of 16 to 20 after 20 s here)
+rng = np.random.default_rng(1)
+rows = [np.sort(rng.choice(40, 12, replace=False)).astype(np.int64) for _ in range(400)]
+seen = []
+plain = highs.run_plain
+highs.run_plain = lambda h: (seen.append(h), plain(h))[1]  # to read the model status afterwards
+signal.signal(signal.SIGINT, signal.default_int_handler)  # see _LONG_MIP
+threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+try:
+    highs.solve_augmentation(40, rows, np.full(400, 4.0), time_limit=600, cutoff=20, interruptible=True)
+except KeyboardInterrupt:
+    print("interrupted", seen[-1].getModelStatus())
+    sys.exit(0)
+print("finished")
+sys.exit(1)
+"""
+
+
+def test_ctrl_c_reaches_a_long_seed_model_solve():
+    """The seed models of a symmetric level (levels._seed_proof, _seed_solo) can take minutes:
+    they are solved with interruptible=True, and a Ctrl-C stops HiGHS at once. Without it the
+    signal waited for the solve to end (hypercube:5, level 1: a SIGTERM took 71 s) and here the
+    status would be HiGHS's time limit, not an interrupt."""
+    proc = subprocess.run([sys.executable, "-c", _LONG_COVER], capture_output=True, text=True, timeout=900)
+    assert proc.returncode == 0, (proc.returncode, proc.stdout, proc.stderr)
+    assert proc.stdout.strip() == "interrupted HighsModelStatus.kInterrupt", proc.stdout
+    assert "terminate called" not in proc.stderr

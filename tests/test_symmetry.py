@@ -392,7 +392,8 @@ def test_single_orbits_are_tried_strongest_first_and_weak_ones_dropped(monkeypat
     calls = []
     verdicts = {}
 
-    def augment(m, rows, rhs, budget, cutoff=None, order=None):
+    def augment(m, rows, rhs, budget, cutoff=None, order=None, interruptible=False):
+        assert interruptible  # a seed model may run for minutes: Ctrl-C must reach it
         i = len(rows) - 1  # orbit i has i + 1 rows below, so its size names it
         calls.append((i, budget))
         return Solve(verdicts[i], 0.0, 0.0, np.zeros(m))

@@ -329,6 +329,7 @@ def solve_augmentation(
     small_columns: int = DEFAULT.small_cover_columns,
     small_nodes: int = DEFAULT.small_cover_nodes,
     order: np.ndarray | None = None,
+    interruptible: bool = False,
 ) -> Solve:
     """min Σ c_i x_i  s.t.  Σ_{i ∈ row} x_i ≥ rhs_row,  x ∈ {0,1}^{m_attacked} (columns = attacked
     edges; c = 1 unless ``cost`` is given, as in the LP phase's weighted separation).
@@ -336,7 +337,9 @@ def solve_augmentation(
     With ``cutoff`` only solutions of cost below it are wanted (HiGHS ``objective_bound``): the
     cheapest one is returned with status "optimal" (the deepest row for the LP phase), and
     "infeasible" means proven that none exists. ``order``: symmetry-breaking pairs x_i ≥ x_j
-    (:func:`.arrays.covering_model`)."""
+    (:func:`.arrays.covering_model`). ``interruptible``: solve through :func:`run`, so that a
+    Ctrl-C or SIGTERM stops it at once; for the few calls that may run for minutes (the seed
+    models of a symmetric level), not for the many short separations."""
     if not cut_rows:  # nothing to repair (HiGHS reports an empty model as "empty", not optimal)
         return Solve(OPTIMAL if cutoff is None or cutoff > 0 else INFEASIBLE, 0.0, 0.0, np.zeros(m_attacked))
     if m_attacked == 0:  # rows to satisfy and no column to do it
@@ -357,7 +360,9 @@ def solve_augmentation(
     lp = highs_lp(covering_model(m_attacked, cut_rows, rhs, cost, order))
     h.passModel(lp)
     h.setOptionValue("time_limit", INF if time_limit is None else max(time_limit, 1e-3))
-    run_plain(h)  # one per separation, small: no helper thread (see run)
+    # a separation is small: no helper thread (see run); a seed model's proof can take minutes
+    # (hypercube:5, level 1: a SIGTERM waited 71 s for one to end before this was passed)
+    (run if interruptible else run_plain)(h)
     st = _status(h)
     info = h.getInfo()
     x = np.asarray(h.getSolution().col_value, dtype=float)

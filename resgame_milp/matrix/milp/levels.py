@@ -654,7 +654,7 @@ def _seed_proof(ctx: _Target, lb: int) -> bool:
         if rem is not None and rem <= 0:
             return False
         rows = [r.astype(np.int64) for i in used for r in orbit(i)]
-        sol = ctx.augment(m, rows, np.full(len(rows), float(tau)), rem, cutoff=lb + 1, order=order)
+        sol = ctx.augment(m, rows, np.full(len(rows), float(tau)), rem, cutoff=lb + 1, order=order, interruptible=True)
         if sol.status == INFEASIBLE:
             ctx.stats["seed_proved"] = ctx.stats.get("seed_proved", 0) + 1
             return True
@@ -708,7 +708,9 @@ def _seed_solo(ctx: _Target, lb: int, orbit: Callable[[int], np.ndarray], order:
         """Orbit i alone for at most ``budget`` seconds: "proved", "weak", "attack" or "out"."""
         rows = [r.astype(np.int64) for r in orbit(i)]
         started = time.perf_counter()
-        sol = ctx.augment(m, rows, np.full(len(rows), float(tau)), budget, cutoff=lb + 1, order=order)
+        sol = ctx.augment(
+            m, rows, np.full(len(rows), float(tau)), budget, cutoff=lb + 1, order=order, interruptible=True
+        )
         spent = time.perf_counter() - started
         ctx.stats["seed_solo_tries"] = ctx.stats.get("seed_solo_tries", 0) + 1
         if sol.status == INFEASIBLE:

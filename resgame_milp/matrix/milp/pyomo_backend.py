@@ -144,8 +144,11 @@ def make_pyomo_augmentation(solver: str):
         cost=None,
         cutoff=None,
         order=None,
+        interruptible=False,
     ) -> Solve:
-        """:func:`.highs.solve_augmentation` through Pyomo (a cutoff is applied after the solve)."""
+        """:func:`.highs.solve_augmentation` through Pyomo (a cutoff is applied after the solve).
+        ``interruptible`` is accepted and has no effect: the solve runs inside the solver
+        interface chosen through Pyomo, which this backend does not reach into."""
         if not cut_rows:
             return Solve(OPTIMAL if cutoff is None or cutoff > 0 else INFEASIBLE, 0.0, 0.0, np.zeros(m_attacked))
         if m_attacked == 0:
