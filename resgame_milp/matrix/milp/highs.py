@@ -107,8 +107,9 @@ def run(h: highspy.Highs) -> None:
     callbacks, waits for it, and is raised again. Elsewhere no signal can arrive: plain ``run``.
 
     The thread and the callbacks cost about 1 ms per solve (measured on 300 small LPs: 0.4–0.7 ms
-    plain, 1.2–2.2 ms here), so the engine uses it for its MIPs — the level masters and the
-    partition MILP of column 0, few and possibly long — and keeps the plain call for the many
+    plain, 1.2–2.2 ms here), so the engine uses it for its MIPs — the level masters, the
+    partition MILP of column 0 and the seed models of symmetric levels (``solve_augmentation``
+    with ``interruptible=True``), few and possibly long — and keeps the plain call for the many
     short LPs and separation problems.
     """
     if threading.current_thread() is not threading.main_thread():
