@@ -973,6 +973,8 @@ def cmd_weights(args: argparse.Namespace) -> int:
     sim = _simulate_scenario(args, scen)
     net = sim.matrix.network
     design = optimal_weights(net, equilibrium_phases(sim), args.budget)
+    if design.status.startswith("solver_failed"):
+        print(f"resgame: warning: the weights SDP failed, uniform weights reported: {design.status}", file=sys.stderr)
     from .simulation import simulate
 
     after = simulate(

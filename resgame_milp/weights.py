@@ -51,7 +51,9 @@ class WeightDesign:
     ``phases`` under them, recomputed by an eigensolver (not the solver's own value), and
     ``lambda2_unit`` the same for uniform weights B/|E| (unit weights at the default budget; when
     they are optimal too, within 1e-9, they are the weights reported). ``dropped`` counts the
-    disconnected phases."""
+    disconnected phases. ``status`` is Clarabel's ("optimal" or "optimal_inaccurate", of the best
+    of its attempts by ``lambda2``), or "solver_failed (...)" when every attempt failed: then the
+    weights are the uniform ones, not optimised, and ``solver_value`` is None."""
 
     network: Network
     weights: tuple[float, ...]
@@ -59,7 +61,7 @@ class WeightDesign:
     phases: tuple[tuple[int, ...], ...]
     lambda2: float
     lambda2_unit: float
-    solver_value: float
+    solver_value: float | None
     dropped: int
     status: str
 
@@ -84,6 +86,55 @@ def _require_cvxpy() -> Any:
             'the weights design needs cvxpy: pip install "resgame_milp[design]" (cvxpy-base and Clarabel)'
         ) from None
     return cp
+
+
+#: The SDP's attempts, in order, until one ends "optimal": the basis of 1^⊥ and Clarabel's
+#: tolerances. The orthonormal basis (a QR factor) carries rounding noise of about 1e-17 in most
+#: of its entries, and Clarabel stopped at its first iteration with a numerical error on grids
+#: (grid:3x8, grid:6x6, grid:10x10; found by a fuzz of `resgame weights`); the integer basis has
+#: none, but on some graphs (karate) only reaches "optimal_inaccurate" where the orthonormal one
+#: is optimal. The default tolerances are the last resort.
+_ATTEMPTS = (("integer", 1e-10), ("orthonormal", 1e-10), ("integer", 1e-8), ("orthonormal", 1e-8))
+
+
+def _solve_sdp(
+    cp: Any, net: Network, connected: list[tuple[int, ...]], budget: float, basis: str, tolerance: float
+) -> tuple[np.ndarray, str, float] | str:
+    """One solve of the SDP (module docstring) on the columns of a basis B of 1^⊥: λ₂(L) ≥ s iff
+    Bᵀ L B − s BᵀB ⪰ 0, since B has full column rank with range 1^⊥ and L1 = 0 (for x = Bz,
+    xᵀLx ≥ s xᵀx). "orthonormal": BᵀB = I. "integer": B = [I; −1ᵀ] (the last node as the
+    reference), whose products with the incidence vectors are exact small integers, and
+    BᵀB = I + 11ᵀ. Returns (w, status, s), or why it failed."""
+    n = net.n
+    if basis == "orthonormal":  # the last n − 1 columns of a Householder-completed basis
+        q, _ = np.linalg.qr(np.c_[np.ones(n), np.eye(n)[:, : n - 1]])
+        frame, gram = q[:, 1:], np.eye(n - 1)
+    else:
+        frame = np.vstack([np.eye(n - 1), -np.ones((1, n - 1))])
+        gram = frame.T @ frame
+    w = cp.Variable(net.m, nonneg=True)
+    s = cp.Variable()
+    cons = [cp.sum(w) == budget]
+    for p in connected:
+        inc = np.zeros((n, len(p)))
+        for j, e in enumerate(p):
+            u, v = net.edges[e]
+            inc[u, j], inc[v, j] = 1.0, -1.0
+        proj = frame.T @ inc  # (n−1) × |p|
+        lap = proj @ cp.diag(w[list(p)]) @ proj.T
+        cons.append((lap + lap.T) / 2 - s * gram >> 0)
+    prob = cp.Problem(cp.Maximize(s), cons)
+    with warnings.catch_warnings():  # an inaccurate solution is reported in the status, not as a warning
+        warnings.simplefilter("ignore")
+        try:
+            prob.solve(
+                solver=cp.CLARABEL, tol_gap_abs=tolerance, tol_gap_rel=tolerance, tol_feas=tolerance, max_iter=500
+            )
+        except cp.error.SolverError:
+            return f"{basis} basis, tolerance {tolerance:g}: Clarabel failed"
+    if prob.status not in ("optimal", "optimal_inaccurate") or w.value is None:
+        return f"{basis} basis, tolerance {tolerance:g}: {prob.status}"
+    return np.asarray(w.value, dtype=float), str(prob.status), float(s.value)
 
 
 def optimal_weights(net: Network, phases: Sequence[Sequence[int]], budget: float | None = None) -> WeightDesign:
@@ -116,31 +167,6 @@ def optimal_weights(net: Network, phases: Sequence[Sequence[int]], budget: float
         else:
             dropped += 1
     n = net.n
-    # orthonormal basis of 1^⊥: the last n − 1 columns of a Householder-completed basis
-    q, _ = np.linalg.qr(np.c_[np.ones(n), np.eye(n)[:, : n - 1]])
-    basis = q[:, 1:]
-    w = cp.Variable(net.m, nonneg=True)
-    s = cp.Variable()
-    cons = [cp.sum(w) == b]
-    for p in connected:
-        inc = np.zeros((n, len(p)))
-        for j, e in enumerate(p):
-            u, v = net.edges[e]
-            inc[u, j], inc[v, j] = 1.0, -1.0
-        proj = basis.T @ inc  # (n−1) × |p|
-        lap = proj @ cp.diag(w[list(p)]) @ proj.T
-        cons.append((lap + lap.T) / 2 - s * np.eye(n - 1) >> 0)
-    prob = cp.Problem(cp.Maximize(s), cons)
-    with warnings.catch_warnings():  # an inaccurate solution is reported in the status, not as a warning
-        warnings.simplefilter("ignore")
-        prob.solve(solver=cp.CLARABEL, tol_gap_abs=1e-10, tol_gap_rel=1e-10, tol_feas=1e-10, max_iter=500)
-    if prob.status not in ("optimal", "optimal_inaccurate") or w.value is None:
-        raise RuntimeError(f"the weights SDP ended with status {prob.status!r}")
-    # interior-point solutions are accurate to about 1e-8: weights that small are zeros, and the
-    # rest is rescaled to the exact budget
-    weights = np.clip(np.asarray(w.value, dtype=float), 0.0, None)
-    weights[weights < 1e-6 * b] = 0.0
-    weights *= b / weights.sum()
 
     def worst(ws: Sequence[float] | None) -> float:
         return min(
@@ -148,8 +174,33 @@ def optimal_weights(net: Network, phases: Sequence[Sequence[int]], budget: float
             for p in connected
         )
 
-    value = worst(weights.tolist())
     uniform = worst(None) * b / net.m  # every weight b/|E|: the paper's unit weights, scaled
+    best: tuple[float, np.ndarray, str, float | None] | None = None  # (λ₂ by the eigensolver, w, status, s)
+    failures: list[str] = []
+    for basis, tolerance in _ATTEMPTS:
+        got = _solve_sdp(cp, net, connected, b, basis, tolerance)
+        if isinstance(got, str):
+            failures.append(got)
+            continue
+        w_value, status, s_value = got
+        # interior-point solutions are accurate to about 1e-8: weights that small are zeros, and
+        # the rest is rescaled to the exact budget
+        w_value = np.clip(w_value, 0.0, None)
+        w_value[w_value < 1e-6 * b] = 0.0
+        if w_value.sum() <= 0:
+            failures.append(f"{basis} basis: no weights")
+            continue
+        w_value *= b / w_value.sum()
+        value = worst(w_value.tolist())
+        if best is None or value > best[0]:
+            best = (value, w_value, status, s_value)
+        if status == "optimal":
+            break
+    if best is None:
+        # every attempt failed numerically: the uniform weights are still a valid design, and the
+        # status says that they were not optimised (never a silent wrong optimum)
+        best = (uniform, np.full(net.m, b / net.m), "solver_failed (" + "; ".join(failures) + ")", None)
+    value, weights, status, s_value = best
     if uniform >= value - 1e-9 * max(1.0, abs(value)):  # uniform weights are optimal too: report them
         weights, value = np.full(net.m, b / net.m), uniform
     return WeightDesign(
@@ -159,9 +210,9 @@ def optimal_weights(net: Network, phases: Sequence[Sequence[int]], budget: float
         phases=tuple(connected),
         lambda2=value,
         lambda2_unit=uniform,
-        solver_value=float(s.value),
+        solver_value=s_value,
         dropped=dropped,
-        status=str(prob.status),
+        status=status,
     )
 
 

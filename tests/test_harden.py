@@ -404,6 +404,67 @@ def test_sdp_on_random_phases_beats_unit_weights():
             )
 
 
+@pytest.mark.parametrize("spec", ["grid:3x8", "grid:6x6", "ladder:7", "karate", "barbell:4:2"])
+def test_sdp_on_grids_and_larger_graphs_is_solved_and_not_beaten(spec):
+    """Grids made Clarabel stop at its first iteration with the orthonormal basis of 1^⊥ (its
+    rounding noise; weights._ATTEMPTS): the design must still be solved, and no other weights of
+    the same budget may beat it: not random ones, not the uniform ones, not perturbations of it."""
+    from resgame_milp.weights import algebraic_connectivity, optimal_weights
+
+    net = load_graph(spec)
+    rng = np.random.default_rng(7)
+    phases = [tuple(sorted(rng.choice(net.m, net.m - 2, replace=False).tolist())) for _ in range(2)]
+    d = optimal_weights(net, phases)
+    assert d.status in ("optimal", "optimal_inaccurate")
+    assert sum(d.weights) == pytest.approx(net.m) and min(d.weights) >= 0
+
+    def worst(w):
+        return min(algebraic_connectivity(net.n, [net.edges[e] for e in p], [w[e] for e in p]) for p in d.phases)
+
+    assert d.lambda2 == pytest.approx(worst(d.weights), abs=1e-9)
+    assert d.lambda2 >= d.lambda2_unit - 1e-9
+    assert d.solver_value == pytest.approx(d.lambda2, rel=1e-5, abs=1e-6)  # the solver's optimum is reached
+    for _ in range(30):
+        other = rng.random(net.m) if rng.random() < 0.5 else np.array(d.weights) * rng.uniform(0.9, 1.1, net.m)
+        other *= net.m / other.sum()
+        assert worst(other.tolist()) <= d.lambda2 + 1e-6
+
+
+def test_sdp_failures_fall_back_in_order_and_end_in_a_status(monkeypatch, tmp_path, capsys):
+    """The attempts of weights._ATTEMPTS are tried in order until one is optimal; when all fail,
+    the uniform weights come back with status "solver_failed (...)" and no solver value, JSON stays
+    valid and the CLI warns on stderr (exit 0), never an internal error."""
+    from resgame_milp import weights
+
+    real = weights._solve_sdp
+    calls = []
+
+    statuses = []
+
+    def first_fails(cp, net, connected, budget, basis, tolerance):
+        calls.append((basis, tolerance))
+        got = "stub failure" if len(calls) == 1 else real(cp, net, connected, budget, basis, tolerance)
+        statuses.append(got if isinstance(got, str) else got[1])
+        return got
+
+    monkeypatch.setattr(weights, "_solve_sdp", first_fails)
+    d = weights.optimal_weights(load_graph("grid:2x4"), [])
+    assert len(calls) >= 2 and calls == list(weights._ATTEMPTS[: len(calls)])  # in order, past the failure
+    assert "optimal" not in statuses[:-1]  # until the first optimal one (or the last attempt)
+    assert d.status in statuses[1:]  # the best of them by the eigensolver's λ₂
+    assert d.lambda2 > d.lambda2_unit  # a path-like grid gains from weights: they were optimised
+
+    monkeypatch.setattr(weights, "_solve_sdp", lambda *a: "stub failure")
+    d = weights.optimal_weights(load_graph("grid:2x4"), [])
+    assert d.status == "solver_failed (" + "; ".join(["stub failure"] * len(weights._ATTEMPTS)) + ")"
+    assert d.weights == (1.0,) * 10 and d.lambda2 == d.lambda2_unit and d.solver_value is None
+    assert json.loads(json.dumps(d.to_json(), allow_nan=False))["solver_value"] is None
+    assert _exit(["weights", "--scenario", "paper-fig1-set1", "--no-cache"]) == 0
+    out, err = capsys.readouterr()
+    assert err.startswith("resgame: warning: the weights SDP failed, uniform weights reported: solver_failed")
+    assert "SDP status solver_failed" in out
+
+
 def test_weights_improve_consensus_on_the_fig1_scenario(tmp_path, capsys):
     from resgame_milp.weights import equilibrium_phases, optimal_weights
 
