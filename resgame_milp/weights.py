@@ -23,8 +23,9 @@ solver) states and solves it; docs/design.md says why this is the one place cvxp
 from __future__ import annotations
 
 import math
+import threading
 import warnings
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -88,6 +89,34 @@ def _require_cvxpy() -> Any:
     return cp
 
 
+def _interruptible(work: Callable[[], None]) -> None:
+    """Run ``work`` so that a Ctrl-C or SIGTERM is not held back until it ends. Python runs signal
+    handlers in the main thread, and Clarabel's solve (native code, grid:9x9: 25 s, longer on
+    larger graphs) keeps that thread until it returns; so in the main thread the work runs in a
+    helper thread (Clarabel releases the GIL while it works) and the main thread waits in short
+    slices, where the interruption is raised at once. Clarabel has no way to be stopped: the helper
+    runs on to the end of its solve (or to the end of the process) and its result is dropped."""
+    if threading.current_thread() is not threading.main_thread():
+        work()
+        return
+    done = threading.Event()
+    failed: list[BaseException] = []
+
+    def target() -> None:
+        try:
+            work()
+        except BaseException as exc:  # raised again in the caller's thread
+            failed.append(exc)
+        finally:
+            done.set()
+
+    threading.Thread(target=target, name="sdp-solve", daemon=True).start()
+    while not done.wait(0.05):
+        pass
+    if failed:
+        raise failed[0]
+
+
 #: The SDP's attempts, in order, until one ends "optimal": the basis of 1^⊥ and Clarabel's
 #: tolerances. The orthonormal basis (a QR factor) carries rounding noise of about 1e-17 in most
 #: of its entries, and Clarabel stopped at its first iteration with a numerical error on grids
@@ -124,14 +153,18 @@ def _solve_sdp(
         lap = proj @ cp.diag(w[list(p)]) @ proj.T
         cons.append((lap + lap.T) / 2 - s * gram >> 0)
     prob = cp.Problem(cp.Maximize(s), cons)
-    with warnings.catch_warnings():  # an inaccurate solution is reported in the status, not as a warning
-        warnings.simplefilter("ignore")
-        try:
+
+    def solve() -> None:
+        with warnings.catch_warnings():  # an inaccurate solution is reported in the status, not as a warning
+            warnings.simplefilter("ignore")
             prob.solve(
                 solver=cp.CLARABEL, tol_gap_abs=tolerance, tol_gap_rel=tolerance, tol_feas=tolerance, max_iter=500
             )
-        except cp.error.SolverError:
-            return f"{basis} basis, tolerance {tolerance:g}: Clarabel failed"
+
+    try:
+        _interruptible(solve)
+    except cp.error.SolverError:
+        return f"{basis} basis, tolerance {tolerance:g}: Clarabel failed"
     if prob.status not in ("optimal", "optimal_inaccurate") or w.value is None:
         return f"{basis} basis, tolerance {tolerance:g}: {prob.status}"
     return np.asarray(w.value, dtype=float), str(prob.status), float(s.value)
