@@ -89,6 +89,25 @@ def _require_cvxpy() -> Any:
     return cp
 
 
+#: At most this many semidefinite entries in the SDP: Σ over the connected phases of n(n − 1)/2,
+#: one (n − 1) × (n − 1) matrix inequality each. One phase of grid:10x10 (n = 100, 4,950 entries)
+#: took 40 s and 1.5 GB per attempt, grid:7x7 (1,176) 2 s and 220 MB: time grows about as the
+#: entries squared and memory faster than linearly, so the limit (one phase of 141 nodes, two of
+#: 100) keeps a solve within minutes and a few GB on the machines we measure.
+SDP_ENTRY_LIMIT = 10_000
+
+
+def check_sdp_size(n: int, phases: int) -> None:
+    """Refuse an SDP above SDP_ENTRY_LIMIT before any work, naming the numbers and the rule."""
+    entries = phases * n * (n - 1) // 2
+    if entries > SDP_ENTRY_LIMIT:
+        raise InputError(
+            f"the weights SDP has {phases} connected phase graph{'s' if phases != 1 else ''} on {n} nodes: "
+            f"{entries:,} semidefinite entries (phases × n(n − 1)/2), above the limit {SDP_ENTRY_LIMIT:,} "
+            f"(one phase of grid:10x10, 4,950 entries, takes about 40 s and 1.5 GB)"
+        )
+
+
 def _interruptible(work: Callable[[], None]) -> None:
     """Run ``work`` so that a Ctrl-C or SIGTERM is not held back until it ends. Python runs signal
     handlers in the main thread, and Clarabel's solve (native code, grid:9x9: 25 s, longer on
@@ -117,12 +136,14 @@ def _interruptible(work: Callable[[], None]) -> None:
         raise failed[0]
 
 
-#: The SDP's attempts, in order, until one ends "optimal": the basis of 1^⊥ and Clarabel's
+#: The SDP's attempts, in order, until one gives weights ("optimal" or "optimal_inaccurate"; the
+#: reported λ₂ is the eigensolver's for those weights either way): the basis of 1^⊥ and Clarabel's
 #: tolerances. The orthonormal basis (a QR factor) carries rounding noise of about 1e-17 in most
 #: of its entries, and Clarabel stopped at its first iteration with a numerical error on grids
 #: (grid:3x8, grid:6x6, grid:10x10; found by a fuzz of `resgame weights`); the integer basis has
-#: none, but on some graphs (karate) only reaches "optimal_inaccurate" where the orthonormal one
-#: is optimal. The default tolerances are the last resort.
+#: none. The default tolerances are the last resort. Only a failure moves on: on grid:10x10 each
+#: attempt takes about 25 s and 2.9 GB, and trying all four and keeping the best gained at most
+#: 5e-8 in the eigensolver's λ₂ on eight graphs measured (karate; 0 on grids and hypercube:4).
 _ATTEMPTS = (("integer", 1e-10), ("orthonormal", 1e-10), ("integer", 1e-8), ("orthonormal", 1e-8))
 
 
@@ -200,6 +221,7 @@ def optimal_weights(net: Network, phases: Sequence[Sequence[int]], budget: float
         else:
             dropped += 1
     n = net.n
+    check_sdp_size(n, len(connected))
 
     def worst(ws: Sequence[float] | None) -> float:
         return min(
@@ -209,6 +231,7 @@ def optimal_weights(net: Network, phases: Sequence[Sequence[int]], budget: float
 
     uniform = worst(None) * b / net.m  # every weight b/|E|: the paper's unit weights, scaled
     best: tuple[float, np.ndarray, str, float | None] | None = None  # (λ₂ by the eigensolver, w, status, s)
+    # (the first attempt that gives weights; see _ATTEMPTS)
     failures: list[str] = []
     for basis, tolerance in _ATTEMPTS:
         got = _solve_sdp(cp, net, connected, b, basis, tolerance)
@@ -225,10 +248,8 @@ def optimal_weights(net: Network, phases: Sequence[Sequence[int]], budget: float
             continue
         w_value *= b / w_value.sum()
         value = worst(w_value.tolist())
-        if best is None or value > best[0]:
-            best = (value, w_value, status, s_value)
-        if status == "optimal":
-            break
+        best = (value, w_value, status, s_value)
+        break
     if best is None:
         # every attempt failed numerically: the uniform weights are still a valid design, and the
         # status says that they were not optimised (never a silent wrong optimum)

@@ -431,7 +431,7 @@ def test_sdp_on_grids_and_larger_graphs_is_solved_and_not_beaten(spec):
 
 
 def test_sdp_failures_fall_back_in_order_and_end_in_a_status(monkeypatch, tmp_path, capsys):
-    """The attempts of weights._ATTEMPTS are tried in order until one is optimal; when all fail,
+    """The attempts of weights._ATTEMPTS are tried in order until one gives weights; when all fail,
     the uniform weights come back with status "solver_failed (...)" and no solver value, JSON stays
     valid and the CLI warns on stderr (exit 0), never an internal error."""
     from resgame_milp import weights
@@ -450,8 +450,8 @@ def test_sdp_failures_fall_back_in_order_and_end_in_a_status(monkeypatch, tmp_pa
     monkeypatch.setattr(weights, "_solve_sdp", first_fails)
     d = weights.optimal_weights(load_graph("grid:2x4"), [])
     assert len(calls) >= 2 and calls == list(weights._ATTEMPTS[: len(calls)])  # in order, past the failure
-    assert "optimal" not in statuses[:-1]  # until the first optimal one (or the last attempt)
-    assert d.status in statuses[1:]  # the best of them by the eigensolver's λ₂
+    assert statuses[:-1] == ["stub failure"] * (len(calls) - 1)  # on only after a failure
+    assert d.status == statuses[-1] in ("optimal", "optimal_inaccurate")  # the first that gives weights
     assert d.lambda2 > d.lambda2_unit  # a path-like grid gains from weights: they were optimised
 
     monkeypatch.setattr(weights, "_solve_sdp", lambda *a: "stub failure")
@@ -463,6 +463,38 @@ def test_sdp_failures_fall_back_in_order_and_end_in_a_status(monkeypatch, tmp_pa
     out, err = capsys.readouterr()
     assert err.startswith("resgame: warning: the weights SDP failed, uniform weights reported: solver_failed")
     assert "SDP status solver_failed" in out
+
+
+def test_weights_sdp_size_is_refused_before_any_work(tmp_path, capsys):
+    """Above weights.SDP_ENTRY_LIMIT semidefinite entries (phases × n(n − 1)/2) the SDP is refused
+    with the numbers and the rule: by the CLI before the scenario is simulated (nothing cached),
+    and by optimal_weights before it states the problem."""
+    from resgame_milp.errors import InputError
+    from resgame_milp.weights import SDP_ENTRY_LIMIT, check_sdp_size, optimal_weights
+
+    assert SDP_ENTRY_LIMIT == 10_000
+    check_sdp_size(141, 1)  # 9,870 entries
+    check_sdp_size(100, 2)  # 9,900
+    for n, phases in ((142, 1), (101, 2)):
+        with pytest.raises(
+            InputError, match=rf"{phases} connected phase graphs? on {n} nodes: .* above the limit 10,000"
+        ):
+            check_sdp_size(n, phases)
+    net = load_graph("cycle:101")  # two connected phases: the cycle and the path left without edge 0
+    with pytest.raises(InputError, match="2 connected phase graphs on 101 nodes: 10,100 semidefinite entries"):
+        optimal_weights(net, [tuple(range(1, net.m))])
+    scen = tmp_path / "big.toml"
+    scen.write_text(
+        (MODELS_DIR / "paper-fig1-set1.toml")
+        .read_text()
+        .replace('graph = "paper-fig1"', 'graph = "path:142"')
+        .replace("x0 = [1, 2, -1, -2]", "x0 = { seed = 1 }")
+    )
+    cache = tmp_path / "cache"
+    assert _exit(["weights", "--scenario", str(scen), "--cache-dir", str(cache)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "1 connected phase graph on 142 nodes: 10,011 semidefinite entries" in err
+    assert not cache.exists() or not any(cache.iterdir())
 
 
 def test_weights_improve_consensus_on_the_fig1_scenario(tmp_path, capsys):
