@@ -966,12 +966,11 @@ def cmd_harden(args: argparse.Namespace) -> int:
 
 
 def cmd_weights(args: argparse.Namespace) -> int:
+    from .graphs import load_graph
     from .scenarios import load_scenario
     from .weights import check_sdp_size, equilibrium_phases, optimal_weights
 
     scen = load_scenario(args.scenario)
-    from .graphs import load_graph
-
     check_sdp_size(load_graph(scen.graph).n, 1)  # G itself is always a phase: refuse before the simulation
     sim = _simulate_scenario(args, scen)
     net = sim.matrix.network

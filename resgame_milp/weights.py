@@ -52,9 +52,9 @@ class WeightDesign:
     ``phases`` under them, recomputed by an eigensolver (not the solver's own value), and
     ``lambda2_unit`` the same for uniform weights B/|E| (unit weights at the default budget; when
     they are optimal too, within 1e-9, they are the weights reported). ``dropped`` counts the
-    disconnected phases. ``status`` is Clarabel's ("optimal" or "optimal_inaccurate", of the best
-    of its attempts by ``lambda2``), or "solver_failed (...)" when every attempt failed: then the
-    weights are the uniform ones, not optimised, and ``solver_value`` is None."""
+    disconnected phases. ``status`` is Clarabel's ("optimal" or "optimal_inaccurate", of the first
+    attempt that gave weights, ``_ATTEMPTS``), or "solver_failed (...)" when every attempt failed:
+    then the weights are the uniform ones, not optimised, and ``solver_value`` is None."""
 
     network: Network
     weights: tuple[float, ...]
@@ -141,9 +141,9 @@ def _interruptible(work: Callable[[], None]) -> None:
 #: tolerances. The orthonormal basis (a QR factor) carries rounding noise of about 1e-17 in most
 #: of its entries, and Clarabel stopped at its first iteration with a numerical error on grids
 #: (grid:3x8, grid:6x6, grid:10x10; found by a fuzz of `resgame weights`); the integer basis has
-#: none. The default tolerances are the last resort. Only a failure moves on: on grid:10x10 each
-#: attempt takes about 25 s and 2.9 GB, and trying all four and keeping the best gained at most
-#: 5e-8 in the eigensolver's λ₂ on eight graphs measured (karate; 0 on grids and hypercube:4).
+#: none. The default tolerances are the last resort. Only a failure moves on: on grid:10x10 one
+#: attempt took 40 s and 1.5 GB, all four 96 s and 2.9 GB, and keeping the best of all four gained
+#: at most 5e-8 in the eigensolver's λ₂ on eight graphs measured (karate; 0 on grids and hypercube:4).
 _ATTEMPTS = (("integer", 1e-10), ("orthonormal", 1e-10), ("integer", 1e-8), ("orthonormal", 1e-8))
 
 
@@ -230,8 +230,8 @@ def optimal_weights(net: Network, phases: Sequence[Sequence[int]], budget: float
         )
 
     uniform = worst(None) * b / net.m  # every weight b/|E|: the paper's unit weights, scaled
-    best: tuple[float, np.ndarray, str, float | None] | None = None  # (λ₂ by the eigensolver, w, status, s)
-    # (the first attempt that gives weights; see _ATTEMPTS)
+    # the first attempt that gives weights (_ATTEMPTS): (λ₂ by the eigensolver, w, status, s)
+    chosen: tuple[float, np.ndarray, str, float | None] | None = None
     failures: list[str] = []
     for basis, tolerance in _ATTEMPTS:
         got = _solve_sdp(cp, net, connected, b, basis, tolerance)
@@ -248,13 +248,13 @@ def optimal_weights(net: Network, phases: Sequence[Sequence[int]], budget: float
             continue
         w_value *= b / w_value.sum()
         value = worst(w_value.tolist())
-        best = (value, w_value, status, s_value)
+        chosen = (value, w_value, status, s_value)
         break
-    if best is None:
+    if chosen is None:
         # every attempt failed numerically: the uniform weights are still a valid design, and the
         # status says that they were not optimised (never a silent wrong optimum)
-        best = (uniform, np.full(net.m, b / net.m), "solver_failed (" + "; ".join(failures) + ")", None)
-    value, weights, status, s_value = best
+        chosen = (uniform, np.full(net.m, b / net.m), "solver_failed (" + "; ".join(failures) + ")", None)
+    value, weights, status, s_value = chosen
     if uniform >= value - 1e-9 * max(1.0, abs(value)):  # uniform weights are optimal too: report them
         weights, value = np.full(net.m, b / net.m), uniform
     return WeightDesign(
