@@ -23,9 +23,8 @@ solver) states and solves it; docs/design.md says why this is the one place cvxp
 from __future__ import annotations
 
 import math
-import threading
 import warnings
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -108,34 +107,6 @@ def check_sdp_size(n: int, phases: int) -> None:
         )
 
 
-def _interruptible(work: Callable[[], None]) -> None:
-    """Run ``work`` so that a Ctrl-C or SIGTERM is not held back until it ends. Python runs signal
-    handlers in the main thread, and Clarabel's solve (native code, grid:9x9: 25 s, longer on
-    larger graphs) keeps that thread until it returns; so in the main thread the work runs in a
-    helper thread (Clarabel releases the GIL while it works) and the main thread waits in short
-    slices, where the interruption is raised at once. Clarabel has no way to be stopped: the helper
-    runs on to the end of its solve (or to the end of the process) and its result is dropped."""
-    if threading.current_thread() is not threading.main_thread():
-        work()
-        return
-    done = threading.Event()
-    failed: list[BaseException] = []
-
-    def target() -> None:
-        try:
-            work()
-        except BaseException as exc:  # raised again in the caller's thread
-            failed.append(exc)
-        finally:
-            done.set()
-
-    threading.Thread(target=target, name="sdp-solve", daemon=True).start()
-    while not done.wait(0.05):
-        pass
-    if failed:
-        raise failed[0]
-
-
 #: The SDP's attempts, in order, until one gives weights ("optimal" or "optimal_inaccurate"; the
 #: reported λ₂ is the eigensolver's for those weights either way): the basis of 1^⊥ and Clarabel's
 #: tolerances. The orthonormal basis (a QR factor) carries rounding noise of about 1e-17 in most
@@ -175,17 +146,18 @@ def _solve_sdp(
         cons.append((lap + lap.T) / 2 - s * gram >> 0)
     prob = cp.Problem(cp.Maximize(s), cons)
 
-    def solve() -> None:
-        with warnings.catch_warnings():  # an inaccurate solution is reported in the status, not as a warning
-            warnings.simplefilter("ignore")
+    # Clarabel runs in this thread, so a Ctrl-C or SIGTERM takes effect when it returns (grid:9x9:
+    # 25 s; SDP_ENTRY_LIMIT bounds it). A helper thread, as highs.run uses for HiGHS, does not
+    # work here: Clarabel cannot be stopped, and when the process exited while it still ran, its
+    # Python binding (pyo3) panicked on reaching the finalized interpreter (seen in CI)
+    with warnings.catch_warnings():  # an inaccurate solution is reported in the status, not as a warning
+        warnings.simplefilter("ignore")
+        try:
             prob.solve(
                 solver=cp.CLARABEL, tol_gap_abs=tolerance, tol_gap_rel=tolerance, tol_feas=tolerance, max_iter=500
             )
-
-    try:
-        _interruptible(solve)
-    except cp.error.SolverError:
-        return f"{basis} basis, tolerance {tolerance:g}: Clarabel failed"
+        except cp.error.SolverError:
+            return f"{basis} basis, tolerance {tolerance:g}: Clarabel failed"
     if prob.status not in ("optimal", "optimal_inaccurate") or w.value is None:
         return f"{basis} basis, tolerance {tolerance:g}: {prob.status}"
     return np.asarray(w.value, dtype=float), str(prob.status), float(s.value)

@@ -7,8 +7,6 @@ import subprocess
 import sys
 import time
 
-import pytest
-
 from tests.hardening import assert_one_line_error, run, run_process
 
 
@@ -177,33 +175,3 @@ def test_ctrl_c_reaches_a_long_seed_model_solve():
     assert proc.returncode == 0, (proc.returncode, proc.stdout, proc.stderr)
     assert proc.stdout.strip() == "interrupted HighsModelStatus.kInterrupt", proc.stdout
     assert "terminate called" not in proc.stderr
-
-
-_LONG_SDP = r"""
-import os, signal, sys, threading
-from resgame_milp.graphs import load_graph
-from resgame_milp.weights import optimal_weights
-
-# the weights SDP of grid:9x9 (one phase): Clarabel needs about 25 s here, far longer than the
-# interruption below takes to arrive
-signal.signal(signal.SIGINT, signal.default_int_handler)  # see _LONG_MIP
-threading.Timer(3.0, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
-try:
-    optimal_weights(load_graph("grid:9x9"), [])
-except KeyboardInterrupt:
-    # the solve is still running in its helper thread: the interruption did not wait for it
-    print("interrupted", any(t.name == "sdp-solve" and t.is_alive() for t in threading.enumerate()))
-    sys.exit(0)
-print("finished")
-sys.exit(1)
-"""
-
-
-def test_ctrl_c_reaches_a_long_weights_sdp():
-    """A Ctrl-C during the weights SDP is raised at once (weights._interruptible: Clarabel runs in a
-    helper thread), and the process exits normally while that thread is still inside Clarabel."""
-    pytest.importorskip("cvxpy")
-    proc = subprocess.run([sys.executable, "-c", _LONG_SDP], capture_output=True, text=True, timeout=900)
-    assert proc.returncode == 0, (proc.returncode, proc.stdout, proc.stderr)
-    assert proc.stdout.strip() == "interrupted True", proc.stdout
-    assert "panic" not in proc.stderr and "terminate called" not in proc.stderr
