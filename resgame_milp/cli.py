@@ -1128,6 +1128,28 @@ def main(argv: Sequence[str] | None = None) -> int:
             signal.signal(signal.SIGTERM, previous)
 
 
+def console() -> NoReturn:
+    """The ``resgame`` program: :func:`main`, where an interrupted native solve may be left behind.
+
+    HiGHS can go many seconds between interrupt checks and Clarabel cannot be stopped, so here a
+    Ctrl-C or SIGTERM does not wait for them (``resgame_milp/background.py``): the command unwinds
+    as usual, saving finished work and writing nothing half-done, and if a solve was left running
+    the process ends with ``os._exit`` after flushing its output, since a normal interpreter
+    exit with native code running in another thread aborts."""
+    from . import background
+
+    background.allow()
+    code = main()
+    if background.left():
+        for stream in (sys.stdout, sys.stderr):
+            try:
+                stream.flush()
+            except (OSError, ValueError):
+                pass
+        os._exit(code)
+    raise SystemExit(code)
+
+
 def _one_line(exc: BaseException) -> str:
     """A message on one line (a parser's error text may span several)."""
     return " ".join(str(exc).split())
@@ -1150,4 +1172,4 @@ def _silence_stdout() -> None:
 
 
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    console()

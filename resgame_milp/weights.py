@@ -30,6 +30,7 @@ from typing import Any
 
 import numpy as np
 
+from . import background
 from .consensus import laplacian
 from .errors import InputError
 from .graphs import Network, pair_text
@@ -146,18 +147,21 @@ def _solve_sdp(
         cons.append((lap + lap.T) / 2 - s * gram >> 0)
     prob = cp.Problem(cp.Maximize(s), cons)
 
-    # Clarabel runs in this thread, so a Ctrl-C or SIGTERM takes effect when it returns (grid:9x9:
-    # 25 s; SDP_ENTRY_LIMIT bounds it). A helper thread, as highs.run uses for HiGHS, does not
-    # work here: Clarabel cannot be stopped, and when the process exited while it still ran, its
-    # Python binding (pyo3) panicked on reaching the finalized interpreter (seen in CI)
-    with warnings.catch_warnings():  # an inaccurate solution is reported in the status, not as a warning
-        warnings.simplefilter("ignore")
-        try:
+    def solve() -> None:
+        with warnings.catch_warnings():  # an inaccurate solution is reported in the status, not as a warning
+            warnings.simplefilter("ignore")
             prob.solve(
                 solver=cp.CLARABEL, tol_gap_abs=tolerance, tol_gap_rel=tolerance, tol_feas=tolerance, max_iter=500
             )
-        except cp.error.SolverError:
-            return f"{basis} basis, tolerance {tolerance:g}: Clarabel failed"
+
+    # Clarabel cannot be stopped (grid:9x9: 25 s a solve; SDP_ENTRY_LIMIT bounds it). On the
+    # command line it runs in a helper thread that a Ctrl-C or SIGTERM leaves behind, and the
+    # process then ends hard: a normal exit with Clarabel still running made its Python binding
+    # (pyo3) panic on the finalized interpreter (seen in CI). A library call waits for it.
+    try:
+        background.run(solve, "Clarabel")
+    except cp.error.SolverError:
+        return f"{basis} basis, tolerance {tolerance:g}: Clarabel failed"
     if prob.status not in ("optimal", "optimal_inaccurate") or w.value is None:
         return f"{basis} basis, tolerance {tolerance:g}: {prob.status}"
     return np.asarray(w.value, dtype=float), str(prob.status), float(s.value)

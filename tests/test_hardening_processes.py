@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 import sys
 import time
+
+import pytest
 
 from tests.hardening import assert_one_line_error, run, run_process
 
@@ -175,3 +178,137 @@ def test_ctrl_c_reaches_a_long_seed_model_solve():
     assert proc.returncode == 0, (proc.returncode, proc.stdout, proc.stderr)
     assert proc.stdout.strip() == "interrupted HighsModelStatus.kInterrupt", proc.stdout
     assert "terminate called" not in proc.stderr
+
+
+# A native solve that cannot be stopped: it never reaches an interrupt check, and an interruption
+# that lands in its own thread changes nothing (it models HiGHS between two callbacks, and
+# Clarabel, which has no interrupt at all). The command's process must still end at once.
+_STUCK = r"""
+import sys, threading, time
+
+def stuck(*args, **kwargs):
+    said = False
+    while True:
+        try:  # from the first line: the interruption may arrive as soon as "solving" is out
+            if not said:
+                said = True
+                sys.stderr.write("solving\n")
+                sys.stderr.flush()
+            time.sleep(3600)
+        except KeyboardInterrupt:
+            continue
+
+{patch}
+from resgame_milp import cli
+sys.argv = ["resgame", *sys.argv[1:]]
+cli.console()
+"""
+
+_STUCK_HIGHS = _STUCK.replace(
+    "{patch}",
+    """from resgame_milp.matrix.milp import highs
+plain = highs.run_plain
+# the solves in helper threads (highs.run: the interruptible MIPs) never end; the rest are real
+highs.run_plain = lambda h: plain(h) if threading.current_thread() is threading.main_thread() else stuck()""",
+)
+
+_STUCK_CLARABEL = _STUCK.replace("{patch}", "import cvxpy\ncvxpy.Problem.solve = stuck")
+
+
+def _interrupt_when_solving(script: str, argv: list[str], sig: int) -> subprocess.CompletedProcess:
+    """Run ``script`` with ``argv``, send ``sig`` once it says "solving", and collect it (a hang is
+    a failure: the timeout)."""
+    import signal
+
+    proc = subprocess.Popen(
+        [sys.executable, "-c", script, *argv],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env={**os.environ, "MPLBACKEND": "Agg"},
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),  # see _LONG_MIP
+    )
+    try:
+        lines = []
+        while True:
+            line = proc.stderr.readline()
+            assert line, ("the solve was never reached", proc.wait(), "".join(lines))
+            if line == "solving\n":
+                break
+            lines.append(line)
+        proc.send_signal(sig)
+        out, err = proc.communicate(timeout=120)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    return subprocess.CompletedProcess(proc.args, proc.returncode, out, "".join(lines) + err)
+
+
+def _assert_interrupted(res: subprocess.CompletedProcess, sig: int) -> None:
+    import signal
+
+    want = {signal.SIGINT: (130, "interrupted"), signal.SIGTERM: (143, "terminated")}[sig]
+    assert res.returncode == want[0], (res.returncode, res.stderr)
+    assert res.stderr.strip().splitlines()[-1] == f"resgame: {want[1]}; finished work is kept in the cache", res.stderr
+    assert "Traceback" not in res.stderr and "terminate called" not in res.stderr and "panicked" not in res.stderr
+
+
+@pytest.mark.parametrize("sig", ["SIGINT", "SIGTERM"])
+def test_an_interrupt_does_not_wait_for_a_highs_solve_that_never_checks(tmp_path, sig):
+    """The command line leaves a HiGHS solve behind that does not reach an interrupt check within
+    background.GRACE and ends the process hard (resgame_milp/background.py): before, it waited for
+    it (grid:12x12's partition MILP: up to 25 s between checks), and here it would hang. What was
+    saved is whole: the same cache then gives the exact matrix."""
+    import signal
+
+    cache = tmp_path / "cache"
+    argv = ["matrix", "petersen", "--method", "milp", "--cache-dir", str(cache), "--format", "json"]
+    res = _interrupt_when_solving(_STUCK_HIGHS, argv, getattr(signal, sig))
+    _assert_interrupted(res, getattr(signal, sig))
+    assert res.stdout == ""
+    again = run_process(argv)
+    fresh = run_process(["matrix", "petersen", "--method", "milp", "--no-cache", "--format", "json"])
+    assert again.returncode == 0 and fresh.returncode == 0, (again.stderr, fresh.stderr)
+    assert json.loads(again.stdout)["matrix"] == json.loads(fresh.stdout)["matrix"]
+    assert again.stderr == ""  # nothing in the cache was damaged
+
+
+@pytest.mark.parametrize("sig", ["SIGINT", "SIGTERM"])
+def test_an_interrupt_does_not_wait_for_the_weights_sdp(sig):
+    """Clarabel cannot be stopped: on the command line the weights SDP runs in a helper thread that
+    an interruption leaves behind (before, the signal waited for the solve: grid:10x10 40 s,
+    and here it would hang), and the process ends hard, without the pyo3 panic a normal exit
+    gave with Clarabel still running."""
+    import signal
+
+    argv = ["weights", "--scenario", "paper-fig1-set1", "--no-cache"]
+    res = _interrupt_when_solving(_STUCK_CLARABEL, argv, getattr(signal, sig))
+    _assert_interrupted(res, getattr(signal, sig))
+    assert res.stdout == ""
+
+
+def test_an_interrupt_inside_a_large_partition_milp_ends_the_command(tmp_path):
+    """The real case: grid:12x12's column-0 partition MILP (10,134 columns, 46,536 rows) runs from
+    about 1 s to 80 s and goes up to 25 s between HiGHS's interrupt checks. A Ctrl-C at 6 s ends
+    the command cleanly (exit 130, one line, no abort from the HiGHS thread left running), and
+    the cache it leaves is loadable."""
+    import signal
+
+    env = {**os.environ, "MPLBACKEND": "Agg", "RESGAME_CACHE_DIR": str(tmp_path)}
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "resgame_milp.cli", "matrix", "grid:12x12", "--quiet"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=env,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
+    time.sleep(6)
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=300)
+    _assert_interrupted(subprocess.CompletedProcess(proc.args, proc.returncode, out, err), signal.SIGINT)
+    assert out == ""
+    again = run_process(["matrix", "grid:12x12", "--quiet", "--time-limit", "3", "--format", "json"], env=env)
+    assert again.returncode == 0, again.stderr
+    assert "damaged" not in again.stderr

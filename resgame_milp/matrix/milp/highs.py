@@ -25,6 +25,7 @@ from typing import Any
 import highspy
 import numpy as np
 
+from ... import background
 from .arrays import ArrayMILP, covering_model, kcut_model, kcut_partition, kcut_start, row_matrix
 from .cover_bb import min_cover
 from .options import DEFAULT
@@ -105,6 +106,9 @@ def run(h: highspy.Highs) -> None:
     HiGHS works) and the main thread waits in short slices; an exception raised there (the
     KeyboardInterrupt, or the CLI's SIGTERM exception) asks HiGHS to stop through its interrupt
     callbacks, waits for it, and is raised again. Elsewhere no signal can arrive: plain ``run``.
+    HiGHS can go long between callbacks (grid:12x12's partition MILP: up to 25 s inside its root
+    LP and cut rounds), so the command line waits only :data:`resgame_milp.background.GRACE` seconds and
+    then leaves the solve running and ends the process hard (``resgame_milp/background.py``).
 
     The thread and the callbacks cost about 1 ms per solve (measured on 300 small LPs: 0.4–0.7 ms
     plain, 1.2–2.2 ms here), so the engine uses it for its MIPs — the level masters, the
@@ -147,17 +151,16 @@ def run(h: highspy.Highs) -> None:
             raise failed[0]
     except BaseException:
         stop.set()
-        while True:  # HiGHS stops at its next callback; a second Ctrl-C must not cut this short
-            try:
-                done.wait()
-                break
-            except KeyboardInterrupt:
-                continue
+        # HiGHS stops at its next callback; the command line waits for it only briefly, then
+        # leaves it behind and ends the process hard (resgame_milp/background.py)
+        if not background.wait_after_interrupt(done):
+            background.leave("HiGHS")
         raise
     finally:
-        h.cbSimplexInterrupt -= poll
-        h.cbMipInterrupt -= poll
-        h.cbIpmInterrupt -= poll
+        if done.is_set():  # a solve left running keeps its callbacks (it still calls them)
+            h.cbSimplexInterrupt -= poll
+            h.cbMipInterrupt -= poll
+            h.cbIpmInterrupt -= poll
 
 
 def _status(h: highspy.Highs) -> str:

@@ -1,0 +1,105 @@
+"""Native solves that an interrupted command may leave running (docs/design.md, "Interrupts").
+
+A Ctrl-C or SIGTERM is raised in the main thread between bytecodes, so a long solve in native
+code runs in a helper thread while the main thread waits in short slices (``highs.run``,
+:func:`run`). The helper cannot always be stopped at once: HiGHS looks for an interruption only at
+its callbacks, and inside a large MIP's root LP and cut rounds those were up to 25 s apart
+(grid:12x12's partition MILP of column 0, measured with a timestamp per callback); Clarabel has
+no way to be stopped at all.
+
+The command line, and only it (:func:`resgame_milp.cli.console` calls :func:`allow`), may
+therefore *leave a solve behind*: the main thread stops waiting for the helper, the interruption
+unwinds as usual (finished work goes to the cache, results are written whole or not at all), and
+the process then ends with ``os._exit``. A normal interpreter exit with native code still running
+in another thread aborts: HiGHS printed "terminate called" and exited 134, and Clarabel's Python
+binding panicked on the finalized interpreter. A library caller keeps the waiting behaviour: its
+interpreter goes on, and a solve left running would compete for the CPU and make the eventual
+exit abort.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Callable
+
+#: Seconds an interrupted solve is given to stop by itself before it is left behind.
+GRACE = 1.0
+
+_allowed = False
+_left: list[str] = []
+
+
+def allow(flag: bool = True) -> None:
+    """Let interrupted solves be left behind (the command line's process, which then exits hard)."""
+    global _allowed
+    _allowed = bool(flag)
+
+
+def allowed() -> bool:
+    return _allowed
+
+
+def leave(what: str) -> None:
+    """Record that a solve (``what``) was left running; the process must end with ``os._exit``."""
+    _left.append(what)
+
+
+def left() -> tuple[str, ...]:
+    """The solves left running, oldest first."""
+    return tuple(_left)
+
+
+def wait_after_interrupt(done: threading.Event) -> bool:
+    """After an interruption: wait for ``done`` (a helper thread told to stop has finished).
+
+    Without :func:`allow`, wait until it is set, however long; a second Ctrl-C must not cut the
+    wait short. With it, wait at most :data:`GRACE` seconds (again through further Ctrl-Cs) and
+    return whether the helper finished."""
+    if not _allowed:
+        while True:
+            try:
+                done.wait()
+                return True
+            except KeyboardInterrupt:
+                continue
+    import time
+
+    end = time.monotonic() + GRACE
+    while True:
+        try:
+            return done.wait(max(0.0, end - time.monotonic()))
+        except KeyboardInterrupt:
+            continue
+
+
+def run(work: Callable[[], None], what: str) -> None:
+    """``work()``, in a helper thread when solves may be left behind and this is the main thread.
+
+    Meant for native work that releases the GIL and cannot be stopped (Clarabel's solve): an
+    interruption is raised at once and the helper, left behind, is recorded. Otherwise ``work``
+    runs in this thread, and an interruption waits for it to return. An exception inside
+    ``work`` is raised here."""
+    if not _allowed or threading.current_thread() is not threading.main_thread():
+        work()
+        return
+    done = threading.Event()
+    failed: list[BaseException] = []
+
+    def target() -> None:
+        try:
+            work()
+        except BaseException as exc:  # raised again in the caller's thread
+            failed.append(exc)
+        finally:
+            done.set()
+
+    threading.Thread(target=target, name=f"{what}-solve", daemon=True).start()
+    try:
+        while not done.wait(0.05):
+            pass
+    except BaseException:
+        if not done.is_set():
+            leave(what)
+        raise
+    if failed:
+        raise failed[0]
