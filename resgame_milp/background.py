@@ -35,10 +35,6 @@ def allow(flag: bool = True) -> None:
     _allowed = bool(flag)
 
 
-def allowed() -> bool:
-    return _allowed
-
-
 def leave(what: str) -> None:
     """Record that a solve (``what``) was left running; the process must end with ``os._exit``."""
     _left.append(what)
@@ -49,27 +45,24 @@ def left() -> tuple[str, ...]:
     return tuple(_left)
 
 
-def wait_after_interrupt(done: threading.Event) -> bool:
-    """After an interruption: wait for ``done`` (a helper thread told to stop has finished).
+def wait_after_interrupt(done: threading.Event, thread: threading.Thread) -> bool:
+    """After an interruption: wait for ``done``, set when the helper ``thread``, told to stop, has
+    finished; return whether it did (a thread that never started counts as finished).
 
-    Without :func:`allow`, wait until it is set, however long; a second Ctrl-C must not cut the
-    wait short. With it, wait at most :data:`GRACE` seconds (again through further Ctrl-Cs) and
-    return whether the helper finished."""
-    if not _allowed:
-        while True:
-            try:
-                done.wait()
-                return True
-            except KeyboardInterrupt:
-                continue
+    Without :func:`allow`, wait however long it takes; with it, at most :data:`GRACE` seconds.
+    Further signals (a second Ctrl-C or SIGTERM) do not cut the wait short: the first one is
+    raised by the caller."""
     import time
 
-    end = time.monotonic() + GRACE
-    while True:
+    end = None if not _allowed else time.monotonic() + GRACE
+    while not done.is_set() and thread.is_alive():
+        if end is not None and time.monotonic() >= end:
+            return False
         try:
-            return done.wait(max(0.0, end - time.monotonic()))
-        except KeyboardInterrupt:
+            done.wait(0.05)
+        except BaseException:  # only a signal's exception can arrive here
             continue
+    return True
 
 
 def run(work: Callable[[], None], what: str) -> None:
@@ -93,12 +86,13 @@ def run(work: Callable[[], None], what: str) -> None:
         finally:
             done.set()
 
-    threading.Thread(target=target, name=f"{what}-solve", daemon=True).start()
+    thread = threading.Thread(target=target, name=f"{what}-solve", daemon=True)
     try:
+        thread.start()
         while not done.wait(0.05):
             pass
     except BaseException:
-        if not done.is_set():
+        if thread.is_alive() and not done.is_set():
             leave(what)
         raise
     if failed:

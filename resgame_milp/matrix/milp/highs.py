@@ -141,8 +141,9 @@ def run(h: highspy.Highs) -> None:
     h.cbSimplexInterrupt += poll
     h.cbMipInterrupt += poll
     h.cbIpmInterrupt += poll
+    thread = threading.Thread(target=solve, name="highs-solve", daemon=True)
     try:
-        threading.Thread(target=solve, name="highs-solve", daemon=True).start()
+        thread.start()
         # an Event, not Thread.join: a KeyboardInterrupt inside join can leave the thread marked
         # as stopped while it still runs (CPython 3.11), and the process then aborted at exit
         while not done.wait(0.05):
@@ -153,11 +154,11 @@ def run(h: highspy.Highs) -> None:
         stop.set()
         # HiGHS stops at its next callback; the command line waits for it only briefly, then
         # leaves it behind and ends the process hard (resgame_milp/background.py)
-        if not background.wait_after_interrupt(done):
+        if not background.wait_after_interrupt(done, thread):
             background.leave("HiGHS")
         raise
     finally:
-        if done.is_set():  # a solve left running keeps its callbacks (it still calls them)
+        if done.is_set() or not thread.is_alive():  # a solve left running keeps its callbacks
             h.cbSimplexInterrupt -= poll
             h.cbMipInterrupt -= poll
             h.cbIpmInterrupt -= poll
