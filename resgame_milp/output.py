@@ -13,13 +13,15 @@ The rules (README, "Bad input, failures and what is written"):
   and moved into place at the end. An existing DIR must be empty, or a results directory written
   by resgame earlier (it holds :data:`MARKER`) and ``--force`` given: then the whole set is
   replaced, so no stale file of an older run stays beside the new ones. A partial directory left
-  by a killed run (its PID no longer alive) is removed by the next run.
+  by a killed run (its PID no longer alive on this host; from another host, untouched for a
+  day) is removed by the next run.
 """
 
 from __future__ import annotations
 
 import contextlib
 import errno
+import functools
 import json
 import os
 import secrets
@@ -141,12 +143,47 @@ def _alive(pid: int) -> bool:
     return True
 
 
+#: A temporary written by a process on another machine is removed only once it has not changed
+#: for this long. Its PID means nothing here: a cache directory shared by the nodes of a cluster
+#: would otherwise lose another node's file while that node is still writing it.
+FOREIGN_STALE_SECONDS = 24 * 3600.0
+
+
+@functools.cache
+def _host_tag() -> str:
+    import hashlib
+    import socket
+
+    return hashlib.sha256(socket.gethostname().encode("utf-8", "surrogateescape")).hexdigest()[:8]
+
+
+def owner_tag() -> str:
+    """This process as the names of its temporaries carry it: ``PID@HOST``, where HOST is 8 hex
+    digits of a hash of the host name (no ``-``, which separates the parts of those names)."""
+    return f"{os.getpid()}@{_host_tag()}"
+
+
+def left_behind(tag: str, path: Path) -> bool:
+    """Whether the temporary ``path``, named with the owner ``tag`` of :func:`owner_tag`, was left
+    by a process that is gone, and may be removed: on this host, when its PID is not alive; from
+    another host, when it has not changed for :data:`FOREIGN_STALE_SECONDS`. A bare PID (the names
+    before host tags) counts as this host's."""
+    pid, _, host = tag.partition("@")
+    if not pid.isdigit():
+        return False
+    if host and host != _host_tag():
+        try:
+            return time.time() - path.lstat().st_mtime > FOREIGN_STALE_SECONDS
+        except OSError:
+            return False
+    return int(pid) != os.getpid() and not _alive(int(pid))
+
+
 def remove_stale_partials(directory: Path, name: str) -> None:
     """Remove partial and old result directories that killed runs left next to ``name``."""
     for prefix in (_PARTIAL, _OLD):
         for p in directory.glob(f"{prefix}{name}-*"):
-            pid = p.name.rsplit("-", 1)[-1]
-            if pid.isdigit() and not _alive(int(pid)):
+            if left_behind(p.name.rsplit("-", 1)[-1], p):
                 shutil.rmtree(p, ignore_errors=True)
 
 
@@ -179,7 +216,7 @@ def staged_results_dir(out: Path, force: bool, meta: dict[str, Any], option: str
     """Yield a fresh partial directory; on success it becomes ``out`` (module docstring)."""
     target = check_results_dir(out, force, option)
     remove_stale_partials(target.parent, target.name)
-    stage = target.parent / f"{_PARTIAL}{target.name}-{os.getpid()}"
+    stage = target.parent / f"{_PARTIAL}{target.name}-{owner_tag()}"
     shutil.rmtree(stage, ignore_errors=True)
     try:
         stage.mkdir()
@@ -190,7 +227,7 @@ def staged_results_dir(out: Path, force: bool, meta: dict[str, Any], option: str
         (stage / MARKER).write_text(json.dumps({**meta, "written": time.strftime("%Y-%m-%dT%H:%M:%S")}))
         old = None
         if target.exists():
-            old = target.parent / f"{_OLD}{target.name}-{os.getpid()}"
+            old = target.parent / f"{_OLD}{target.name}-{owner_tag()}"
             os.replace(target, old)  # the empty or earlier-results directory (checked above)
         try:
             os.replace(stage, target)

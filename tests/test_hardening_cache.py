@@ -91,6 +91,31 @@ def test_temporaries_of_dead_processes_are_removed(tmp_path):
     assert not stale.exists()
 
 
+def test_temporaries_from_another_host_are_kept_until_a_day_old(tmp_path):
+    """A cache directory shared by the nodes of a cluster: a temporary named by another host's
+    process is not judged by its PID (meaningless here), only by its age; this host's are judged
+    by their PID (the bare-PID form of older versions: the test above)."""
+    from resgame_milp import output
+
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()
+    here = output.owner_tag().split("@")[1]
+    other = "0" * 8 if here != "0" * 8 else "1" * 8
+    fresh_foreign = tmp_path / f".resgame-tmp-{dead.pid}@{other}-a.json"
+    old_foreign = tmp_path / f".resgame-tmp-{dead.pid}@{other}-b.json"
+    dead_here = tmp_path / f".resgame-tmp-{dead.pid}@{here}-c.json"
+    alive_here = tmp_path / f".resgame-tmp-{os.getppid()}@{here}-d.json"
+    for p in (fresh_foreign, old_foreign, dead_here, alive_here):
+        p.write_text("")
+    day_ago = time.time() - output.FOREIGN_STALE_SECONDS - 60
+    os.utime(old_foreign, (day_ago, day_ago))
+    lambda_hat_matrix("petersen", cache_dir=tmp_path)
+    assert fresh_foreign.exists() and alive_here.exists()
+    assert not old_foreign.exists() and not dead_here.exists()
+    # and the cache's own temporaries carry this process's tag
+    assert output.owner_tag() == f"{os.getpid()}@{here}" and len(here) == 8 and "-" not in here
+
+
 def test_bad_scenario_input_computes_and_caches_nothing(tmp_path, capsys):
     bad = tmp_path / "bad.toml"
     bad.write_text(

@@ -12,6 +12,7 @@ from pathlib import Path
 
 import pytest
 
+from resgame_milp import output
 from tests.hardening import assert_one_line_error, run, run_process, snapshot
 
 
@@ -187,6 +188,7 @@ def test_sigkill_leaves_only_a_named_partial_directory_that_the_next_run_removes
     proc.communicate(timeout=60)
     assert [p.name for p in tmp_path.iterdir()] == [partial.name]
     assert partial.name.startswith(".resgame-partial-results-")
+    assert partial.name.endswith(f"-{proc.pid}@{output.owner_tag().split('@')[1]}")  # PID@HOST
     res = run_process(["reproduce", "--out", str(tmp_path / "results"), "--no-cache"])
     assert res.returncode == 0, res.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == ["results"]

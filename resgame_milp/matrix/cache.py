@@ -9,9 +9,10 @@ the payload and a SHA-256 checksum of it. The cache never costs the user a resul
   a miss (then overwritten); a directory where a file should be is a miss too;
 * a cache location that cannot be written (read-only, a file instead of a directory, no space)
   is reported once per process and the run goes on without caching;
-* writes go to a temporary file named after the writing process, renamed into place when complete;
-  the temporary is removed on every exit path, and those left by killed processes are removed by
-  the next write.
+* writes go to a temporary file named after the writing process and its host, renamed into
+  place when complete; the temporary is removed on every exit path, and those left by killed
+  processes are removed by the next write (another host's only when a day old: a cache directory
+  may be shared by the nodes of a cluster).
 
 The directory is ``--cache-dir``, else ``$RESGAME_CACHE_DIR``, else ``$XDG_CACHE_HOME/resgame_milp``
 (``~/.cache/resgame_milp``).
@@ -29,7 +30,7 @@ from pathlib import Path
 from typing import Any
 
 from ..graphs import Network
-from ..output import create_new, temporary_name
+from ..output import create_new, left_behind, owner_tag, temporary_name
 from .result import json_default
 
 #: Bump when an engine change could alter cached results (older entries become misses).
@@ -85,16 +86,12 @@ def load(
 
 
 def _remove_stale_temporaries(cache_dir: Path) -> None:
+    """Remove the temporaries of writers that are gone (``output.left_behind``: on this host a
+    dead PID; a file from another host sharing the directory only when a day old)."""
     for p in cache_dir.glob(f"{_TMP}*"):
-        pid = p.name[len(_TMP) :].split("-", 1)[0]
-        if pid.isdigit() and int(pid) != os.getpid():
-            try:
-                os.kill(int(pid), 0)
-            except ProcessLookupError:
-                with contextlib.suppress(OSError):
-                    p.unlink()
-            except PermissionError:
-                pass
+        if left_behind(p.name[len(_TMP) :].split("-", 1)[0], p):
+            with contextlib.suppress(OSError):
+                p.unlink()
 
 
 def save(cache_dir: Path, net: Network, payload: dict[str, Any], kind: str = "matrix") -> Path | None:
@@ -111,7 +108,7 @@ def save(cache_dir: Path, net: Network, payload: dict[str, Any], kind: str = "ma
     try:
         cache_dir.mkdir(parents=True, exist_ok=True)
         _remove_stale_temporaries(cache_dir)
-        tmp = temporary_name(cache_dir, f"{_TMP}{os.getpid()}-", ".json")  # (before it exists)
+        tmp = temporary_name(cache_dir, f"{_TMP}{owner_tag()}-", ".json")  # (before it exists)
         fd = create_new(tmp)
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
             fh.write(doc)
