@@ -173,6 +173,9 @@ def build_parser() -> argparse.ArgumentParser:
         prog="resgame",
         description="Dynamic resilient network games (Nugraha et al.): λ̂_G, Theorem 3.3, repeated games, consensus.",
     )
+    from . import __version__
+
+    parser.add_argument("--version", action="version", version=f"resgame {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
 
     p = sub.add_parser("matrix", help="compute λ̂_G(m^A, m^D) with witness edge sets (eq. (lam))")

@@ -116,6 +116,17 @@ def test_argparse_errors_exit_2(capsys):
     assert "argument --beta-a: must be > 0, got -1" in capsys.readouterr().err
 
 
+def test_version_is_the_installed_distribution(capsys):
+    """``resgame --version``: one line on stdout with the version pyproject.toml gives, exit 0."""
+    from importlib.metadata import version
+
+    with pytest.raises(SystemExit) as exc:
+        main(["--version"])
+    assert exc.value.code == 0
+    out = capsys.readouterr()
+    assert out.out == f"resgame {version('resgame_milp')}\n" and out.err == ""
+
+
 def test_argparse_errors_name_the_command_once(capsys):
     """An unknown option is reported on one line naming the command it was given to."""
     for argv, want in (
