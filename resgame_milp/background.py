@@ -65,14 +65,19 @@ def wait_after_interrupt(done: threading.Event, thread: threading.Thread) -> boo
     return True
 
 
-def run(work: Callable[[], None], what: str) -> None:
-    """``work()``, in a helper thread when solves may be left behind and this is the main thread.
+def run(work: Callable[[], None], what: str, stop: Callable[[], None] | None = None) -> None:
+    """``work()`` in a helper thread while the main thread waits in short slices, so that a
+    Ctrl-C or SIGTERM is raised at once; an exception inside ``work`` is raised here.
 
-    Meant for native work that releases the GIL and cannot be stopped (Clarabel's solve): an
-    interruption is raised at once and the helper, left behind, is recorded. Otherwise ``work``
-    runs in this thread, and an interruption waits for it to return. An exception inside
-    ``work`` is raised here."""
-    if not _allowed or threading.current_thread() is not threading.main_thread():
+    ``stop`` asks the work to end (HiGHS: through its interrupt callbacks). Work with a ``stop``
+    always runs in a helper thread in the main thread; after an interruption ``stop()`` is called
+    and the helper is waited for (:func:`wait_after_interrupt`: however long in a library, at
+    most :data:`GRACE` seconds on the command line). Work without one cannot be stopped
+    (Clarabel's solve): it runs in a helper thread only when solves may be left behind, and is
+    not waited for then; otherwise it runs in this thread, and an interruption waits for it to
+    return. A helper still running when the interruption is raised is recorded (:func:`leave`).
+    Outside the main thread no signal can arrive: ``work`` runs in this thread."""
+    if threading.current_thread() is not threading.main_thread() or (stop is None and not _allowed):
         work()
         return
     done = threading.Event()
@@ -89,10 +94,17 @@ def run(work: Callable[[], None], what: str) -> None:
     thread = threading.Thread(target=target, name=f"{what}-solve", daemon=True)
     try:
         thread.start()
+        # an Event, not Thread.join: a KeyboardInterrupt inside join can leave the thread marked
+        # as stopped while it still runs (CPython 3.11), and the process then aborted at exit
         while not done.wait(0.05):
             pass
     except BaseException:
-        if thread.is_alive() and not done.is_set():
+        if stop is not None:
+            stop()
+            finished = wait_after_interrupt(done, thread)
+        else:
+            finished = done.is_set() or not thread.is_alive()
+        if not finished:
             leave(what)
         raise
     if failed:

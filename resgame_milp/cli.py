@@ -429,11 +429,13 @@ def cmd_game(args: argparse.Namespace) -> int:
     return 0
 
 
-def _simulate_scenario(args: argparse.Namespace, scen: Any):
+def _simulate_scenario(args: argparse.Namespace, scen: Any, net: Any = None):
+    """The scenario's equilibrium run; ``net``, when given, is its graph already loaded."""
     from .graphs import load_graph
     from .simulation import check_simulation_inputs, check_weights, simulate
 
-    net = load_graph(scen.graph)
+    if net is None:
+        net = load_graph(scen.graph)
     horizon = args.horizon if getattr(args, "horizon", None) is not None else scen.horizon
     # the whole input is checked before the matrix is computed (and cached)
     check_simulation_inputs(net.n, scen.attacker, scen.defender, scen.x0, scen.epsilon, horizon)
@@ -974,8 +976,9 @@ def cmd_weights(args: argparse.Namespace) -> int:
     from .weights import check_sdp_size, equilibrium_phases, optimal_weights
 
     scen = load_scenario(args.scenario)
-    check_sdp_size(load_graph(scen.graph).n, 1)  # G itself is always a phase: refuse before the simulation
-    sim = _simulate_scenario(args, scen)
+    graph = load_graph(scen.graph)
+    check_sdp_size(graph.n, 1)  # G itself is always a phase: refuse before the simulation
+    sim = _simulate_scenario(args, scen, graph)
     net = sim.matrix.network
     design = optimal_weights(net, equilibrium_phases(sim), args.budget)
     if design.status.startswith("solver_failed"):

@@ -120,48 +120,30 @@ def run(h: highspy.Highs) -> None:
         run_plain(h)
         return
     stop = threading.Event()
-    done = threading.Event()
-    failed: list[BaseException] = []  # an error inside the helper thread, raised here
 
     def poll(event: Any) -> None:  # HiGHS asks at every simplex iteration and MIP node
         if stop.is_set():
             event.interrupt()
 
-    def solve() -> None:
+    def solve() -> None:  # in the helper thread of background.run
         try:
             run_plain(h)
-        except BaseException as exc:  # pragma: no cover - highspy reports through the status
-            failed.append(exc)
         finally:
-            # HiGHS keeps a task scheduler per thread: release this one's before the thread ends
-            # (as highspy's own threaded solve does)
+            # HiGHS has returned: the callbacks go now, also for a solve the command line left
+            # behind (removed from the main thread, they could race with HiGHS still calling
+            # them); and HiGHS keeps a task scheduler per thread, so this one's is released
+            # before the thread ends (as highspy's own threaded solve does)
+            h.cbSimplexInterrupt -= poll
+            h.cbMipInterrupt -= poll
+            h.cbIpmInterrupt -= poll
             highspy.Highs.resetThreadScheduler(False)
-            done.set()
 
     h.cbSimplexInterrupt += poll
     h.cbMipInterrupt += poll
     h.cbIpmInterrupt += poll
-    thread = threading.Thread(target=solve, name="highs-solve", daemon=True)
-    try:
-        thread.start()
-        # an Event, not Thread.join: a KeyboardInterrupt inside join can leave the thread marked
-        # as stopped while it still runs (CPython 3.11), and the process then aborted at exit
-        while not done.wait(0.05):
-            pass
-        if failed:  # pragma: no cover
-            raise failed[0]
-    except BaseException:
-        stop.set()
-        # HiGHS stops at its next callback; the command line waits for it only briefly, then
-        # leaves it behind and ends the process hard (resgame_milp/background.py)
-        if not background.wait_after_interrupt(done, thread):
-            background.leave("HiGHS")
-        raise
-    finally:
-        if done.is_set() or not thread.is_alive():  # a solve left running keeps its callbacks
-            h.cbSimplexInterrupt -= poll
-            h.cbMipInterrupt -= poll
-            h.cbIpmInterrupt -= poll
+    # HiGHS stops at its next callback once ``stop`` is set; the command line waits for it only
+    # briefly, then leaves it behind and ends the process hard (resgame_milp/background.py)
+    background.run(solve, "HiGHS", stop=stop.set)
 
 
 def _status(h: highspy.Highs) -> str:
