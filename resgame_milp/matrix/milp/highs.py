@@ -37,7 +37,7 @@ _banner_done = False
 OPTIMAL = "optimal"
 INFEASIBLE = "infeasible"
 TIME_LIMIT = "time_limit"
-OBJECTIVE_BOUND = "objective_bound"  # no solution better than the cutoff (objective_bound)
+OBJECTIVE_BOUND = "objective_bound"  # no solution better than the cutoff (a HiGHS that honours it)
 
 
 def new_highs(time_limit: float | None = None) -> highspy.Highs:
@@ -321,9 +321,13 @@ def solve_augmentation(
     """min Σ c_i x_i  s.t.  Σ_{i ∈ row} x_i ≥ rhs_row,  x ∈ {0,1}^{m_attacked} (columns = attacked
     edges; c = 1 unless ``cost`` is given, as in the LP phase's weighted separation).
 
-    With ``cutoff`` only solutions of cost below it are wanted (HiGHS ``objective_bound``): the
-    cheapest one is returned with status "optimal" (the deepest row for the LP phase), and
-    "infeasible" means proven that none exists. ``order``: symmetry-breaking pairs x_i ≥ x_j
+    With ``cutoff`` only solutions of cost below it are wanted: the cheapest one is returned with
+    status "optimal" (the deepest row for the LP phase), and "infeasible" means proven that none
+    exists. The cutoff is applied to HiGHS's proven optimum: HiGHS 1.16 ignores its
+    ``objective_bound`` option in the MIP solver (its log: "The objective_bound option is for the
+    dual simplex solver, and is currently interpreted incorrectly in the MIP solver", and it resets
+    it to infinity for the solve), so the MIP is solved to optimality. The option is still passed,
+    since a HiGHS that honours it stops with status "objective_bound", read the same way. ``order``: symmetry-breaking pairs x_i ≥ x_j
     (:func:`.arrays.covering_model`). ``interruptible``: solve through :func:`run`, so that a
     Ctrl-C or SIGTERM stops it at once; for the few calls that may run for minutes (the seed
     models of a symmetric level), not for the many short separations."""
