@@ -455,6 +455,18 @@ def test_single_orbits_are_tried_strongest_first_and_weak_ones_dropped(monkeypat
     assert not levels._seed_solo(ctx, 4, orbit, None)
     assert len(calls) == 1 and calls[0][1] <= 3.0 and ctx.stats.get("seed_solo_lost", 0) == lost
     ctx.deadline = None
+    # a cap (the portfolio's later turns): no try gets more, the challenge included, and a try
+    # that the cap cut short is a budget run out, recorded with the capped seconds
+    calls.clear()
+    ctx.state["seed_solo"] = [[0.5, True], None, [40.0, False]]
+    ctx.state["seed_reps"] = [[0]] * 3
+    verdicts.update({0: TIME_LIMIT, 1: TIME_LIMIT, 2: TIME_LIMIT})
+    lost = ctx.stats.get("seed_solo_lost", 0)
+    assert not levels._seed_solo(ctx, 4, orbit, None, cap=0.2)
+    # the challenge (0.25 s uncapped), the champion (2 s), the one that ran out (160 s): two budgets
+    assert calls == [(1, 0.2), (0, 0.2), (2, 0.2)]
+    assert ctx.state["seed_solo"][0] == [0.2, False] and ctx.stats["seed_solo_lost"] == lost + 1
+    ctx.state["seed_reps"] = [[0]] * 2
     # a cached state from before single orbits: every candidate starts untried
     calls.clear()
     del ctx.state["seed_solo"]
@@ -463,11 +475,11 @@ def test_single_orbits_are_tried_strongest_first_and_weak_ones_dropped(monkeypat
 
 
 def test_single_orbits_stop_after_the_lost_lower_bounds(monkeypatch):
-    """After options.seed_solo_losses lost calls of levels._seed_solo a level tries the union
-    only; the matrix stays that of enumeration."""
+    """Without the portfolio (seed_union_share = 0), after options.seed_solo_losses lost calls of
+    levels._seed_solo a level tries the union only; the matrix stays that of enumeration."""
     seen = []
 
-    def lost(ctx, lb, orbit, order):
+    def lost(ctx, lb, orbit, order, cap=None):
         seen.append((ctx.tau, lb))
         ctx.stats["seed_solo_lost"] = ctx.stats.get("seed_solo_lost", 0) + 1
         return False
@@ -475,13 +487,123 @@ def test_single_orbits_stop_after_the_lost_lower_bounds(monkeypatch):
     monkeypatch.setattr(levels, "_seed_solo", lost)
     net = load_graph(nx.complete_bipartite_graph(4, 5))
     for losses in (1, 2):
-        opts = EngineOptions(**SEEDING, seed_solo_losses=losses)
+        opts = EngineOptions(**SEEDING, seed_solo_losses=losses, seed_union_share=0.0)
         seen.clear()
         states = _level_states(net, opts)
         proofs = sum(st["stats"].get("seed_proofs", 0) for st in states)
         tried = [st for st in states if st["stats"].get("seed_proofs", 0)]
         assert proofs > len(seen) and len(seen) == sum(min(losses, st["stats"]["seed_proofs"]) for st in tried)
         assert (milp_matrix(net, options=opts).values == enumerate_matrix(net).values).all()
+
+
+def _portfolio_ctx(augment, options):
+    """A bare _Target for levels._seed_proof: two candidate orbits (one row each), orbit 0 in the
+    union, no deadline."""
+
+    class Ctx:
+        pass
+
+    ctx = Ctx()
+    ctx.state = {"seed_reps": [[0], [1]], "seed_used": [0], "seed_solo": [None, None]}
+    ctx.options, ctx.augment = options, augment
+    ctx.tau, ctx.deadline, ctx.k = 1, None, 2
+    ctx.stats = {}
+    ctx.eg = type("E", (), {"m": 2})()
+    ctx.orbit = type("O", (), {"perms": np.arange(2)[None, :]})()
+    return ctx
+
+
+def test_seed_portfolio_alternates_single_orbits_and_the_union(monkeypatch):
+    """levels._seed_proof as a time-sliced portfolio (seed_union_share > 0): a lost call of the single orbits hands the
+    union a budget of seed_union_share times that call's seconds (at least seed_solo_seconds, and
+    at least twice the union's last budget); when it runs out the single orbits go again, each
+    try capped at twice the union's last turn, until one arm proves the bound. A call that ends without a loss (a weak or attack-like y) hands the
+    union all the time, as before; a union solve that stops early for another reason is no proof
+    and ends the proof attempt (no endless loop)."""
+    from resgame_milp.matrix.milp.highs import INFEASIBLE, TIME_LIMIT, Solve
+
+    solo_results = []  # what each _seed_solo call does: "lost", "proved" or "none"
+    events = []
+    caps = []  # the most seconds per try that each call was given (None: its own budgets)
+
+    def fake_solo(ctx, lb, orbit, order, cap=None):
+        what = solo_results.pop(0)
+        events.append(("solo", what))
+        caps.append(cap)
+        if what == "lost":
+            time.sleep(0.02)  # the seconds the call spent
+            ctx.stats["seed_solo_lost"] = ctx.stats.get("seed_solo_lost", 0) + 1
+        return what == "proved"
+
+    union = {"status": TIME_LIMIT, "honour": True}
+
+    def augment(m, rows, rhs, budget, cutoff=None, order=None, interruptible=False):
+        assert interruptible and cutoff == 5
+        events.append(("union", None if budget is None else round(budget, 2)))
+        if union["status"] == TIME_LIMIT and union["honour"] and budget is not None:
+            time.sleep(budget)  # HiGHS stops at its time limit
+        return Solve(union["status"], 0.0, 0.0, np.zeros(m))
+
+    monkeypatch.setattr(levels, "_seed_solo", fake_solo)
+    opts = EngineOptions(seed_solo_seconds=0.05, seed_union_share=1.0, lex_min_group=0)
+    # lost, union out (0.05 s), lost, union out (0.1 s: twice the last), then a single orbit proves
+    solo_results[:] = ["lost", "lost", "proved"]
+    ctx = _portfolio_ctx(augment, opts)
+    assert levels._seed_proof(ctx, 4)
+    assert [e[0] for e in events] == ["solo", "union", "solo", "union", "solo"]
+    assert events[1][1] == pytest.approx(0.05, abs=0.02) and events[3][1] == pytest.approx(0.1, abs=0.02)
+    assert ctx.stats["seed_union_out"] == 2 and ctx.stats["seed_proved"] == 1
+    # the first call has its own budgets; later ones at most twice the union's last turn
+    assert caps[0] is None and caps[1] == pytest.approx(0.1) and caps[2] == pytest.approx(0.2)
+    # the union proves on its second turn
+    events.clear()
+    solo_results[:] = ["lost", "lost"]
+    calls = {"n": 0}
+
+    def union_second(m, rows, rhs, budget, cutoff=None, order=None, interruptible=False):
+        calls["n"] += 1
+        events.append(("union", budget))
+        if calls["n"] == 1:
+            time.sleep(budget)
+            return Solve(TIME_LIMIT, 0.0, 0.0, np.zeros(m))
+        return Solve(INFEASIBLE, 0.0, 0.0, np.zeros(m))
+
+    ctx = _portfolio_ctx(union_second, opts)
+    assert levels._seed_proof(ctx, 4)
+    assert [e[0] for e in events] == ["solo", "union", "solo", "union"] and not solo_results
+    # a call that is not lost (weak or attack-like y): the union gets all the time left, once
+    events.clear()
+    solo_results[:] = ["none"]
+    union.update(status=TIME_LIMIT, honour=True)
+    ctx = _portfolio_ctx(augment, opts)
+    assert not levels._seed_proof(ctx, 4)
+    assert events == [("solo", "none"), ("union", None)]
+    # a union solve that stops before its budget (a solver failure) is not a turn: no loop
+    events.clear()
+    solo_results[:] = ["lost"]
+    union.update(status=TIME_LIMIT, honour=False)
+    ctx = _portfolio_ctx(augment, EngineOptions(seed_solo_seconds=5.0, seed_union_share=1.0, lex_min_group=0))
+    assert not levels._seed_proof(ctx, 4)
+    assert [e[0] for e in events] == ["solo", "union"] and "seed_union_out" not in ctx.stats
+    # seed_union_share = 0: the rule before, a lost call hands the union the rest
+    events.clear()
+    solo_results[:] = ["lost"]
+    union.update(status=TIME_LIMIT, honour=True)
+    ctx = _portfolio_ctx(augment, EngineOptions(seed_union_share=0.0, lex_min_group=0))
+    assert not levels._seed_proof(ctx, 4)
+    assert events == [("solo", "lost"), ("union", None)]
+
+
+def test_seed_portfolio_turns_equal_enumeration():
+    """Short single-orbit budgets and short union turns (budgets run out again and again), on
+    symmetric graphs: the matrices are enumeration's, and the union's turns did run out."""
+    opts = EngineOptions(**SEEDING, seed_solo_seconds=0.0, seed_solo_growth=1.0, seed_union_share=0.05)
+    outs = 0
+    for spec in ("petersen", "complete:6", "hypercube:3", nx.complete_bipartite_graph(4, 5)):
+        net = load_graph(spec)
+        outs += sum(st["stats"].get("seed_union_out", 0) for st in _level_states(net, opts))
+        assert (milp_matrix(net, options=opts).values == enumerate_matrix(net).values).all(), spec
+    assert outs > 0
 
 
 @pytest.mark.parametrize(

@@ -625,11 +625,16 @@ def _seed_proof(ctx: _Target, lb: int) -> bool:
     with the member that y meets fewest times (below τ) joins it and it is solved again: row
     generation over orbits, ending in a proof, in a y that every candidate orbit admits, at
     options.seed_orbit_rows rows, or at the deadline. Solved as min Σ y with the cutoff lb + 1.
-    Single candidate orbits are tried alone first (:func:`_seed_solo`)."""
+    Single candidate orbits are tried alone first (:func:`_seed_solo`), then the union
+    (:func:`_seed_union`). With options.seed_union_share > 0 (a variant, off by default: measured,
+    it lost; docs/design.md, item 10) a lost call of the single orbits hands the union a turn of
+    that share of its seconds, then the single orbits go again with each try capped at twice that
+    turn, and so on, both arms' turns doubling. Which arm proves a bound never matters: every
+    proof is valid (facts (b) and (c))."""
     reps, used = ctx.state.get("seed_reps"), ctx.state.get("seed_used")
     if not reps or used is None:
         return False
-    perms, tau, m = ctx.orbit.perms, ctx.tau, ctx.eg.m
+    perms = ctx.orbit.perms
     known: dict[int, np.ndarray] = {}
 
     def orbit(i: int) -> np.ndarray:
@@ -645,21 +650,62 @@ def _seed_proof(ctx: _Target, lb: int) -> bool:
     lex = ctx.options.lex_min_group and len(perms) >= ctx.options.lex_min_group
     order = lex_leader_pairs(perms, ctx.deadline) if lex else None
     ctx.stats["seed_proofs"] = ctx.stats.get("seed_proofs", 0) + 1
-    solo = ctx.options.seed_solo_tries and ctx.stats.get("seed_solo_lost", 0) < ctx.options.seed_solo_losses
-    if solo and _seed_solo(ctx, lb, orbit, order):
-        ctx.stats["seed_proved"] = ctx.stats.get("seed_proved", 0) + 1
-        return True
+    opts = ctx.options
+    share = opts.seed_union_share
+    solo = bool(opts.seed_solo_tries) and (share > 0 or ctx.stats.get("seed_solo_lost", 0) < opts.seed_solo_losses)
+    until: float | None = None  # the union's budget ends (perf_counter); None: no budget
+    turn = 0.0  # the union's last budget: each one at least doubles it, so the loop ends
+    while True:
+        if solo:
+            lost, began = ctx.stats.get("seed_solo_lost", 0), time.perf_counter()
+            # later turns: at most twice the union's last turn per try, so both arms double
+            if _seed_solo(ctx, lb, orbit, order, 2 * turn if turn else None):
+                ctx.stats["seed_proved"] = ctx.stats.get("seed_proved", 0) + 1
+                return True
+            spent = time.perf_counter() - began
+            # a lost call (a budget ran out) hands the union as many seconds, times the share;
+            # a weak or attack-like y, or nothing to try, hands it the rest (the rule before)
+            if share > 0 and ctx.stats.get("seed_solo_lost", 0) > lost:
+                turn = max(opts.seed_solo_seconds, share * spent, 2 * turn, 1e-3)
+                until = time.perf_counter() + turn
+            else:
+                solo, until = False, None
+        verdict = _seed_union(ctx, lb, orbit, order, until)
+        if verdict == "proved":
+            ctx.stats["seed_proved"] = ctx.stats.get("seed_proved", 0) + 1
+            return True
+        if verdict == "failed":
+            return False
+        ctx.stats["seed_union_out"] = ctx.stats.get("seed_union_out", 0) + 1
+
+
+def _seed_union(
+    ctx: _Target, lb: int, orbit: Callable[[int], np.ndarray], order: np.ndarray | None, until: float | None
+) -> str:
+    """The union seed model of :func:`_seed_proof`, grown by orbit separation: "proved", "failed"
+    (a y that every candidate orbit admits, the rows cap, or the deadline) or "out" (its budget,
+    ending at ``until`` on the perf_counter clock, ran out first)."""
+    reps, used = ctx.state["seed_reps"], ctx.state["seed_used"]
+    tau, m = ctx.tau, ctx.eg.m
     while used:
         rem = _remaining(ctx.deadline)
         if rem is not None and rem <= 0:
-            return False
+            return "failed"
+        budget = rem
+        if until is not None:
+            left = until - time.perf_counter()
+            if left <= 0:
+                return "out"
+            budget = left if rem is None else min(rem, left)
         rows = [r.astype(np.int64) for i in used for r in orbit(i)]
-        sol = ctx.augment(m, rows, np.full(len(rows), float(tau)), rem, cutoff=lb + 1, order=order, interruptible=True)
+        sol = ctx.augment(
+            m, rows, np.full(len(rows), float(tau)), budget, cutoff=lb + 1, order=order, interruptible=True
+        )
         if sol.status == INFEASIBLE:
-            ctx.stats["seed_proved"] = ctx.stats.get("seed_proved", 0) + 1
-            return True
-        if sol.status != OPTIMAL:  # out of time
-            return False
+            return "proved"
+        if sol.status != OPTIMAL:  # out of time: "out" only if the budget's clock has run out
+            ran_out = until is not None and budget < (math.inf if rem is None else rem)
+            return "out" if ran_out and time.perf_counter() >= until - 0.01 else "failed"
         y = sol.x > 0.5
         best, fewest = -1, tau
         for i in range(len(reps)):
@@ -668,14 +714,16 @@ def _seed_proof(ctx: _Target, lb: int) -> bool:
                 if hits < fewest:
                     best, fewest = i, hits
         if best < 0 or len(rows) + len(orbit(best)) > ctx.options.seed_orbit_rows:
-            return False
+            return "failed"
         _use_orbit(ctx.state, ctx.master, ctx.orbit, best, orbit(best))
         ctx.stats["seed_orbit_rows"] = len(rows) + len(orbit(best))
         ctx.stats["seed_separations"] = ctx.stats.get("seed_separations", 0) + 1
-    return False
+    return "failed"
 
 
-def _seed_solo(ctx: _Target, lb: int, orbit: Callable[[int], np.ndarray], order: np.ndarray | None) -> bool:
+def _seed_solo(
+    ctx: _Target, lb: int, orbit: Callable[[int], np.ndarray], order: np.ndarray | None, cap: float | None = None
+) -> bool:
     """True when one candidate orbit alone proves α_t(τ) > lb (fact (b) of docs/theory.md,
     "Symmetry: seeding a level with whole orbits", holds for any set of certificates, and fact (c)
     lets the lex-leader rows stay). A single orbit is a far smaller MILP than the union, and on
@@ -696,9 +744,11 @@ def _seed_solo(ctx: _Target, lb: int, orbit: Callable[[int], np.ndarray], order:
     orbits differ several times over at some targets and it shows only in their times), so each
     call costs at most that much more. A call that ends with a budget run out is *lost*; after
     options.seed_solo_losses lost calls the level uses the union only (:func:`_seed_proof`), since
-    on some levels no single orbit keeps up with it. A y that may be an attack ends the call: then
-    perhaps α_t(τ) = lb, every orbit admits one, and the exact search decides. This only orders
-    and budgets the work: a failed or skipped try decides nothing."""
+    on some levels no single orbit keeps up with it (unless the portfolio of :func:`_seed_proof`
+    is on; its later turns pass ``cap``, the most seconds any try of the call may get). A y that
+    may be an attack ends the call: then perhaps α_t(τ) = lb, every orbit admits one, and the
+    exact search decides. This only orders and budgets the work: a failed or skipped try decides
+    nothing."""
     reps, opts, tau, m = ctx.state["seed_reps"], ctx.options, ctx.tau, ctx.eg.m
     times = ctx.state.get("seed_solo")
     if not isinstance(times, list) or len(times) != len(reps):  # a state from before solos
@@ -734,7 +784,8 @@ def _seed_solo(ctx: _Target, lb: int, orbit: Callable[[int], np.ndarray], order:
     untried = [i for i, t in enumerate(times) if t is None]
     if proved and opts.seed_solo_challenge > 0:  # untried orbits against the champion's time
         while untried:
-            budget = budget_left(opts.seed_solo_challenge * proved[0][0])
+            challenge = opts.seed_solo_challenge * proved[0][0]
+            budget = budget_left(challenge if cap is None else min(challenge, cap))
             if budget is None:
                 return False
             verdict = attempt(untried.pop(0), budget)
@@ -749,6 +800,8 @@ def _seed_solo(ctx: _Target, lb: int, orbit: Callable[[int], np.ndarray], order:
     timeouts = 0
     for budget, i in queue:
         budget = max(opts.seed_solo_seconds, budget)
+        if cap is not None:  # a later turn of the portfolio (_seed_proof)
+            budget = min(budget, cap)
         left = budget_left(budget)
         if left is None:
             return False

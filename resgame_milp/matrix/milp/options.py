@@ -70,12 +70,20 @@ class EngineOptions:
     #: at least seed_solo_seconds, until seed_solo_tries budgets ran out on one lower bound
     #: (0 = off); first an untried one for seed_solo_challenge times the fastest one's last
     #: seconds (0 = no challenge). After seed_solo_losses lower bounds on which a budget ran out,
-    #: the level tries the union only. Measured in docs/design.md, item 10.
+    #: the level tries the union only. With seed_union_share > 0 (a variant, off by default) a
+    #: lost call instead hands the union a turn of seed_union_share times the seconds the call
+    #: spent (at least seed_solo_seconds and twice its last turn); if that runs out too, the single
+    #: orbits go again, each try capped at twice that turn, and so on: a time-sliced portfolio,
+    #: since each arm is many times faster than the other on some targets (hypercube:5, level 1: a
+    #: single orbit 6 s where the union took 16 minutes, the union 74 s where that orbit took
+    #: 148 s). Measured, it lost: τ = 7 took 414 s against 86 s, since the union restarts at each
+    #: turn and a champion's tries are 4 times its last proof (docs/design.md, item 10).
     seed_solo_tries: int = 1
     seed_solo_losses: int = 1
     seed_solo_seconds: float = 10.0
     seed_solo_growth: float = 4.0
     seed_solo_challenge: float = 0.5
+    seed_union_share: float = 0.0
     #: Exact separation of the LP relaxation (min-weight certificate MILP) once a target's first
     #: integer candidate fails, and the most LP rounds it may take.
     exact_lp: bool = True
