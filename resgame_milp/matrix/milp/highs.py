@@ -327,8 +327,8 @@ def solve_augmentation(
     ``objective_bound`` option in the MIP solver (its log: "The objective_bound option is for the
     dual simplex solver, and is currently interpreted incorrectly in the MIP solver", and it resets
     it to infinity for the solve), so the MIP is solved to optimality. The option is still passed,
-    since a HiGHS that honours it stops with status "objective_bound", read the same way. ``order``: symmetry-breaking pairs x_i ≥ x_j
-    (:func:`.arrays.covering_model`). ``interruptible``: solve through :func:`run`, so that a
+    since a HiGHS that honours it stops with status "objective_bound", read the same way.
+    ``order``: symmetry-breaking pairs x_i ≥ x_j (:func:`.arrays.covering_model`). ``interruptible``: solve through :func:`run`, so that a
     Ctrl-C or SIGTERM stops it at once; for the few calls that may run for minutes (the seed
     models of a symmetric level), not for the many short separations."""
     if not cut_rows:  # nothing to repair (HiGHS reports an empty model as "empty", not optimal)

@@ -660,8 +660,7 @@ def _seed_proof(ctx: _Target, lb: int) -> bool:
             lost, began = ctx.stats.get("seed_solo_lost", 0), time.perf_counter()
             # later turns: at most twice the union's last turn per try, so both arms double
             if _seed_solo(ctx, lb, orbit, order, 2 * turn if turn else None):
-                ctx.stats["seed_proved"] = ctx.stats.get("seed_proved", 0) + 1
-                return True
+                break
             spent = time.perf_counter() - began
             # a lost call (a budget ran out) hands the union as many seconds, times the share;
             # a weak or attack-like y, or nothing to try, hands it the rest (the rule before)
@@ -672,11 +671,12 @@ def _seed_proof(ctx: _Target, lb: int) -> bool:
                 solo, until = False, None
         verdict = _seed_union(ctx, lb, orbit, order, until)
         if verdict == "proved":
-            ctx.stats["seed_proved"] = ctx.stats.get("seed_proved", 0) + 1
-            return True
+            break
         if verdict == "failed":
             return False
         ctx.stats["seed_union_out"] = ctx.stats.get("seed_union_out", 0) + 1
+    ctx.stats["seed_proved"] = ctx.stats.get("seed_proved", 0) + 1
+    return True
 
 
 def _seed_union(
@@ -704,7 +704,7 @@ def _seed_union(
         if sol.status == INFEASIBLE:
             return "proved"
         if sol.status != OPTIMAL:  # out of time: "out" only if the budget's clock has run out
-            ran_out = until is not None and budget < (math.inf if rem is None else rem)
+            ran_out = until is not None and (rem is None or budget < rem)
             return "out" if ran_out and time.perf_counter() >= until - 0.01 else "failed"
         y = sol.x > 0.5
         best, fewest = -1, tau
