@@ -5,6 +5,8 @@ fixed seeds (networkx):
 
 * ``cycle+chords``: a 2,000-node cycle with 1,000 random chords (λ = 2, long degree-2 chains);
 * ``watts-strogatz``: connected small world, 1,500 nodes, 4 neighbours, p = 0.1 (λ = 2);
+* ``watts-strogatz-6``: 1,000 nodes, 6 neighbours, p = 0.1, seed 3 (λ = 3 with a single node of
+  degree 3: the top level's bound α(f + 1) ≥ f + 2 of docs/theory.md settles it at K = 4);
 * ``barabasi-albert``: preferential attachment, 1,500 nodes, 2 links per node (λ = 2, hubs);
 * ``hexagonal``: the 30×30 hexagonal lattice (λ = 2, degree 2 on the rim);
 * ``gnm-giant``: the giant component of G(2400, 3200) (λ = 1, leaves and chains);
@@ -90,6 +92,7 @@ def make_graphs(folder: Path) -> dict[str, str]:
         g.add_edge(a, b)
     out["cycle+chords"] = write("cycle_chords", g)
     out["watts-strogatz"] = write("ws", nx.connected_watts_strogatz_graph(1500, 4, 0.1, seed=5))
+    out["watts-strogatz-6"] = write("ws6", nx.connected_watts_strogatz_graph(1000, 6, 0.1, seed=3))
     out["barabasi-albert"] = write("ba", nx.barabasi_albert_graph(1500, 2, seed=1))
     out["hexagonal"] = write("hex", nx.hexagonal_lattice_graph(30, 30))
     g = nx.gnm_random_graph(2400, 3200, seed=7)

@@ -119,9 +119,10 @@ def test_levels_share_the_time_limit_then_finish_in_a_second_turn(monkeypatch):
         return state
 
     monkeypatch.setattr(engine, "solve_level", record)
-    # λ = 3: column 0 by the frontier DP, levels 2 and 1 left (the extra edge joins two nodes of
-    # degree 4, so level 2 is not settled by forced edges as Petersen's own would be)
-    net = as_network([*load_graph("petersen").edges, (0, 2)], name="petersen+1")
+    # λ = 3: column 0 by the frontier DP, levels 2 and 1 left (the two extra edges lie in no
+    # 3-edge cut, so level 2 is not settled by the edges in minimum cuts as Petersen's own, or
+    # Petersen's with one extra edge, would be: docs/theory.md, "The top level")
+    net = as_network([*load_graph("petersen").edges, (0, 2), (1, 3)], name="petersen+2")
     res = milp_matrix(net, time_limit=1000)
     assert calls == [(2, 0.5), (1, 1.0), (2, None), (1, None)]
     validate_matrix(res)

@@ -83,19 +83,25 @@ def test_f6_staircases_and_alpha(net):
             state = new_level_state(t)
             seed_level(EdgeGraph(net), lam, state)
             assert state["alpha"][: t + 1] == first
-            # the top level also seeds α(τ) = τ for every τ up to the number f of edges at
-            # nodes of degree λ (they lie in every λ-certificate) when that settles the level:
-            # f = |E|, or a truncation limit of at most f; the brute force agrees
-            deg = np.bincount(np.ravel(net.edges), minlength=net.n)
-            forced = sum(1 for a, b in net.edges if lam in (deg[a], deg[b]))
-            assert len(state["alpha"]) == (m if t == lam - 1 and forced == m else t + 1)
+            # the top level also seeds α(τ) = τ for every τ up to the number f of edges that lie
+            # in a minimum cut (they lie in every λ-certificate) when that settles the level:
+            # f = |E|, or a truncation limit of at most f, or f + 1 with α(f + 1) ≥ f + 2 kept as
+            # the pending bound; the brute force agrees
+            forced = sum(1 for e in range(m) if edge_connectivity(net.n, _kept(net, [e])) < lam)
+            assert len(state["alpha"]) == (forced if t == lam - 1 and forced >= m - 1 else t + 1)
             assert state["alpha"] == alpha[: len(state["alpha"])]
             if t == lam - 1:
-                assert alpha[: max(t + 1, forced)] == list(range(1, max(t + 1, forced) + 1))
-                if forced > lam:
+                if forced == m - 1:  # without a limit too: α(M) ≥ M + 1, so the level is done
+                    assert state["pending"] == {"tau": m, "lower": m + 1}
+                assert alpha[:forced] == list(range(1, forced + 1))
+                assert all(x >= forced + 2 for x in alpha[forced:])  # α(f + 1) ≥ f + 2
+                for limit in (forced, forced + 1):
                     cut = new_level_state(t)
-                    seed_level(EdgeGraph(net), lam, cut, limit=forced)
-                    assert cut["alpha"] == list(range(1, forced + 1)) and cut["done"] == (forced == m)
+                    seed_level(EdgeGraph(net), lam, cut, limit=limit)
+                    top = min(forced, limit)
+                    assert cut["alpha"] == list(range(1, top + 1)) and cut["done"] == (top == m)
+                    if limit == forced + 1 <= m:
+                        assert cut["pending"] == {"tau": forced + 1, "lower": forced + 2}
                     for tau, (att, rest) in enumerate(zip(cut["attack"], cut["restore"], strict=True), start=1):
                         assert rho[frozenset(att)] >= tau and rest == att
             for tau, (att, rest) in enumerate(zip(state["attack"], state["restore"], strict=True), start=1):
@@ -314,6 +320,82 @@ def test_truncated_rows_of_three_connected_graphs_equal_enumeration():
             for d in range(a + 1):
                 assert res.lower[a, d] == truth[a, d], (net.edges, a, d)
         validate_matrix(res, require_witnesses=True)
+
+
+def _graphs_with_nontrivial_min_cuts(count: int, seed: int) -> list:
+    """Small graphs with λ = 2 or 3, most with minimum cuts that are not stars: two dense pieces
+    joined by λ disjoint edges, cycles with a chord, ladders, and random G(n, m)."""
+    r = random.Random(seed)
+    graphs = [nx.ladder_graph(4), nx.circular_ladder_graph(4), nx.cycle_graph(6)]
+    while len(graphs) < count:
+        kind = r.choice(["glued", "glued", "chord", "gnm"])
+        if kind == "glued":
+            lam = r.choice([2, 3])
+            a = nx.complete_graph(r.randint(lam + 1, 5))
+            b = nx.complete_graph(r.randint(lam + 1, 4))
+            g = nx.disjoint_union(a, b)
+            k = a.number_of_nodes()
+            for i in range(lam):
+                g.add_edge(i, k + i)
+            while g.number_of_edges() > 15:  # inside a piece, keeping its λ + 1 connectivity
+                inner = [(x, y) for x, y in g.edges if (x < k) == (y < k)]
+                x, y = r.choice(inner)
+                g.remove_edge(x, y)
+                if nx.edge_connectivity(g) < lam:
+                    g.add_edge(x, y)
+                    break
+        elif kind == "chord":
+            n = r.randint(5, 9)
+            g = nx.cycle_graph(n)
+            g.add_edge(0, r.randint(2, n - 2))
+        else:
+            g = nx.gnm_random_graph(r.randint(5, 8), r.randint(8, 14), seed=r.randint(0, 10**6))
+        if g.number_of_edges() <= 15 and nx.is_connected(g) and nx.edge_connectivity(g) >= 2:
+            graphs.append(g)
+    return [as_network(g, name=f"mincut-{i}") for i, g in enumerate(graphs)]
+
+
+def test_min_cut_edges_equal_brute_force():
+    """docs/theory.md, "The top level: edges in minimum cuts": EdgeGraph.min_cut_edges lists the
+    edges e with λ(G − e) < λ, complete, or a prefix of them when it stops early."""
+    beyond_stars = 0
+    for net in _graphs_with_nontrivial_min_cuts(80, 5):
+        eg = EdgeGraph(net)
+        lam = eg.edge_connectivity()
+        truth = [e for e in range(net.m) if edge_connectivity(net.n, _kept(net, [e])) < lam]
+        assert eg.min_cut_edges(lam, 0, net.m + 1) == (truth, True), net.edges
+        f = len(truth)
+        for k in range(1, f + 1):  # stops once ``enough`` are found
+            assert eg.min_cut_edges(lam, 0, k)[0] == truth[:k]
+        found, complete = eg.min_cut_edges(lam, f + 1, net.m + 1)  # more are needed than exist
+        assert found == truth[: len(found)] and (found == truth or not complete)
+        deg = eg.degree
+        beyond_stars += f > sum(1 for a, b in net.edges if lam in (deg[a], deg[b]))
+    assert beyond_stars >= 15  # minimum cuts that are not stars add edges
+
+
+def test_top_level_settled_by_min_cut_edges_equals_enumeration():
+    """The top level t = λ − 1 of a truncated run with K = f or K = f + 1, f the number of edges
+    in minimum cuts, is settled without solving (α(τ) = τ for τ ≤ f and α(f + 1) ≥ f + 2), and
+    the rows m^A ≤ K equal enumeration, every entry exact with its witness."""
+    from resgame_milp.matrix.milp import milp_matrix
+    from resgame_milp.matrix.result import validate_matrix
+
+    checked = 0
+    for net in _graphs_with_nontrivial_min_cuts(40, 6):
+        eg = EdgeGraph(net)
+        lam = eg.edge_connectivity()
+        f = len(eg.min_cut_edges(lam, 0, net.m + 1)[0])
+        truth = enumerate_matrix(net).values
+        for k in {min(f, net.m), min(f + 1, net.m)}:
+            res = milp_matrix(net, max_attack=k)
+            assert res.rows_exact, net.edges
+            assert (res.values_up_to(k) == truth[: k + 1, : k + 1]).all(), (net.edges, k)
+            validate_matrix(res, require_witnesses=True)
+            top = res.stats["levels"][lam - 1]
+            assert top["lp"] == top["master"] == top["separations"] == 0, (net.edges, k, top)
+            checked += 1
+    assert checked >= 60
 
 
 def test_lp_bound_of_an_edge_transitive_graph_is_m_tau_over_s():

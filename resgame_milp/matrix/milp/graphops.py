@@ -60,6 +60,11 @@ class UnionFind:
         return True
 
 
+#: at most this many edges are checked by a path search in :meth:`EdgeGraph.min_cut_edges` (each
+#: takes up to λ augmenting paths between the ends of an edge; 3,000 edges with λ = 3 take 0.1 s)
+MIN_CUT_SCAN_EDGES = 100_000
+
+
 class EdgeGraph:
     """G as index arrays and an adjacency list, with helpers over edge masks."""
 
@@ -345,6 +350,33 @@ class EdgeGraph:
                 cached = self.deficient_cuts(np.ones(self.m, dtype=bool), lam + 1, limit=1)[0]
             self._min_cut = cached
         return cached
+
+    def min_cut_edges(self, lam: int, need: int, enough: int) -> tuple[list[int], bool]:
+        """The edges that lie in some minimum (λ-edge) cut of G, increasing, and whether the list
+        is complete. docs/theory.md, "The top level: edges in minimum cuts": uv lies in a minimum
+        cut iff λ(u, v) = λ, iff G − uv has fewer than λ edge-disjoint u–v paths (every u–v cut
+        contains uv). An edge at a node of degree λ needs no search (its star is a minimum cut).
+        The scan stops, incomplete, once ``enough`` are found or fewer than ``need`` are
+        possible, past :attr:`stop_at`, or at once when more than MIN_CUT_SCAN_EDGES edges would
+        need a search (then only the edges at nodes of degree λ are listed); every edge of a
+        partial list still lies in a minimum cut."""
+        deg = self.degree
+        at_low = (deg[self.u] == lam) | (deg[self.v] == lam)
+        if int((~at_low).sum()) > MIN_CUT_SCAN_EDGES:
+            return np.flatnonzero(at_low).tolist(), False
+        alive = [True] * self.m
+        found: list[int] = []
+        for e, (a, b) in enumerate(self._ends):
+            if len(found) >= enough or len(found) + self.m - e < need or (e % 64 == 0 and self.past_stop()):
+                return found, False
+            if not at_low[e]:
+                alive[e] = False
+                paths = self._paths(alive, a, b, lam)[0]
+                alive[e] = True
+                if paths >= lam:
+                    continue
+            found.append(e)
+        return found, True
 
     def past_stop(self) -> bool:
         """Whether :attr:`stop_at` is set and has passed."""

@@ -222,26 +222,37 @@ def seed_level(eg: EdgeGraph, lam: int, state: dict[str, Any], limit: int | None
 
 
 def _seed_forced_edges(eg: EdgeGraph, lam: int, state: dict[str, Any], limit: int | None) -> bool:
-    """The top level t = λ − 1 (docs/theory.md, "The top level: edges at nodes of degree λ"): an
-    edge at a node of degree λ lies in every λ-certificate (a λ-edge-connected spanning subgraph
-    keeps all λ edges of that node), so any τ of the f such edges force τ restorations and
-    α_{λ−1}(τ) = τ for τ ≤ f (α_{λ−1}(1) = 1 and α strictly increasing); restoring all τ gives G
-    back. Seeds those targets (up to ``limit``) and returns True when they settle the level: every
-    edge is forced (a λ-regular graph), or the truncation limit is at most f. Otherwise False, and
-    the minimum-cut seeds are used: the targets solved after f free seeds start with none of the
-    certificates that solving them would have pooled, which made grid:6x6's level 1 slower (5.8 s
-    against 4.0 s)."""
-    deg = eg.degree
-    forced = np.flatnonzero((deg[eg.u] == lam) | (deg[eg.v] == lam)).tolist()
-    if len(forced) <= lam or (len(forced) < eg.m and (limit is None or limit > len(forced))):
+    """The top level t = λ − 1 (docs/theory.md, "The top level: edges in minimum cuts"): an edge
+    that lies in some minimum cut is in every λ-certificate (without it that cut has λ − 1 edges),
+    so any τ of the f such edges force τ restorations and α_{λ−1}(τ) = τ for τ ≤ f (α_{λ−1}(1) = 1
+    and α strictly increasing); restoring all τ gives G back. Conversely τ = |A| restorations are
+    forced only when every edge of A is such an edge, so α_{λ−1}(f + 1) ≥ f + 2.
+
+    Seeds those targets (up to ``limit``) and returns True when they settle the level: the
+    truncation limit (M without one) is at most f, or it is f + 1 and the scan of
+    :meth:`EdgeGraph.min_cut_edges` was complete; then α(f + 1) ≥ f + 2 is kept as the pending
+    bound, and :func:`settle_from_bounds` pauses the level before it (or ends it, when f + 2 > M:
+    every edge but one lies in a minimum cut). Otherwise False, and the minimum-cut
+    seeds are used: the targets solved after f free seeds start with none of the certificates
+    that solving them would have pooled, which made grid:6x6's level 1 slower (5.8 s against
+    4.0 s)."""
+    want = eg.m if limit is None else max(1, min(limit, eg.m))
+    need = want - 1  # the fewest such edges that settle the level, with the bound on the next
+    forced, complete = eg.min_cut_edges(lam, need, want)
+    f = len(forced)
+    if f >= want:
+        top = want
+    elif complete and f == need:
+        top = f
+        state["pending"] = {"tau": f + 1, "lower": f + 2}
+    else:
         return False
-    top = len(forced) if limit is None else max(1, min(len(forced), limit))
     for tau in range(1, top + 1):
         attack = forced[:tau]  # increasing already
         state["alpha"].append(tau)
         state["attack"].append(attack)
         state["restore"].append(attack)
-    state["done"] = top >= eg.m  # every edge forced (a λ-regular graph): nothing above
+    state["done"] = top >= eg.m  # every edge in a minimum cut (a minimally λ-connected graph)
     return True
 
 
