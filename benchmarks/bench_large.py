@@ -7,6 +7,10 @@ fixed seeds (networkx):
 * ``watts-strogatz``: connected small world, 1,500 nodes, 4 neighbours, p = 0.1 (λ = 2);
 * ``watts-strogatz-6``: 1,000 nodes, 6 neighbours, p = 0.1, seed 3 (λ = 3 with a single node of
   degree 3: the top level's bound α(f + 1) ≥ f + 2 of docs/theory.md settles it at K = 4);
+* ``cubic-pair``: two random cubic graphs of 1,000 nodes joined by two edges (λ = 2, one
+  nontrivial 2-edge cut; column 0 needs the small-cut floors of docs/theory.md);
+* ``quartic-pair``: random 4-regular graphs of 700 and 800 nodes joined by two edges (λ = 2, no
+  3-edge cut: the top level's pair rule settles α_1(3) ≥ 5);
 * ``barabasi-albert``: preferential attachment, 1,500 nodes, 2 links per node (λ = 2, hubs);
 * ``hexagonal``: the 30×30 hexagonal lattice (λ = 2, degree 2 on the rim);
 * ``gnm-giant``: the giant component of G(2400, 3200) (λ = 1, leaves and chains);
@@ -93,6 +97,10 @@ def make_graphs(folder: Path) -> dict[str, str]:
     out["cycle+chords"] = write("cycle_chords", g)
     out["watts-strogatz"] = write("ws", nx.connected_watts_strogatz_graph(1500, 4, 0.1, seed=5))
     out["watts-strogatz-6"] = write("ws6", nx.connected_watts_strogatz_graph(1000, 6, 0.1, seed=3))
+    for name, (d, n1, n2) in {"cubic-pair": (3, 1000, 1000), "quartic-pair": (4, 700, 800)}.items():
+        pair = nx.disjoint_union(nx.random_regular_graph(d, n1, seed=1), nx.random_regular_graph(d, n2, seed=2))
+        pair.add_edges_from([(0, n1), (1, n1 + 1)])
+        out[name] = write(name, pair)
     out["barabasi-albert"] = write("ba", nx.barabasi_albert_graph(1500, 2, seed=1))
     out["hexagonal"] = write("hex", nx.hexagonal_lattice_graph(30, 30))
     g = nx.gnm_random_graph(2400, 3200, seed=7)

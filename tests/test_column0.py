@@ -172,6 +172,84 @@ def test_nontrivial_min_cut_against_all_node_sets():
     assert nontrivial_min_cut(EdgeGraph(load_graph("grid:40x40")), 2) is False  # only the corners
 
 
+def _two_connected_graphs_with_small_cuts(seed: int, count: int) -> list:
+    """Graphs with λ = 2 on 9..14 nodes: two random cubic or 4-regular pieces joined by two edges,
+    ladders, grids, cycles with chords and random G(n, m) graphs."""
+    import random
+
+    import networkx as nx
+
+    r = random.Random(seed)
+    out = [nx.ladder_graph(6), nx.grid_2d_graph(3, 4), nx.grid_2d_graph(3, 5)]
+    while len(out) < count:
+        kind = r.choice(["joined", "joined", "chords", "gnm"])
+        if kind == "joined":
+            d = r.choice([3, 4])
+            a = nx.random_regular_graph(d, r.choice([6, 8]) if d == 3 else r.choice([5, 6]), seed=r.randint(0, 10**6))
+            b = nx.random_regular_graph(d, 6, seed=r.randint(0, 10**6))
+            g = nx.disjoint_union(a, b)
+            k = a.number_of_nodes()
+            g.add_edges_from([(0, k), (1, k + 1)])
+        elif kind == "chords":
+            n = r.randint(9, 14)
+            g = nx.cycle_graph(n)
+            for _ in range(r.randint(2, 5)):
+                x, y = r.sample(range(n), 2)
+                g.add_edge(x, y)
+        else:
+            g = nx.gnm_random_graph(r.randint(9, 13), r.randint(14, 24), seed=r.randint(0, 10**6))
+        if g.number_of_nodes() <= 14 and nx.is_connected(g) and nx.edge_connectivity(g) == 2:
+            out.append(g)
+    return [as_network(g, name=f"small-cuts-{i}") for i, g in enumerate(out)]
+
+
+def test_small_cut_floors_against_all_node_sets():
+    """docs/theory.md, "Small cuts by size (λ = 2)": kcut_bounds.small_cut_floors is at most the
+    exact β(s) for every 2 ≤ s ≤ n − 2 (over every node set), and it is β(s) where it says 2 or 3;
+    so is boundary_profile, which uses it. And on two cubic graphs joined by two edges, the bound
+    on λ_3 reaches the three-way cut of a node, the rest of its half and the other half."""
+    import networkx as nx
+
+    from resgame_milp.matrix.milp import milp_matrix
+    from resgame_milp.matrix.milp.kcut_bounds import small_cut_floors
+    from resgame_milp.matrix.result import validate_matrix
+
+    tight = {2: 0, 3: 0}
+    for net in _two_connected_graphs_with_small_cuts(12, 30):
+        eg = EdgeGraph(net)
+        floors = small_cut_floors(eg)
+        assert floors is not None
+        beta = _brute_beta(net)
+        for s in range(2, net.n - 1):
+            assert floors[s] <= beta[s], (net.edges, s)
+            if floors[s] < 4:
+                assert floors[s] == beta[s], (net.edges, s)
+                tight[int(floors[s])] += 1
+        conn, anyset = boundary_profile(eg, 2, small_cuts=True)
+        assert all(anyset[s] <= beta[s] for s in range(1, net.n))
+        beta_conn = _brute_beta(net, connected=True)
+        assert all(conn[s] <= beta_conn[s] for s in range(1, net.n))
+    assert min(tight.values()) >= 5, tight
+    g = nx.disjoint_union(nx.random_regular_graph(3, 40, seed=1), nx.random_regular_graph(3, 40, seed=2))
+    g.add_edges_from([(0, 40), (1, 41)])
+    net = as_network(g)
+    eg = EdgeGraph(net)
+    plain, _ = boundary_profile(eg, 2)
+    conn, _ = boundary_profile(eg, 2, small_cuts=True)
+    # 3 + 2 edges cut {x}, its half − x and the other half, so λ_3 = 5; the plain floor misses it
+    assert kcut_lower_bounds(conn, eg.degree)[3] == 5 > kcut_lower_bounds(plain, eg.degree)[3]
+    # inside the engine, without the frontier DP, on 2 × 100 nodes (the exact profile's DP is too
+    # wide there): row 4 of column 0 (four removed edges leave two parts) is settled by the bound,
+    # with no partition MILP (without the floors it ran one and was open after 20 s)
+    h = 100
+    g = nx.disjoint_union(nx.random_regular_graph(3, h, seed=1), nx.random_regular_graph(3, h, seed=2))
+    g.add_edges_from([(0, h), (1, h + 1)])
+    res = milp_matrix(as_network(g), max_attack=4, options=EngineOptions(use_dp=False))
+    assert res.rows_exact and res.lower[4, 0] == -1
+    assert res.stats["levels"][0]["master"] == 0 and "hull" not in res.stats["levels"][0]
+    validate_matrix(res, require_witnesses=True)
+
+
 def _graphs_of_high_connectivity(seed: int) -> list:
     """Graphs with λ = 4..6 on 6..14 nodes: random regular graphs, dense G(n, m) graphs, two
     cliques joined by a few disjoint edges (a nontrivial minimum cut when they are λ), complete

@@ -374,10 +374,55 @@ def test_min_cut_edges_equal_brute_force():
     assert beyond_stars >= 15  # minimum cuts that are not stars add edges
 
 
+def _joined_cliques(sizes: list[int], joins: list[int]) -> nx.Graph:
+    """Cliques of the given sizes in a row, consecutive ones joined by the given numbers of
+    disjoint edges."""
+    g = nx.Graph()
+    start = []
+    for k in sizes:
+        first = g.number_of_nodes()
+        start.append(first)
+        g.add_edges_from((first + i, first + j) for i in range(k) for j in range(i + 1, k))
+    for i, j in enumerate(joins):
+        g.add_edges_from((start[i] + x, start[i + 1] + x) for x in range(j))
+    return g
+
+
+def test_pair_in_a_cut_above_equals_brute_force():
+    """levels._pair_in_a_cut_above finds two edges outside the minimum cuts whose removal breaks
+    λ-edge-connectivity exactly when such a pair exists (against every pair), through a node of
+    degree λ + 1, through the pair search, and proves there is none otherwise."""
+    from resgame_milp.matrix.milp.levels import _pair_in_a_cut_above
+
+    graphs = [as_network(g) for g in (_joined_cliques([5, 5, 5], [2, 3]), _joined_cliques([5, 5], [2]))]
+    graphs += [as_network(_joined_cliques([5, 6, 5], [3, 4])), as_network(_joined_cliques([4, 5], [2]))]
+    graphs += _graphs_with_nontrivial_min_cuts(60, 7)
+    kinds = {"star": 0, "search": 0, "none": 0}
+    for net in graphs:
+        eg = EdgeGraph(net)
+        lam = eg.edge_connectivity()
+        forced, complete = eg.min_cut_edges(lam, 0, net.m + 1)
+        assert complete
+        rest = [e for e in range(net.m) if e not in set(forced)]
+        truth = [
+            (e, g) for e, g in itertools.combinations(rest, 2) if edge_connectivity(net.n, _kept(net, [e, g])) < lam
+        ]
+        pair = _pair_in_a_cut_above(eg, lam, forced)
+        assert (pair is not False) == bool(truth), net.edges
+        if pair:
+            assert pair in truth
+            at = set(net.edges[pair[0]]) & set(net.edges[pair[1]])
+            kinds["star" if any(eg.degree[x] == lam + 1 for x in at) else "search"] += 1
+        else:
+            kinds["none"] += 1
+    assert min(kinds.values()) >= 1, kinds
+
+
 def test_top_level_settled_by_min_cut_edges_equals_enumeration():
-    """The top level t = λ − 1 of a truncated run with K = f or K = f + 1, f the number of edges
-    in minimum cuts, is settled without solving (α(τ) = τ for τ ≤ f and α(f + 1) ≥ f + 2), and
-    the rows m^A ≤ K equal enumeration, every entry exact with its witness."""
+    """The top level t = λ − 1 of a truncated run with K = f, f + 1 or f + 2, f the number of
+    edges in minimum cuts, is settled without solving (α(τ) = τ for τ ≤ f, α(f + 1) ≥ f + 2, and
+    α(f + 1) = f + 2 or ≥ f + 3 from the pairs in (λ + 1)-cuts), and the rows m^A ≤ K equal
+    enumeration, every entry exact with its witness."""
     from resgame_milp.matrix.milp import milp_matrix
     from resgame_milp.matrix.result import validate_matrix
 
@@ -387,7 +432,7 @@ def test_top_level_settled_by_min_cut_edges_equals_enumeration():
         lam = eg.edge_connectivity()
         f = len(eg.min_cut_edges(lam, 0, net.m + 1)[0])
         truth = enumerate_matrix(net).values
-        for k in {min(f, net.m), min(f + 1, net.m)}:
+        for k in {min(f, net.m), min(f + 1, net.m), min(f + 2, net.m)}:
             res = milp_matrix(net, max_attack=k)
             assert res.rows_exact, net.edges
             assert (res.values_up_to(k) == truth[: k + 1, : k + 1]).all(), (net.edges, k)
@@ -395,7 +440,7 @@ def test_top_level_settled_by_min_cut_edges_equals_enumeration():
             top = res.stats["levels"][lam - 1]
             assert top["lp"] == top["master"] == top["separations"] == 0, (net.edges, k, top)
             checked += 1
-    assert checked >= 60
+    assert checked >= 90
 
 
 def test_lp_bound_of_an_edge_transitive_graph_is_m_tau_over_s():

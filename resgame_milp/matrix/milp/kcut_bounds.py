@@ -214,7 +214,9 @@ def three_cuts(
 ) -> tuple[list[tuple[int, ...]], list[tuple[int, ...]]] | None:
     """Every 3-edge cut of a 3-edge-connected graph as sorted edge triples: (the stars of the
     degree-3 nodes, the others, whose sides both have two or more nodes); None when the graph is
-    too large for the search (:data:`MAX_TRIPLE_PAIRS`) or it has too many candidates.
+    too large for the search (:data:`MAX_TRIPLE_PAIRS`) or it has too many candidates. On a
+    2-edge-connected graph it lists its 3-edge cuts too (:func:`small_cut_floors`): three edges
+    whose labels XOR to 0 form a disjoint union of cuts, and without a bridge that is one cut.
 
     The labels of a cut XOR to 0 (:func:`cut_labels`), so every 3-edge cut {e, f, g} has
     label[g] = label[e] ^ label[f] (:func:`_xor_triples`). The stars of degree-3 nodes are cuts
@@ -420,15 +422,19 @@ def _nontrivial_by_enumeration(eg: EdgeGraph, lam: int) -> bool:
     return bool(np.any((crossing == lam) & (size >= 2) & (size <= n - 2)))
 
 
-def boundary_profile(eg: EdgeGraph, lam: int, max_size: int = 7) -> tuple[np.ndarray, np.ndarray]:
+def boundary_profile(
+    eg: EdgeGraph, lam: int, max_size: int = 7, small_cuts: bool = False
+) -> tuple[np.ndarray, np.ndarray]:
     """(β_conn, β_any): lower bounds on |δ(S)| for connected S and any S, by |S| = 0..n.
 
     When no λ-cut has two or more nodes on each side (:func:`nontrivial_min_cut`), every S with
-    2 ≤ |S| ≤ n − 2 has |δ(S)| ≥ λ + 1. Remembered per graph (see :data:`_MEMO`); the arrays
-    returned are the caller's own."""
-    key = _memo_key("boundary_profile", eg, lam, max_size)
+    2 ≤ |S| ≤ n − 2 has |δ(S)| ≥ λ + 1. With ``small_cuts`` and λ = 2 the sizes of the sides of
+    the 2- and 3-edge cuts raise that further (:func:`small_cut_floors`; about 1 s on 3,000
+    edges, so the column-0 search asks for it only when the plain bounds leave a target open).
+    Remembered per graph (see :data:`_MEMO`); the arrays returned are the caller's own."""
+    key = _memo_key("boundary_profile", eg, lam, max_size, small_cuts)
     if key not in _MEMO:
-        value = _boundary_profile(eg, lam, max_size)
+        value = _boundary_profile(eg, lam, max_size, small_cuts)
         # a profile computed past the deadline may hold weaker bounds (nontrivial_min_cut gave
         # up): valid, but not worth keeping for a later call
         if not eg.past_stop():
@@ -438,7 +444,7 @@ def boundary_profile(eg: EdgeGraph, lam: int, max_size: int = 7) -> tuple[np.nda
     return value[0].copy(), value[1].copy()
 
 
-def _boundary_profile(eg: EdgeGraph, lam: int, max_size: int) -> tuple[np.ndarray, np.ndarray]:
+def _boundary_profile(eg: EdgeGraph, lam: int, max_size: int, small_cuts: bool) -> tuple[np.ndarray, np.ndarray]:
     n = eg.n
     layers = connected_sets(eg, max_size)
     s0 = max(layers)
@@ -460,10 +466,14 @@ def _boundary_profile(eg: EdgeGraph, lam: int, max_size: int) -> tuple[np.ndarra
         np.add.at(lap, (eg.v, eg.u), -1)
         lap[np.diag_indices(n)] = -lap.sum(axis=1)
         mu2 = float(eigh(lap, eigvals_only=True, subset_by_index=[1, 1])[0])
-    floor = lam + 1 if nontrivial_min_cut(eg, lam) is False else lam
+    floors = np.full(n + 1, float(lam + 1 if nontrivial_min_cut(eg, lam) is False else lam))
+    if small_cuts and lam == 2 and not eg.past_stop():
+        small = small_cut_floors(eg)
+        if small is not None:
+            floors = np.maximum(floors, small)
     for size in range(1, n):
         spectral = math.ceil(mu2 * size * (n - size) / n - 1e-9)
-        bound = max(lam if size in (1, n - 1) else floor, spectral)
+        bound = max(lam if size in (1, n - 1) else floors[size], spectral)
         if n - size <= s0:
             bound = max(bound, anyset[n - size])
         if size <= s0:
@@ -474,6 +484,38 @@ def _boundary_profile(eg: EdgeGraph, lam: int, max_size: int) -> tuple[np.ndarra
             conn[size] = bound
     conn[n] = 0
     return conn, anyset
+
+
+#: Most 2-edge cuts (pairs of equal labels) :func:`small_cut_floors` checks one by one.
+MAX_FLOOR_PAIRS = 2_000
+
+
+def small_cut_floors(eg: EdgeGraph) -> np.ndarray | None:
+    """For a graph with λ = 2: f[s] ≤ |δ(S)| for every S with 2 ≤ |S| ≤ n − 2, namely 2 when s is
+    the size of a side of some 2-edge cut, else 3 when it is the size of a side of some 3-edge
+    cut, else 4; None when the cuts are not all listed (more than MAX_FLOOR_PAIRS equal-label
+    pairs, :func:`three_cuts` undecided, or past ``eg.stop_at``). docs/theory.md, "Lower bounds
+    for column 0": a set S with |δ(S)| ≤ 3 has both sides connected (a side in two pieces with no
+    edge between them has at least 2λ = 4 boundary edges), so δ(S) is one of the listed cuts."""
+    n = eg.n
+    label, _, _ = cut_labels(eg)
+    _, counts = np.unique(label, return_counts=True)
+    if int((counts * (counts - 1) // 2).sum()) > MAX_FLOOR_PAIRS:
+        return None
+    floors = np.full(n + 1, 4.0)
+    for e, f in _equal_label_pairs(label):
+        parts = _part_sizes_without(eg, [e, f])
+        if len(parts) == 2:  # a cut, not a chance collision
+            floors[parts] = 2
+    if eg.past_stop():
+        return None
+    cuts = three_cuts(eg, label)
+    if cuts is None:
+        return None
+    for triple in cuts[1]:  # the stars' sides have sizes 1 and n − 1, outside 2..n − 2
+        parts = _part_sizes_without(eg, list(triple))
+        floors[parts] = np.minimum(floors[parts], 3)
+    return floors
 
 
 def kcut_lower_bounds(conn: np.ndarray, degrees: np.ndarray, kmax: int | None = None) -> np.ndarray:

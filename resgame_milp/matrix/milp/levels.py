@@ -35,7 +35,7 @@ import numpy as np
 
 from ...graphs import Network
 from .cover_bb import min_cover
-from .graphops import EdgeGraph
+from .graphops import MIN_CUT_SCAN_EDGES, EdgeGraph
 from .highs import INFEASIBLE, OPTIMAL, TIME_LIMIT, CoverMaster, solve_augmentation, solve_kcut
 from .options import DEFAULT, EngineOptions
 from .symmetry import (
@@ -237,14 +237,18 @@ def _seed_forced_edges(eg: EdgeGraph, lam: int, state: dict[str, Any], limit: in
     that solving them would have pooled, which made grid:6x6's level 1 slower (5.8 s against
     4.0 s)."""
     want = eg.m if limit is None else max(1, min(limit, eg.m))
-    need = want - 1  # the fewest such edges that settle the level, with the bound on the next
-    forced, complete = eg.min_cut_edges(lam, need, want)
+    forced, complete = eg.min_cut_edges(lam, want - 2, want)  # want − 2: see the last case
     f = len(forced)
+    pair: tuple[int, int] | bool | None = None
     if f >= want:
         top = want
-    elif complete and f == need:
+    elif complete and f == want - 1:
         top = f
         state["pending"] = {"tau": f + 1, "lower": f + 2}
+    elif complete and f == want - 2 and (pair := _pair_in_a_cut_above(eg, lam, forced)) is not None:
+        top = f  # α(f + 1) = f + 2 with the pair, or α(f + 1) ≥ f + 3 without one
+        if pair is False:
+            state["pending"] = {"tau": f + 1, "lower": f + 3}
     else:
         return False
     for tau in range(1, top + 1):
@@ -252,8 +256,65 @@ def _seed_forced_edges(eg: EdgeGraph, lam: int, state: dict[str, Any], limit: in
         state["alpha"].append(tau)
         state["attack"].append(attack)
         state["restore"].append(attack)
-    state["done"] = top >= eg.m  # every edge in a minimum cut (a minimally λ-connected graph)
+    if isinstance(pair, tuple):  # F and the pair: every two of its edges are needed together
+        attack = sorted([*forced, *pair])
+        state["alpha"].append(f + 2)
+        state["attack"].append(attack)
+        state["restore"].append([x for x in attack if x != pair[0]])
+    state["done"] = len(state["alpha"]) >= eg.m  # every edge in a minimum cut: nothing above
     return True
+
+
+#: Most edge pairs :func:`_pair_in_a_cut_above` checks one by one before it gives up (undecided).
+MAX_NEAR_PAIRS = 200_000
+
+
+def _pair_in_a_cut_above(eg: EdgeGraph, lam: int, forced: list[int]) -> tuple[int, int] | bool | None:
+    """Two edges e, g outside ``forced`` (the complete list of edges in minimum cuts) that lie in
+    a common (λ + 1)-edge cut, so that G − e − g is not λ-edge-connected; False when there are
+    none; None when that is not decided (too many pairs, or past ``eg.stop_at``).
+    docs/theory.md, "The top level: edges in minimum cuts": α_{λ−1}(f + 1) = f + 2 iff such a
+    pair exists. Only edges uv with λ(u, v) = λ + 1 can be in one (a (λ + 1)-cut through uv
+    separates u from v); the two non-forced edges of a node of degree λ + 1 are such a pair (its
+    star is the cut); otherwise the pairs of candidates are checked by a path search."""
+    in_f = np.zeros(eg.m, dtype=bool)
+    in_f[forced] = True
+    rest = np.flatnonzero(~in_f)
+    if rest.size > MIN_CUT_SCAN_EDGES:
+        return None
+    alive = [True] * eg.m
+    near: list[int] = []
+    for i, e in enumerate(rest.tolist()):
+        if i % 64 == 0 and eg.past_stop():
+            return None
+        a, b = eg._ends[e]
+        if eg._paths(alive, a, b, lam + 2)[0] <= lam + 1:
+            near.append(e)
+    if len(near) < 2:
+        return False
+    star: dict[int, list[int]] = {}
+    deg = eg.degree
+    for e in near:
+        for x in eg._ends[e]:
+            if deg[x] == lam + 1:
+                star.setdefault(x, []).append(e)
+                if len(star[x]) == 2:
+                    return star[x][0], star[x][1]
+    if len(near) * (len(near) - 1) // 2 > MAX_NEAR_PAIRS:
+        return None
+    for i, e in enumerate(near):
+        if eg.past_stop():
+            return None
+        alive[e] = False
+        for g in near[i + 1 :]:
+            alive[g] = False
+            a, b = eg._ends[g]
+            short = eg._paths(alive, a, b, lam)[0] < lam
+            alive[g] = True
+            if short:
+                return e, g
+        alive[e] = True
+    return False
 
 
 def only_trivial_min_cuts(eg: EdgeGraph, lam: int) -> bool:
@@ -1080,6 +1141,18 @@ def _solve_column0(
     hull_points: dict[int, np.ndarray] = {}
 
     @functools.cache
+    def use_small_cuts() -> None:
+        # λ = 2: the side sizes of the 2- and 3-edge cuts raise the profile (docs/theory.md,
+        # "Small cuts by size"); about 1 s on 3,000 edges, so only once a target is left open
+        if eg.edge_connectivity() != 2 or eg.past_stop():
+            return
+        fine, _ = boundary_profile(eg, 2, small_cuts=True)
+        if exact_beta is not None:
+            fine = np.maximum(fine, exact_beta)
+        raised = kcut_lower_bounds(fine, eg.degree, None if limit is None else limit + 2)
+        np.maximum(kbound, raised[: kbound.size], out=kbound)
+
+    @functools.cache
     def use_hull() -> None:
         hull = attack_hull(net.n, eg.u, eg.v, deadline, None if limit is None else limit + 2)
         np.maximum(kbound, hull.lower()[: kbound.size], out=kbound)
@@ -1156,6 +1229,12 @@ def _solve_column0(
                     offer(lab)
                 break
 
+            if ub > lb:
+                use_small_cuts()
+                lb = max(lb, int(kbound[k]))
+                if limit is not None and lb > limit:
+                    _pause(state, tau, lb)
+                    return
             if ub > lb and options.hull:  # the convex hull: a stronger lb, maybe an exact partition
                 use_hull()
                 lb = max(lb, int(kbound[k]))
