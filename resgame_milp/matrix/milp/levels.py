@@ -279,6 +279,14 @@ def _pair_in_a_cut_above(eg: EdgeGraph, lam: int, forced: list[int]) -> tuple[in
     star is the cut); otherwise the pairs of candidates are checked by a path search."""
     in_f = np.zeros(eg.m, dtype=bool)
     in_f[forced] = True
+    deg = eg.degree
+    star: dict[int, list[int]] = {}
+    for e in np.flatnonzero(~in_f).tolist():  # first the stars, which need no search
+        for x in eg._ends[e]:
+            if deg[x] == lam + 1:
+                star.setdefault(x, []).append(e)
+                if len(star[x]) == 2:
+                    return star[x][0], star[x][1]
     rest = np.flatnonzero(~in_f)
     if rest.size > MIN_CUT_SCAN_EDGES:
         return None
@@ -292,14 +300,6 @@ def _pair_in_a_cut_above(eg: EdgeGraph, lam: int, forced: list[int]) -> tuple[in
             near.append(e)
     if len(near) < 2:
         return False
-    star: dict[int, list[int]] = {}
-    deg = eg.degree
-    for e in near:
-        for x in eg._ends[e]:
-            if deg[x] == lam + 1:
-                star.setdefault(x, []).append(e)
-                if len(star[x]) == 2:
-                    return star[x][0], star[x][1]
     if len(near) * (len(near) - 1) // 2 > MAX_NEAR_PAIRS:
         return None
     for i, e in enumerate(near):
