@@ -603,7 +603,7 @@ def test_multi_part_bounds_equal_the_plain_recursion():
 def test_local_edge_connectivity_methods_equal_networkx():
     """The ways λ(G) is found: max-flows (small graphs) or path searches (large graphs, above
     graphops.LOCAL_LAMBDA_NODES) between the paired nodes of a dominating set, and the cut labels
-    when the minimum degree is 3, against networkx on random graphs. Bridges, 2-edge cuts and 3-connected graphs all occur, and
+    (on large graphs first at any minimum degree: a bridge or a 2-edge cut), against networkx on random graphs. Bridges, 2-edge cuts and 3-connected graphs all occur, and
     so do graphs of minimum degree 4 or 5 with a smaller cut (two regular graphs joined by a few
     edges, cliques joined by a few edges): the case where the dominating set must meet both sides
     of the cut (docs/theory.md, "λ(G) of a large graph")."""
@@ -612,6 +612,7 @@ def test_local_edge_connectivity_methods_equal_networkx():
     import networkx as nx
 
     from resgame_milp.graphs import as_network
+    from resgame_milp.matrix.milp import graphops
     from resgame_milp.matrix.milp.kcut_bounds import lambda_at_most_three
 
     r = random.Random(17)
@@ -649,11 +650,17 @@ def test_local_edge_connectivity_methods_equal_networkx():
         assert eg._lambda_by_dominating_pairs(degree) == truth, net.edges
         assert eg._lambda_by_flows(degree) == truth, net.edges
         assert EdgeGraph(net).edge_connectivity() == truth, net.edges
+        graphops._LAMBDA.clear()  # the large-graph route: the cut labels first, at any degree
+        with pytest.MonkeyPatch.context() as patch:
+            patch.setattr(graphops, "LOCAL_LAMBDA_NODES", 0)
+            assert EdgeGraph(net).edge_connectivity() == truth, net.edges
+        graphops._LAMBDA.clear()
         if degree <= 3:
             assert lambda_at_most_three(eg, degree) == truth, net.edges
             if degree == 3:
                 seen.add(truth)
         else:
+            assert lambda_at_most_three(eg, 3) == min(truth, 3), net.edges  # 3: no cut below 3
             seen_high.add((degree, truth))
         # the pairs: a dominating set, joined into one tree, each pair at most three edges apart
         dom, pairs = eg.dominating_pairs()

@@ -330,3 +330,39 @@ def test_a_directory_named_as_a_graph_file_is_not_a_regular_file(tmp_path):
         load_graph(str(tmp_path / "g.txt"))
     with pytest.raises(GraphError, match="graph file '.*h.txt' does not exist"):
         load_graph(str(tmp_path / "h.txt"))
+
+
+def test_plain_edge_list_lines_split_as_shlex_splits_them():
+    """graphs._split_line's str.split path for plain lines gives shlex's fields (commas and
+    blanks between fields, "#" ending them anywhere), and lines with quotes, backslashes or
+    other characters still go through shlex, so every line splits as before."""
+    import random
+    import shlex
+
+    from resgame_milp.graphs import _NEEDS_SHLEX, _split_line
+
+    def by_shlex(raw: str) -> list[str] | str:
+        lex = shlex.shlex(raw, posix=True)
+        lex.whitespace += ","
+        lex.whitespace_split = True
+        lex.commenters = "#"
+        try:
+            return list(lex)
+        except ValueError:
+            return "unclosed quote"
+
+    def ours(raw: str) -> list[str] | str:
+        try:
+            return _split_line(raw)
+        except ValueError:
+            return "unclosed quote"
+
+    r = random.Random(5)
+    alphabet = list("ab19 ,,#\t\r\n'\"\\é\x0b\x1c-_.")
+    plain = 0
+    for _ in range(20_000):
+        raw = "".join(r.choice(alphabet) for _ in range(r.randint(0, 12)))
+        assert ours(raw) == by_shlex(raw), repr(raw)
+        plain += _NEEDS_SHLEX.search(raw) is None
+    assert plain > 2_000  # the fast path was taken often
+    assert _split_line("1, 2 # a comment") == ["1", "2"] and _split_line("1#2 3") == ["1"]

@@ -22,6 +22,7 @@ MILP (on leafy graphs the rounded hull misses the true λ_k at only a few k).
 
 from __future__ import annotations
 
+import heapq
 import math
 import time
 from collections.abc import Iterator
@@ -168,29 +169,65 @@ def attack_hull(
     return hull
 
 
+def _merge_order(u: np.ndarray, v: np.ndarray, lab: np.ndarray, k: int) -> Iterator[tuple[int, int]]:
+    """The merges of :func:`merges` as pairs (i, j) of part names, i < j, part j joining part i,
+    until k parts are left. The parts of the compact labelling ``lab`` are named by their labels,
+    and a merged part keeps the smaller name, so names order the parts as the compact labels of
+    every later partition do, and ties (equal edge counts) go to the smallest pair of names, as
+    the numpy formulation broke them. A heap of (−edges between, i, j) with stale entries skipped
+    makes a merge cost the neighbours of one part instead of a pass over all edges (a 20,000-part
+    partition of a 30,002-edge graph merged down to 5 parts: 20 s before)."""
+    parts = int(lab.max()) + 1
+    a, b = lab[u], lab[v]
+    cross = a != b
+    lo, hi = np.minimum(a[cross], b[cross]), np.maximum(a[cross], b[cross])
+    keys, count = np.unique(lo.astype(np.int64) * parts + hi, return_counts=True)
+    adj: list[dict[int, int] | None] = [{} for _ in range(parts)]
+    heap: list[tuple[int, int, int]] = []
+    for key, c in zip(keys.tolist(), count.tolist(), strict=True):
+        i, j = divmod(key, parts)
+        adj[i][j] = adj[j][i] = c  # type: ignore[index]
+        heap.append((-c, i, j))
+    heapq.heapify(heap)
+    while parts > k and heap:
+        c, i, j = heapq.heappop(heap)
+        into, gone = adj[i], adj[j]
+        if into is None or gone is None or into.get(j) != -c:
+            continue  # a part merged away, or the pair's count has grown since (counts only grow)
+        del into[j]
+        for w, cw in gone.items():
+            if w == i:
+                continue
+            other = adj[w]
+            assert other is not None
+            del other[j]
+            total = into.get(w, 0) + cw
+            into[w] = other[i] = total
+            heapq.heappush(heap, (-total, min(i, w), max(i, w)))
+        adj[j] = None
+        parts -= 1
+        yield i, j
+
+
 def merges(u: np.ndarray, v: np.ndarray, labels: np.ndarray, k: int) -> Iterator[np.ndarray]:
     """Coarser and coarser partitions from a finer one, down to k parts: each merges the two parts
-    with the most edges between them (that merge removes those edges from the cut). Yields the
-    partition after every merge (one part fewer each time)."""
-    lab = np.unique(labels, return_inverse=True)[1]
-    while int(lab.max()) + 1 > k:
-        a, b = lab[u], lab[v]
-        cross = a != b
-        if not cross.any():  # pragma: no cover - a connected graph always has an edge between parts
-            return
-        width = int(lab.max()) + 1
-        pairs, count = np.unique(
-            np.minimum(a[cross], b[cross]) * width + np.maximum(a[cross], b[cross]), return_counts=True
-        )
-        i, j = divmod(int(pairs[np.argmax(count)]), width)
-        lab = np.unique(np.where(lab == j, i, lab), return_inverse=True)[1]
-        yield lab
+    with the most edges between them (that merge removes those edges from the cut; ties to the
+    pair with the smallest labels). Yields the compact labelling after every merge (one part
+    fewer each time)."""
+    names = np.unique(labels, return_inverse=True)[1]
+    for i, j in _merge_order(u, v, names, k):
+        names[names == j] = i
+        yield np.unique(names, return_inverse=True)[1]
 
 
 def merge_to(u: np.ndarray, v: np.ndarray, labels: np.ndarray, k: int) -> np.ndarray:
-    """A partition of k parts from a finer one by :func:`merges`: an upper bound on λ_k from the
-    next hull point above k (docs/theory.md, "Column 0's convex hull")."""
-    out = np.unique(labels, return_inverse=True)[1]
-    for coarser in merges(u, v, labels, k):
-        out = coarser
-    return out
+    """A partition of k parts from a finer one by :func:`merges` (its last partition, without the
+    ones between): an upper bound on λ_k from the next hull point above k (docs/theory.md,
+    "Column 0's convex hull")."""
+    names = np.unique(labels, return_inverse=True)[1]
+    root = np.arange(int(names.max()) + 1)
+    for i, j in _merge_order(u, v, names, k):
+        root[j] = i  # j's part joins i's; i is alive, so follow chains at the end
+    for x in range(root.size):  # increasing, and root[x] ≤ x, so root[root[x]] is final already
+        root[x] = root[root[x]]
+    return np.unique(root[names], return_inverse=True)[1]

@@ -11,7 +11,7 @@ loses e separates u and w), so reverse-delete costs one path search per edge.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from functools import cached_property
 
 import numpy as np
@@ -254,13 +254,15 @@ class EdgeGraph:
                 # a leaf settles it (G is connected); so does δ ≥ (n − 1)/2: both sides of a cut
                 # smaller than δ have more than δ nodes (docs/theory.md, "λ(G) of a large graph")
                 k = low
-            elif self.n > LOCAL_LAMBDA_NODES and low <= 3:
-                # a bridge or a 2-edge cut, found through the cut labels, decides it
+            elif self.n > LOCAL_LAMBDA_NODES:
+                # a bridge or a 2-edge cut, found through the cut labels, decides it (for any
+                # minimum degree: a 96,002-edge graph of minimum degree 4 with a 2-edge cut took
+                # 9.5 s of path searches); without one λ ≥ 3, which is δ when δ = 3
                 from .kcut_bounds import lambda_at_most_three
 
-                k = lambda_at_most_three(self, low)
-            elif self.n > LOCAL_LAMBDA_NODES:
-                k = self._lambda_by_dominating_pairs(low, deadline)
+                k = lambda_at_most_three(self, min(low, 3))
+                if k == 3 < low:
+                    k = self._lambda_by_dominating_pairs(low, deadline)
             else:
                 k = self._lambda_by_flows(low, deadline)
             if len(_LAMBDA) >= 16:
@@ -339,17 +341,41 @@ class EdgeGraph:
 
     def min_cut_side(self, lam: int) -> np.ndarray:
         """A node set S with |δ(S)| = λ(G) = ``lam`` (computed once per EdgeGraph): a node of
-        degree λ when there is one, else the first deficient set of the (λ + 1)-search."""
+        degree λ when there is one; for λ ≤ 2 a side of a bridge (cut label 0) or of two edges
+        with equal cut labels (kcut_bounds.cut_labels: such edges are the only candidates, each
+        checked by removing it, so a chance collision is never believed); else the first
+        deficient set of the (λ + 1)-search, up to n path searches (two random cubic graphs of
+        10,000 nodes joined by two edges: 16.7 s, where the labels take 0.1 s)."""
         cached = getattr(self, "_min_cut", None)
         if cached is None:
             degree = self.degree
             if int(degree.min()) == lam:
                 cached = np.zeros(self.n, dtype=bool)
                 cached[int(np.argmin(degree))] = True
-            else:
+            elif lam <= 2:
+                cached = self._small_cut_side(lam)
+            if cached is None:
                 cached = self.deficient_cuts(np.ones(self.m, dtype=bool), lam + 1, limit=1)[0]
             self._min_cut = cached
         return cached
+
+    def _small_cut_side(self, lam: int) -> np.ndarray | None:
+        """The side holding node 0 of a bridge (λ = 1) or a 2-edge cut (λ = 2) found through the
+        cut labels, or None when no candidate is a real cut (λ is then not ``lam``)."""
+        from .kcut_bounds import _equal_label_pairs, cut_labels
+
+        label = cut_labels(self)[0]
+        if lam == 1:
+            candidates: Iterable[tuple[int, ...]] = ((int(e),) for e in np.flatnonzero(label == 0))
+        else:
+            candidates = _equal_label_pairs(label)
+        for cut in candidates:
+            keep = np.ones(self.m, dtype=bool)
+            keep[list(cut)] = False
+            parts, lab = self.components(keep)
+            if parts > 1:
+                return lab == lab[0]
+        return None
 
     def min_cut_edges(self, lam: int, need: int, enough: int) -> tuple[list[int], bool]:
         """The edges that lie in some minimum (λ-edge) cut of G, increasing, and whether the list

@@ -1178,7 +1178,8 @@ def _solve_column0(
             break
         if not state["alpha"]:
             lam = eg.edge_connectivity()
-            side = eg.deficient_cuts(np.ones(eg.m, dtype=bool), lam + 1, limit=1)[0]
+            side = eg.min_cut_side(lam)
+            side = side if side[0] else ~side
             labels = np.where(side, 0, int(np.flatnonzero(~side)[0]))
             cut_value, lb = lam, lam
         else:
