@@ -26,8 +26,8 @@ runs, the bidirectional path search and the removed-edge connectivity check). Th
 baseline seconds / current seconds; a run that stops at the time limit counts at the limit and its
 bounded entries are reported.
 
-``--deadlines`` runs the largest graphs the size guards accept instead (:data:`DEADLINE_CASES`,
-each with its own K), to see how far past ``--time-limit`` a run goes: the "over" column is the
+``--deadlines`` runs the largest graphs the size guards accept instead (:data:`DEADLINE_CASES`
+and :data:`DEADLINE_PAIRS`, each with its own K), to see how far past ``--time-limit`` a run goes: the "over" column is the
 child's wall time (graph building and output included) minus the limit. Usage::
 
     python benchmarks/bench_large.py [--k 4] [--time-limit 120] [--baseline REV | --no-baseline]
@@ -75,6 +75,24 @@ DEADLINE_CASES = {
     # the full matrix (K = M): long integer masters, the case of HiGHS's MIP clock (aae4f99)
     "hypercube:5": 80,
 }
+
+#: Built graphs near the node guard (two random d-regular graphs of n nodes joined by two edges:
+#: λ = 2 with minimum degree d, the case of column 0's first cut, the merged hull partitions and
+#: λ by cut labels; 8b7f759), with their K.
+DEADLINE_PAIRS = {"cubic-pair-24000": (3, 24000, 4), "quartic-pair-24000": (4, 24000, 4)}
+
+
+def make_deadline_graphs(folder: Path) -> dict[str, str]:
+    import networkx as nx
+
+    out: dict[str, str] = {}
+    for name, (d, n, _) in DEADLINE_PAIRS.items():
+        g = nx.disjoint_union(nx.random_regular_graph(d, n, seed=1), nx.random_regular_graph(d, n, seed=2))
+        g.add_edges_from([(0, n), (1, n + 1)])
+        path = folder / f"{name}.txt"
+        path.write_text("".join(f"{u} {v}\n" for u, v in g.edges()))
+        out[name] = str(path)
+    return out
 
 
 def make_graphs(folder: Path) -> dict[str, str]:
@@ -155,7 +173,10 @@ def main() -> None:
     a = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
-        graphs = {g: g for g in DEADLINE_CASES} if a.deadlines else make_graphs(folder)
+        if a.deadlines:
+            graphs = {g: g for g in DEADLINE_CASES} | make_deadline_graphs(folder)
+        else:
+            graphs = make_graphs(folder)
         if a.only:
             graphs = {name: g for name, g in graphs.items() if name in a.only}
         base_root = None
@@ -179,7 +200,7 @@ def main() -> None:
                 return text + (f" {r['seconds'] - a.time_limit:>+6.1f}" if a.deadlines else "")
 
             for name, graph in graphs.items():
-                k = DEADLINE_CASES[graph] if a.deadlines else a.k
+                k = (DEADLINE_CASES | {p: c[2] for p, c in DEADLINE_PAIRS.items()})[name] if a.deadlines else a.k
                 now = run(ROOT, graph, k, a.time_limit)
                 base = run(base_root, graph, k, a.time_limit) if base_root else None
                 if "error" in now:
