@@ -90,7 +90,19 @@ def cut_labels(eg: EdgeGraph, seed: int = 0) -> tuple[np.ndarray, dict[int, int]
     A BFS spanning tree from node 0; each non-tree edge gets a random 64-bit label, each tree
     edge the XOR of the labels of the non-tree edges crossing its fundamental cut. The labels
     of the edges of any cut XOR to 0: a bridge has label 0, and two edges of a 2-edge cut (of a
-    bridgeless graph) have equal labels (docs/theory.md, "Lower bounds for column 0")."""
+    bridgeless graph) have equal labels (docs/theory.md, "Lower bounds for column 0").
+    Computed once per EdgeGraph and seed (λ, the minimum-cut side and the top level's scan all
+    ask: 0.33 s each on 96,000 edges); the arrays are read-only."""
+    memo = eg.__dict__.setdefault("_cut_labels", {})
+    if seed not in memo:
+        label, child_of, size = _cut_labels(eg, seed)
+        label.setflags(write=False)
+        size.setflags(write=False)
+        memo[seed] = (label, child_of, size)
+    return memo[seed]
+
+
+def _cut_labels(eg: EdgeGraph, seed: int) -> tuple[np.ndarray, dict[int, int], np.ndarray]:
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import breadth_first_order
 
