@@ -88,7 +88,13 @@ def test_f6_staircases_and_alpha(net):
             # f = |E|, or a truncation limit of at most f, or f + 1 with α(f + 1) ≥ f + 2 kept as
             # the pending bound; the brute force agrees
             forced = sum(1 for e in range(m) if edge_connectivity(net.n, _kept(net, [e])) < lam)
-            assert len(state["alpha"]) == (forced if t == lam - 1 and forced >= m - 1 else t + 1)
+            seeded = t + 1
+            with_pair = len(alpha) > forced and alpha[forced] == forced + 2
+            if t == lam - 1 and (forced >= m - 2 or (forced == m - 3 and with_pair)):
+                seeded = len(alpha)  # the top level's rules settle the whole level (f + 1..f + 3 ≥ M)
+            elif lam == 3 and t == 1 and len(state["alpha"]) == 3:  # α_1(3) = 4 or 5 from the cuts
+                seeded = 3  # ("The target after them", "Level one at five edges"), checked next
+            assert len(state["alpha"]) == seeded
             assert state["alpha"] == alpha[: len(state["alpha"])]
             if t == lam - 1:
                 if forced == m - 1:  # without a limit too: α(M) ≥ M + 1, so the level is done
@@ -305,6 +311,86 @@ def test_target_after_the_seeds_with_only_trivial_minimum_cuts():
     assert checked >= 4
 
 
+def _one_node_of_degree_three(count: int, seed: int) -> list:
+    """4-regular graphs (random, or the circulant C_n(1, 2)) plus a node joined to three of their
+    nodes: λ = 3 with a single 3-edge cut, the star of the new node, so that α_1(3) ≥ 6 can occur."""
+    r = random.Random(seed)
+    out = []
+    while len(out) < count:
+        n = r.choice([6, 7, 8])
+        g = (
+            nx.random_regular_graph(4, n, seed=r.randrange(10**6))
+            if r.random() < 0.7
+            else nx.circulant_graph(n, [1, 2])
+        )
+        g.add_edges_from((n, x) for x in r.sample(range(n), 3))
+        if nx.is_connected(g) and nx.edge_connectivity(g) == 3:
+            out.append(as_network(g, name=f"one-three-{len(out)}"))
+    return out
+
+
+def _valid_five(net, broken: dict, attack: list[int], pair: tuple[int, int]) -> bool:
+    """Five edges of which every three are in ``broken`` (G without them is not 2-edge-connected),
+    with a pair of them whose removal alone keeps G 2-edge-connected."""
+    return (
+        len(set(attack)) == 5
+        and all(broken[x] for x in itertools.combinations(sorted(attack), 3))
+        and lambda_hat(net.n, _kept(net, pair)) >= 2
+        and set(pair) <= set(attack)
+    )
+
+
+def test_four_cuts_and_level_one_at_five_edges():
+    """docs/theory.md, "Level one at five edges (λ = 3)": kcut_bounds.four_cuts lists every 4-edge
+    cut (against all node sets); with no four pairwise joined edges, five_edge_attack finds five
+    edges of which every three leave G without 2-edge-connectivity exactly when such five exist
+    (against brute force over every 5-edge attack), disjoint_cut_attack finds valid ones, and each
+    witness pair can stay missing; both answers occur. Then the truncated engine (K = 5 and 6),
+    which seeds α_1(3) = 5 or the bound α_1(3) ≥ 6, equals enumeration."""
+    from resgame_milp.matrix.milp import milp_matrix
+    from resgame_milp.matrix.milp.kcut_bounds import (
+        cocut_clique,
+        disjoint_cut_attack,
+        five_edge_attack,
+        four_cuts,
+        three_cuts,
+    )
+
+    seen = {True: 0, False: 0, "disjoint": 0}
+    nets = _three_connected_graphs(40, 23) + _one_node_of_degree_three(16, 29)
+    for net in nets:
+        eg = EdgeGraph(net)
+        truth = set()
+        for mask in range(1, 2 ** (net.n - 1)):  # node sets without the last node
+            cut = tuple(i for i, (a, b) in enumerate(net.edges) if ((mask >> a) & 1) != ((mask >> b) & 1))
+            if len(cut) == 4:
+                truth.add(cut)
+        four = four_cuts(eg)
+        assert four is not None and set(four) == truth and len(four) == len(truth), net.edges
+        trivial, other = three_cuts(eg)
+        if cocut_clique(trivial + other) is not None or net.m < 6:
+            continue
+        broken = {x: lambda_hat(net.n, _kept(net, x)) < 2 for x in itertools.combinations(range(net.m), 3)}
+        exists = any(
+            all(broken[x] for x in itertools.combinations(a, 3)) for a in itertools.combinations(range(net.m), 5)
+        )
+        found = five_edge_attack(trivial + other, four)
+        assert found is not None and (found is not False) == exists, net.edges
+        if found is not False:
+            assert _valid_five(net, broken, *found), (net.edges, found)
+        quick = disjoint_cut_attack(trivial + other)
+        if quick is not None:
+            assert _valid_five(net, broken, *quick), (net.edges, quick)
+            seen["disjoint"] += 1
+        seen[exists] += 1
+    assert seen[True] >= 20 and seen[False] >= 10 and seen["disjoint"] >= 10, seen
+    for net in _three_connected_graphs(10, 31)[7:] + _one_node_of_degree_three(4, 37):
+        truth = enumerate_matrix(net).values
+        for k in (5, 6):
+            res = milp_matrix(net, max_attack=k)
+            assert res.rows_exact and (res.values_up_to(k) == truth[: k + 1, : k + 1]).all(), (net.edges, k)
+
+
 def test_truncated_rows_of_three_connected_graphs_equal_enumeration():
     """The seeded targets of every level (the first t + 1 in closed form, and for λ = 3 the bound
     α_1(3) ≥ 5 or its witness) inside the engine: rows m^A ≤ 5 of the truncated MILP matrix equal
@@ -391,13 +477,16 @@ def _joined_cliques(sizes: list[int], joins: list[int]) -> nx.Graph:
 def test_pair_in_a_cut_above_equals_brute_force():
     """levels._pair_in_a_cut_above finds two edges outside the minimum cuts whose removal breaks
     λ-edge-connectivity exactly when such a pair exists (against every pair), through a node of
-    degree λ + 1, through the pair search, and proves there is none otherwise."""
-    from resgame_milp.matrix.milp.levels import _pair_in_a_cut_above
+    degree λ + 1, through the pair search, and proves there is none otherwise; and
+    levels._edges_in_cuts_above finds three such edges, every two of them such a pair, exactly when
+    they exist (against every triple), through a star, through the search, or none."""
+    from resgame_milp.matrix.milp.levels import _edges_in_cuts_above, _pair_in_a_cut_above
 
     graphs = [as_network(g) for g in (_joined_cliques([5, 5, 5], [2, 3]), _joined_cliques([5, 5], [2]))]
     graphs += [as_network(_joined_cliques([5, 6, 5], [3, 4])), as_network(_joined_cliques([4, 5], [2]))]
     graphs += _graphs_with_nontrivial_min_cuts(60, 7)
     kinds = {"star": 0, "search": 0, "none": 0}
+    threes = dict(kinds)
     for net in graphs:
         eg = EdgeGraph(net)
         lam = eg.edge_connectivity()
@@ -415,32 +504,52 @@ def test_pair_in_a_cut_above_equals_brute_force():
             kinds["star" if any(eg.degree[x] == lam + 1 for x in at) else "search"] += 1
         else:
             kinds["none"] += 1
+        # three such edges, every two sharing a (λ + 1)-cut: α(f + 2) = f + 3 (docs/theory.md)
+        bad = set(truth)
+        triples = [t for t in itertools.combinations(rest, 3) if all(p in bad for p in itertools.combinations(t, 2))]
+        triple = _edges_in_cuts_above(eg, lam, forced, 3)
+        assert (triple is not False) == bool(triples), net.edges
+        if triple:
+            assert tuple(triple) in triples
+            threes["star" if len(set.intersection(*(set(net.edges[e]) for e in triple))) else "search"] += 1
+        else:
+            threes["none"] += 1
     assert min(kinds.values()) >= 1, kinds
+    assert min(threes.values()) >= 1, threes
 
 
 def test_top_level_settled_by_min_cut_edges_equals_enumeration():
-    """The top level t = λ − 1 of a truncated run with K = f, f + 1 or f + 2, f the number of
-    edges in minimum cuts, is settled without solving (α(τ) = τ for τ ≤ f, α(f + 1) ≥ f + 2, and
-    α(f + 1) = f + 2 or ≥ f + 3 from the pairs in (λ + 1)-cuts), and the rows m^A ≤ K equal
-    enumeration, every entry exact with its witness."""
+    """The top level t = λ − 1 of a truncated run with K = f, f + 1, f + 2 or f + 3, f the number
+    of edges in minimum cuts, is settled without solving (α(τ) = τ for τ ≤ f, α(f + 1) ≥ f + 2,
+    α(f + 1) = f + 2 or ≥ f + 3 from the pairs in (λ + 1)-cuts, and with such a pair α(f + 2) =
+    f + 3 or ≥ f + 4 from the triples), and the rows m^A ≤ K equal enumeration, every entry exact
+    with its witness; K = f + 3 without a pair may need solving."""
     from resgame_milp.matrix.milp import milp_matrix
+    from resgame_milp.matrix.milp.levels import _pair_in_a_cut_above
     from resgame_milp.matrix.result import validate_matrix
 
-    checked = 0
+    checked = settled_at_three = 0
     for net in _graphs_with_nontrivial_min_cuts(40, 6):
         eg = EdgeGraph(net)
         lam = eg.edge_connectivity()
-        f = len(eg.min_cut_edges(lam, 0, net.m + 1)[0])
+        forced = eg.min_cut_edges(lam, 0, net.m + 1)[0]
+        f = len(forced)
+        pair = _pair_in_a_cut_above(eg, lam, forced)
         truth = enumerate_matrix(net).values
-        for k in {min(f, net.m), min(f + 1, net.m), min(f + 2, net.m)}:
+        for k in {min(f, net.m), min(f + 1, net.m), min(f + 2, net.m), min(f + 3, net.m)}:
             res = milp_matrix(net, max_attack=k)
             assert res.rows_exact, net.edges
             assert (res.values_up_to(k) == truth[: k + 1, : k + 1]).all(), (net.edges, k)
             validate_matrix(res, require_witnesses=True)
             top = res.stats["levels"][lam - 1]
-            assert top["lp"] == top["master"] == top["separations"] == 0, (net.edges, k, top)
+            solved = top["lp"] + top["master"] + top["separations"]
+            if k < f + 3:
+                assert solved == 0, (net.edges, k, top)
+            elif k == f + 3 and isinstance(pair, tuple):  # with a pair the triples settle it
+                assert solved == 0, (net.edges, k, top)
+                settled_at_three += 1
             checked += 1
-    assert checked >= 90
+    assert checked >= 110 and settled_at_three >= 10, (checked, settled_at_three)
 
 
 def test_lp_bound_of_an_edge_transitive_graph_is_m_tau_over_s():

@@ -274,6 +274,144 @@ def three_cuts(
     return trivial, found
 
 
+#: Most edge pairs whose labels :func:`four_cuts` XORs and sorts (M(M − 1)/2; about 3,160 edges:
+#: the pair arrays then take about 120 MB), and most 4-edge cuts it lists before it gives up.
+MAX_QUAD_PAIRS = 5_000_000
+MAX_FOUR_CUTS = 20_000
+
+
+def four_cuts(eg: EdgeGraph) -> list[tuple[int, ...]] | None:
+    """Every 4-edge cut of a 3-edge-connected graph as sorted edge quadruples, or None when the
+    graph is too large (:data:`MAX_QUAD_PAIRS`), has too many (:data:`MAX_FOUR_CUTS`) or the
+    EdgeGraph's deadline passed. docs/theory.md, "Level one at five edges (λ = 3)": the labels of
+    a cut XOR to 0, so a 4-edge cut {a, b, c, d} has label[a] ^ label[b] = label[c] ^ label[d];
+    all pair XORs are sorted and every two disjoint pairs with equal XORs are a candidate. Four
+    edges whose labels XOR to 0 form a set of the cut space, which with λ = 3 is one cut (a union
+    of two cuts would have 6 or more edges); the stars of degree-4 nodes are taken without a
+    check and every other candidate is checked by removing it, so a chance collision is
+    rejected and no cut is missed."""
+    m = eg.m
+    if m * (m - 1) // 2 > MAX_QUAD_PAIRS:
+        return None
+    key = _memo_key("four_cuts", eg)
+    if key in _MEMO:
+        return _MEMO[key]
+    label = cut_labels(eg)[0]
+    first, second = np.triu_indices(m, 1)
+    xor = label[first] ^ label[second]
+    order = np.argsort(xor, kind="stable")
+    xor = xor[order]
+    same = np.flatnonzero(xor[1:] == xor[:-1])  # position i: pairs order[i] and order[i + 1] agree
+    if same.size > 3 * MAX_FOUR_CUTS:  # each cut gives its three pairings; collisions are rare
+        return None
+    degree = eg.degree
+    ends = eg._ends
+    found: set[tuple[int, ...]] = set()
+    start = 0
+    while start < same.size:  # one run of equal XORs: positions same[start] .. same[end] + 1
+        end = start
+        while end + 1 < same.size and same[end + 1] == same[end] + 1:
+            end += 1
+        run = order[same[start] : same[end] + 2]
+        start = end + 1
+        if eg.past_stop():
+            return None
+        pairs = [(int(first[i]), int(second[i])) for i in run]
+        for i, (a, b) in enumerate(pairs):
+            for c, d in pairs[i + 1 :]:
+                quad = tuple(sorted({a, b, c, d}))
+                if len(quad) < 4 or quad in found:
+                    continue
+                common = set(ends[a]) & set(ends[b]) & set(ends[c]) & set(ends[d])
+                if not (common and degree[common.pop()] == 4) and len(_part_sizes_without(eg, list(quad))) < 2:
+                    continue  # a chance collision, not a cut
+                found.add(quad)
+                if len(found) > MAX_FOUR_CUTS:
+                    return None
+    out = sorted(found)
+    _remember(key, out)
+    return out
+
+
+#: Most anchor pairs times candidate triples :func:`five_edge_attack` examines before it gives up.
+MAX_FIVE_WORK = 300_000
+
+
+def disjoint_cut_attack(three: list[tuple[int, ...]]) -> tuple[list[int], tuple[int, int]] | None:
+    """λ = 3, level 1, with no four edges pairwise in common 3-edge cuts: the five edges of
+    :func:`five_edge_attack` from two disjoint 3-edge cuts of ``three`` (all three edges of one and
+    two of the other, so each triple holds two edges of one cut), with a pair of them that no
+    3-edge cut holds (one exists, or the five would hold four pairwise joined edges); None when
+    no two of the first cuts tried (:data:`MAX_FIVE_WORK` pairs of cuts) are disjoint. No 4-edge
+    cuts needed: on a cubic graph two non-adjacent nodes give it."""
+    share: dict[int, set[int]] = {}
+    for cut in three:
+        for e in cut:
+            share.setdefault(e, set()).update(x for x in cut if x != e)
+    work = 0
+    for i, first in enumerate(three):
+        for second in three[i + 1 :]:
+            work += 1
+            if work > MAX_FIVE_WORK:
+                return None
+            if set(first).isdisjoint(second):
+                attack = sorted({*first, *second[:2]})
+                for e in first:
+                    for g in second[:2]:
+                        if g not in share[e]:
+                            return attack, (min(e, g), max(e, g))
+    return None
+
+
+def five_edge_attack(
+    three: list[tuple[int, ...]], four: list[tuple[int, ...]]
+) -> tuple[list[int], tuple[int, int]] | bool | None:
+    """λ = 3, level 1, when no four edges lie pairwise in common 3-edge cuts (α_1(3) ≥ 5): five
+    edges A of which every three are *bad* (a 3-edge cut holds two of them, or a 4-edge cut all
+    three), with a pair of A that no 3-edge cut holds; False when there are none; None when the
+    search is too large (:data:`MAX_FIVE_WORK`). ``three`` and ``four`` are all the 3- and 4-edge
+    cuts (:func:`disjoint_cut_attack` answers first on graphs with two disjoint ones). docs/theory.md, "Level one at five edges (λ = 3)": such an A makes α_1(3) = 5 (restoring
+    all but the pair gives 2-edge-connectivity), and without one α_1(3) ≥ 6. Every such A holds an
+    *anchor*, a pair no 3-edge cut holds that lies in a 4-edge cut or has both edges in 3-edge
+    cuts, and its other three edges each share a bad triple with the anchor."""
+    share: dict[int, set[int]] = {}  # e -> the edges that lie in a common 3-edge cut with e
+    for cut in three:
+        for e in cut:
+            share.setdefault(e, set()).update(x for x in cut if x != e)
+    with_pair: dict[tuple[int, int], set[int]] = {}  # (e, g) -> h with {e, g, h} in a 4-edge cut
+    for cut in four:
+        for i, e in enumerate(cut):
+            for g in cut[i + 1 :]:
+                with_pair.setdefault((e, g), set()).update(x for x in cut if x != e and x != g)
+    none: set[int] = set()
+
+    def bad(a: int, b: int, c: int) -> bool:
+        x, y, z = sorted((a, b, c))
+        sa = share.get(x, none)
+        return y in sa or z in sa or z in share.get(y, none) or z in with_pair.get((x, y), none)
+
+    in_three = sorted(share)
+    work = len(in_three) * (len(in_three) - 1) // 2  # the anchors inside E₃
+    if work > MAX_FIVE_WORK:
+        return None
+    anchors = {pair for pair in with_pair if pair[1] not in share.get(pair[0], none)}
+    anchors.update((e, g) for i, e in enumerate(in_three) for g in in_three[i + 1 :] if g not in share[e])
+    for e, g in sorted(anchors):
+        cand = sorted((share.get(e, none) | share.get(g, none) | with_pair.get((e, g), none)) - {e, g})
+        work += 1 + len(cand) * (len(cand) - 1) // 2
+        if work > MAX_FIVE_WORK:
+            return None
+        for i, h1 in enumerate(cand):
+            for j in range(i + 1, len(cand)):
+                h2 = cand[j]
+                if not (bad(e, h1, h2) and bad(g, h1, h2)):
+                    continue
+                for h3 in cand[j + 1 :]:
+                    if all(bad(*t) for t in ((e, h1, h3), (g, h1, h3), (e, h2, h3), (g, h2, h3), (h1, h2, h3))):
+                        return sorted([e, g, h1, h2, h3]), (e, g)
+    return False
+
+
 def cocut_clique(cuts: list[tuple[int, ...]]) -> list[int] | None:
     """Four edges every two of which lie in a common cut of ``cuts`` (a 4-clique of the graph
     joining the edges of each cut), or None."""

@@ -214,7 +214,7 @@ def seed_level(eg: EdgeGraph, lam: int, state: dict[str, Any], limit: int | None
     if t > lam - 2 or (limit is not None and limit < lam + 1):
         return  # target t + 2 is not needed (nor seeded up to t + 1), or the rules below do not apply
     if lam == 3:
-        _seed_third_target(eg, state)
+        _seed_third_target(eg, state, limit)
     elif only_trivial_min_cuts(eg, lam):
         # docs/theory.md, "The target after them": with stars as the only minimum cuts, no λ + 1
         # edges have every (λ − t)-subset inside one, so α_t(t + 2) ≥ λ + 2
@@ -237,9 +237,10 @@ def _seed_forced_edges(eg: EdgeGraph, lam: int, state: dict[str, Any], limit: in
     that solving them would have pooled, which made grid:6x6's level 1 slower (5.8 s against
     4.0 s)."""
     want = eg.m if limit is None else max(1, min(limit, eg.m))
-    forced, complete = eg.min_cut_edges(lam, want - 2, want)  # want − 2: see the last case
+    forced, complete = eg.min_cut_edges(lam, want - 3, want)  # want − 3: see the last case
     f = len(forced)
     pair: tuple[int, int] | bool | None = None
+    triple: list[int] | bool | None = None
     if f >= want:
         top = want
     elif complete and f == want - 1:
@@ -249,6 +250,15 @@ def _seed_forced_edges(eg: EdgeGraph, lam: int, state: dict[str, Any], limit: in
         top = f  # α(f + 1) = f + 2 with the pair, or α(f + 1) ≥ f + 3 without one
         if pair is False:
             state["pending"] = {"tau": f + 1, "lower": f + 3}
+    elif (
+        complete
+        and f == want - 3
+        and isinstance(pair := _pair_in_a_cut_above(eg, lam, forced), tuple)
+        and (triple := _edges_in_cuts_above(eg, lam, forced, 3)) is not None
+    ):
+        top = f  # and α(f + 2) = f + 3 with the triple, or α(f + 2) ≥ f + 4 without one
+        if triple is False:
+            state["pending"] = {"tau": f + 2, "lower": f + 4}
     else:
         return False
     for tau in range(1, top + 1):
@@ -261,6 +271,11 @@ def _seed_forced_edges(eg: EdgeGraph, lam: int, state: dict[str, Any], limit: in
         state["alpha"].append(f + 2)
         state["attack"].append(attack)
         state["restore"].append([x for x in attack if x != pair[0]])
+    if isinstance(triple, list) and f + 3 <= eg.m:  # F and the triple: likewise
+        attack = sorted([*forced, *triple])
+        state["alpha"].append(f + 3)
+        state["attack"].append(attack)
+        state["restore"].append([x for x in attack if x != triple[0]])
     state["done"] = len(state["alpha"]) >= eg.m  # every edge in a minimum cut: nothing above
     return True
 
@@ -277,6 +292,18 @@ def _pair_in_a_cut_above(eg: EdgeGraph, lam: int, forced: list[int]) -> tuple[in
     pair exists. Only edges uv with λ(u, v) = λ + 1 can be in one (a (λ + 1)-cut through uv
     separates u from v); the two non-forced edges of a node of degree λ + 1 are such a pair (its
     star is the cut); otherwise the pairs of candidates are checked by a path search."""
+    found = _edges_in_cuts_above(eg, lam, forced, 2)
+    return found if not isinstance(found, list) else (found[0], found[1])
+
+
+def _edges_in_cuts_above(eg: EdgeGraph, lam: int, forced: list[int], size: int) -> list[int] | bool | None:
+    """``size`` (2 or 3) edges outside ``forced`` (the complete list of edges in minimum cuts)
+    every two of which lie in a common (λ + 1)-edge cut, increasing; False when there are none;
+    None when undecided (more than MAX_NEAR_PAIRS candidate pairs, or past ``eg.stop_at``).
+    docs/theory.md, "The top level: edges in minimum cuts": two such edges make
+    α_{λ−1}(f + 1) = f + 2, three make α_{λ−1}(f + 2) = f + 3. A node of degree λ + 1 with
+    ``size`` edges outside ``forced`` gives them at once; otherwise every pair of candidate edges
+    (λ(u, v) = λ + 1) is checked by a path search in G − e − g."""
     in_f = np.zeros(eg.m, dtype=bool)
     in_f[forced] = True
     deg = eg.degree
@@ -285,8 +312,8 @@ def _pair_in_a_cut_above(eg: EdgeGraph, lam: int, forced: list[int]) -> tuple[in
         for x in eg._ends[e]:
             if deg[x] == lam + 1:
                 star.setdefault(x, []).append(e)
-                if len(star[x]) == 2:
-                    return star[x][0], star[x][1]
+                if len(star[x]) == size:
+                    return star[x]
     rest = np.flatnonzero(~in_f)
     if rest.size > MIN_CUT_SCAN_EDGES:
         return None
@@ -298,10 +325,11 @@ def _pair_in_a_cut_above(eg: EdgeGraph, lam: int, forced: list[int]) -> tuple[in
         a, b = eg._ends[e]
         if eg._paths(alive, a, b, lam + 2)[0] <= lam + 1:
             near.append(e)
-    if len(near) < 2:
+    if len(near) < size:
         return False
     if len(near) * (len(near) - 1) // 2 > MAX_NEAR_PAIRS:
         return None
+    joined: dict[int, set[int]] = {}  # e -> the later candidates sharing a (λ + 1)-cut with e
     for i, e in enumerate(near):
         if eg.past_stop():
             return None
@@ -312,8 +340,15 @@ def _pair_in_a_cut_above(eg: EdgeGraph, lam: int, forced: list[int]) -> tuple[in
             short = eg._paths(alive, a, b, lam)[0] < lam
             alive[g] = True
             if short:
-                return e, g
+                if size == 2:
+                    return [e, g]
+                joined.setdefault(e, set()).add(g)
         alive[e] = True
+    for e in sorted(joined):  # a triangle e < g < h
+        for g in sorted(joined[e]):
+            both = joined[e] & joined.get(g, set())
+            if both:
+                return [e, g, min(both)]
     return False
 
 
@@ -333,12 +368,14 @@ def only_trivial_min_cuts(eg: EdgeGraph, lam: int) -> bool:
     return cached
 
 
-def _seed_third_target(eg: EdgeGraph, state: dict[str, Any]) -> None:
+def _seed_third_target(eg: EdgeGraph, state: dict[str, Any], limit: int | None = None) -> None:
     """λ = 3, level 1: α_1(3) = 4 iff four edges lie pairwise in common 3-edge cuts, else
     α_1(3) ≥ 5 (docs/theory.md, "The target after them"). Found from all the 3-edge cuts
     (kcut_bounds.three_cuts) when the graph is small enough for that search; the witness restores
-    any three of the four edges (G minus one edge is 2-edge-connected)."""
-    from .kcut_bounds import cocut_clique, three_cuts
+    any three of the four edges (G minus one edge is 2-edge-connected). When rows up to
+    ``limit`` ≥ 5 (or all) are wanted, α_1(3) = 5 or ≥ 6 is decided from the 3- and 4-edge cuts
+    too (docs/theory.md, "Level one at five edges (λ = 3)"; kcut_bounds.five_edge_attack)."""
+    from .kcut_bounds import cocut_clique, disjoint_cut_attack, five_edge_attack, four_cuts, three_cuts
 
     cuts = three_cuts(eg)
     if cuts is None:
@@ -346,6 +383,18 @@ def _seed_third_target(eg: EdgeGraph, state: dict[str, Any]) -> None:
     clique = cocut_clique(cuts[0] + cuts[1])
     if clique is None:
         state["pending"] = {"tau": 3, "lower": 5}
+        if (limit is None or limit >= 5) and eg.m > 5:
+            found = disjoint_cut_attack(cuts[0] + cuts[1])
+            if found is None and (four := four_cuts(eg)) is not None:
+                found = five_edge_attack(cuts[0] + cuts[1], four)
+            if found is False:
+                state["pending"] = {"tau": 3, "lower": 6}
+            elif found is not None:
+                attack, (e, g) = found
+                state["alpha"].append(5)  # < M, checked above
+                state["attack"].append(attack)  # increasing already
+                state["restore"].append([x for x in attack if x not in (e, g)])
+                state["pending"] = None
         return
     state["alpha"].append(4)  # < M: a graph with λ = 3 has at least 6 edges, so not done
     state["attack"].append(clique)  # increasing already
