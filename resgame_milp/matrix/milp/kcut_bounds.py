@@ -337,6 +337,15 @@ def four_cuts(eg: EdgeGraph) -> list[tuple[int, ...]] | None:
 MAX_FIVE_WORK = 300_000
 
 
+def _joined(cuts: list[tuple[int, ...]]) -> dict[int, set[int]]:
+    """Edge -> the other edges that lie in a common cut of ``cuts`` with it (the *joined* pairs)."""
+    out: dict[int, set[int]] = {}
+    for cut in cuts:
+        for e in cut:
+            out.setdefault(e, set()).update(x for x in cut if x != e)
+    return out
+
+
 def disjoint_cut_attack(three: list[tuple[int, ...]]) -> tuple[list[int], tuple[int, int]] | None:
     """λ = 3, level 1, with no four edges pairwise in common 3-edge cuts: the five edges of
     :func:`five_edge_attack` from two disjoint 3-edge cuts of ``three`` (all three edges of one and
@@ -344,10 +353,7 @@ def disjoint_cut_attack(three: list[tuple[int, ...]]) -> tuple[list[int], tuple[
     3-edge cut holds (one exists, or the five would hold four pairwise joined edges); None when
     no two of the first cuts tried (:data:`MAX_FIVE_WORK` pairs of cuts) are disjoint. No 4-edge
     cuts needed: on a cubic graph two non-adjacent nodes give it."""
-    share: dict[int, set[int]] = {}
-    for cut in three:
-        for e in cut:
-            share.setdefault(e, set()).update(x for x in cut if x != e)
+    share = _joined(three)
     work = 0
     for i, first in enumerate(three):
         for second in three[i + 1 :]:
@@ -374,10 +380,7 @@ def five_edge_attack(
     all but the pair gives 2-edge-connectivity), and without one α_1(3) ≥ 6. Every such A holds an
     *anchor*, a pair no 3-edge cut holds that lies in a 4-edge cut or has both edges in 3-edge
     cuts, and its other three edges each share a bad triple with the anchor."""
-    share: dict[int, set[int]] = {}  # e -> the edges that lie in a common 3-edge cut with e
-    for cut in three:
-        for e in cut:
-            share.setdefault(e, set()).update(x for x in cut if x != e)
+    share = _joined(three)
     with_pair: dict[tuple[int, int], set[int]] = {}  # (e, g) -> h with {e, g, h} in a 4-edge cut
     for cut in four:
         for i, e in enumerate(cut):
@@ -415,10 +418,7 @@ def five_edge_attack(
 def cocut_clique(cuts: list[tuple[int, ...]]) -> list[int] | None:
     """Four edges every two of which lie in a common cut of ``cuts`` (a 4-clique of the graph
     joining the edges of each cut), or None."""
-    nbr: dict[int, set[int]] = {}
-    for cut in cuts:
-        for e in cut:
-            nbr.setdefault(e, set()).update(x for x in cut if x != e)
+    nbr = _joined(cuts)
     for e in sorted(nbr):
         for f in sorted(x for x in nbr[e] if x > e):
             both = nbr[e] & nbr[f]
