@@ -27,8 +27,9 @@ baseline seconds / current seconds; a run that stops at the time limit counts at
 bounded entries are reported.
 
 ``--deadlines`` runs the largest graphs the size guards accept instead (:data:`DEADLINE_CASES`
-and :data:`DEADLINE_PAIRS`, each with its own K), to see how far past ``--time-limit`` a run goes: the "over" column is the
-child's wall time (graph building and output included) minus the limit. Usage::
+and :data:`DEADLINE_PAIRS`, each with its own K), to see how far past ``--time-limit`` a run
+goes: the "over" column is the child's wall time (graph building and output included) minus the
+limit. Usage::
 
     python benchmarks/bench_large.py [--k 4] [--time-limit 120] [--baseline REV | --no-baseline]
     python benchmarks/bench_large.py --deadlines --time-limit 10 --baseline f569784
@@ -43,6 +44,7 @@ import subprocess
 import sys
 import tempfile
 from pathlib import Path
+from typing import Any
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -82,17 +84,27 @@ DEADLINE_CASES = {
 DEADLINE_PAIRS = {"cubic-pair-24000": (3, 24000, 4), "quartic-pair-24000": (4, 24000, 4)}
 
 
-def make_deadline_graphs(folder: Path) -> dict[str, str]:
+def _write(folder: Path, name: str, g: Any) -> str:
+    """The edge list of ``g`` (nodes renumbered 0..n − 1) as ``folder/name.txt``; its path."""
     import networkx as nx
 
-    out: dict[str, str] = {}
-    for name, (d, n, _) in DEADLINE_PAIRS.items():
-        g = nx.disjoint_union(nx.random_regular_graph(d, n, seed=1), nx.random_regular_graph(d, n, seed=2))
-        g.add_edges_from([(0, n), (1, n + 1)])
-        path = folder / f"{name}.txt"
-        path.write_text("".join(f"{u} {v}\n" for u, v in g.edges()))
-        out[name] = str(path)
-    return out
+    g = nx.convert_node_labels_to_integers(g)
+    path = folder / f"{name}.txt"
+    path.write_text("".join(f"{u} {v}\n" for u, v in g.edges()))
+    return str(path)
+
+
+def _regular_pair(d: int, n1: int, n2: int) -> Any:
+    """Random d-regular graphs of n1 and n2 nodes (seeds 1 and 2) joined by two disjoint edges."""
+    import networkx as nx
+
+    g = nx.disjoint_union(nx.random_regular_graph(d, n1, seed=1), nx.random_regular_graph(d, n2, seed=2))
+    g.add_edges_from([(0, n1), (1, n1 + 1)])
+    return g
+
+
+def make_deadline_graphs(folder: Path) -> dict[str, str]:
+    return {name: _write(folder, name, _regular_pair(d, n, n)) for name, (d, n, _) in DEADLINE_PAIRS.items()}
 
 
 def make_graphs(folder: Path) -> dict[str, str]:
@@ -101,10 +113,7 @@ def make_graphs(folder: Path) -> dict[str, str]:
     from scipy.spatial import Delaunay
 
     def write(name: str, g: nx.Graph) -> str:
-        g = nx.convert_node_labels_to_integers(g)
-        path = folder / f"{name}.txt"
-        path.write_text("".join(f"{u} {v}\n" for u, v in g.edges()))
-        return str(path)
+        return _write(folder, name, g)
 
     rng = np.random.default_rng(7)
     out: dict[str, str] = {}
@@ -115,10 +124,8 @@ def make_graphs(folder: Path) -> dict[str, str]:
     out["cycle+chords"] = write("cycle_chords", g)
     out["watts-strogatz"] = write("ws", nx.connected_watts_strogatz_graph(1500, 4, 0.1, seed=5))
     out["watts-strogatz-6"] = write("ws6", nx.connected_watts_strogatz_graph(1000, 6, 0.1, seed=3))
-    for name, (d, n1, n2) in {"cubic-pair": (3, 1000, 1000), "quartic-pair": (4, 700, 800)}.items():
-        pair = nx.disjoint_union(nx.random_regular_graph(d, n1, seed=1), nx.random_regular_graph(d, n2, seed=2))
-        pair.add_edges_from([(0, n1), (1, n1 + 1)])
-        out[name] = write(name, pair)
+    out["cubic-pair"] = write("cubic-pair", _regular_pair(3, 1000, 1000))
+    out["quartic-pair"] = write("quartic-pair", _regular_pair(4, 700, 800))
     out["barabasi-albert"] = write("ba", nx.barabasi_albert_graph(1500, 2, seed=1))
     out["hexagonal"] = write("hex", nx.hexagonal_lattice_graph(30, 30))
     g = nx.gnm_random_graph(2400, 3200, seed=7)
@@ -199,8 +206,9 @@ def main() -> None:
                 text = f" {r['seconds']:>8.2f} {r['peak_mb']:>6.0f} {r['open']:>5}"
                 return text + (f" {r['seconds'] - a.time_limit:>+6.1f}" if a.deadlines else "")
 
+            wanted = DEADLINE_CASES | {name: c[2] for name, c in DEADLINE_PAIRS.items()}  # K per deadline case
             for name, graph in graphs.items():
-                k = (DEADLINE_CASES | {p: c[2] for p, c in DEADLINE_PAIRS.items()})[name] if a.deadlines else a.k
+                k = wanted[name] if a.deadlines else a.k
                 now = run(ROOT, graph, k, a.time_limit)
                 base = run(base_root, graph, k, a.time_limit) if base_root else None
                 if "error" in now:

@@ -603,8 +603,8 @@ def test_multi_part_bounds_equal_the_plain_recursion():
 def test_local_edge_connectivity_methods_equal_networkx():
     """The ways λ(G) is found: max-flows (small graphs) or path searches (large graphs, above
     graphops.LOCAL_LAMBDA_NODES) between the paired nodes of a dominating set, and the cut labels
-    (on large graphs first at any minimum degree: a bridge or a 2-edge cut), against networkx on random graphs. Bridges, 2-edge cuts and 3-connected graphs all occur, and
-    so do graphs of minimum degree 4 or 5 with a smaller cut (two regular graphs joined by a few
+    (on large graphs first at any minimum degree: a bridge or a 2-edge cut), against networkx on
+    random graphs. Bridges, 2-edge cuts and 3-connected graphs all occur, and so do graphs of minimum degree 4 or 5 with a smaller cut (two regular graphs joined by a few
     edges, cliques joined by a few edges): the case where the dominating set must meet both sides
     of the cut (docs/theory.md, "λ(G) of a large graph")."""
     import random

@@ -507,7 +507,8 @@ def test_pair_in_a_cut_above_equals_brute_force():
         # three such edges, every two sharing a (λ + 1)-cut: α(f + 2) = f + 3 (docs/theory.md)
         bad = set(truth)
         triples = [t for t in itertools.combinations(rest, 3) if all(p in bad for p in itertools.combinations(t, 2))]
-        triple = _edges_in_cuts_above(eg, lam, forced, 3)
+        two, triple = _edges_in_cuts_above(eg, lam, forced, 3)
+        assert two == (list(pair) if pair else pair), net.edges  # one scan, the same pair
         assert (triple is not False) == bool(triples), net.edges
         if triple:
             assert tuple(triple) in triples

@@ -376,8 +376,9 @@ def five_edge_attack(
     edges A of which every three are *bad* (a 3-edge cut holds two of them, or a 4-edge cut all
     three), with a pair of A that no 3-edge cut holds; False when there are none; None when the
     search is too large (:data:`MAX_FIVE_WORK`). ``three`` and ``four`` are all the 3- and 4-edge
-    cuts (:func:`disjoint_cut_attack` answers first on graphs with two disjoint ones). docs/theory.md, "Level one at five edges (λ = 3)": such an A makes α_1(3) = 5 (restoring
-    all but the pair gives 2-edge-connectivity), and without one α_1(3) ≥ 6. Every such A holds an
+    cuts (:func:`disjoint_cut_attack` answers first on graphs with two disjoint ones).
+    docs/theory.md, "Level one at five edges (λ = 3)": such an A makes α_1(3) = 5 (restoring all
+    but the pair gives 2-edge-connectivity), and without one α_1(3) ≥ 6. Every such A holds an
     *anchor*, a pair no 3-edge cut holds that lies in a 4-edge cut or has both edges in 3-edge
     cuts, and its other three edges each share a bad triple with the anchor."""
     share = _joined(three)

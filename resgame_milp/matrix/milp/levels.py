@@ -250,12 +250,11 @@ def _seed_forced_edges(eg: EdgeGraph, lam: int, state: dict[str, Any], limit: in
         top = f  # α(f + 1) = f + 2 with the pair, or α(f + 1) ≥ f + 3 without one
         if pair is False:
             state["pending"] = {"tau": f + 1, "lower": f + 3}
-    elif (
-        complete
-        and f == want - 3
-        and isinstance(pair := _pair_in_a_cut_above(eg, lam, forced), tuple)
-        and (triple := _edges_in_cuts_above(eg, lam, forced, 3)) is not None
-    ):
+    elif complete and f == want - 3:
+        two, triple = _edges_in_cuts_above(eg, lam, forced, 3)
+        if not isinstance(two, list) or triple is None:
+            return False  # without the pair α(f + 1) ≥ f + 3 = K is left to the solver
+        pair = (two[0], two[1])
         top = f  # and α(f + 2) = f + 3 with the triple, or α(f + 2) ≥ f + 4 without one
         if triple is False:
             state["pending"] = {"tau": f + 2, "lower": f + 4}
@@ -271,7 +270,7 @@ def _seed_forced_edges(eg: EdgeGraph, lam: int, state: dict[str, Any], limit: in
         state["alpha"].append(f + 2)
         state["attack"].append(attack)
         state["restore"].append([x for x in attack if x != pair[0]])
-    if isinstance(triple, list) and f + 3 <= eg.m:  # F and the triple: likewise
+    if isinstance(triple, list):  # F and the triple: likewise
         attack = sorted([*forced, *triple])
         state["alpha"].append(f + 3)
         state["attack"].append(attack)
@@ -292,18 +291,24 @@ def _pair_in_a_cut_above(eg: EdgeGraph, lam: int, forced: list[int]) -> tuple[in
     pair exists. Only edges uv with λ(u, v) = λ + 1 can be in one (a (λ + 1)-cut through uv
     separates u from v); the two non-forced edges of a node of degree λ + 1 are such a pair (its
     star is the cut); otherwise the pairs of candidates are checked by a path search."""
-    found = _edges_in_cuts_above(eg, lam, forced, 2)
+    found = _edges_in_cuts_above(eg, lam, forced, 2)[0]
     return found if not isinstance(found, list) else (found[0], found[1])
 
 
-def _edges_in_cuts_above(eg: EdgeGraph, lam: int, forced: list[int], size: int) -> list[int] | bool | None:
-    """``size`` (2 or 3) edges outside ``forced`` (the complete list of edges in minimum cuts)
-    every two of which lie in a common (λ + 1)-edge cut, increasing; False when there are none;
-    None when undecided (more than MAX_NEAR_PAIRS candidate pairs, or past ``eg.stop_at``).
-    docs/theory.md, "The top level: edges in minimum cuts": two such edges make
-    α_{λ−1}(f + 1) = f + 2, three make α_{λ−1}(f + 2) = f + 3. A node of degree λ + 1 with
-    ``size`` edges outside ``forced`` gives them at once; otherwise every pair of candidate edges
-    (λ(u, v) = λ + 1) is checked by a path search in G − e − g."""
+def _edges_in_cuts_above(eg: EdgeGraph, lam: int, forced: list[int], size: int) -> list[list[int] | bool | None]:
+    """For k = 2..``size`` (``size`` is 2 or 3), k edges outside ``forced`` (the complete list of
+    edges in minimum cuts) every two of which lie in a common (λ + 1)-edge cut, increasing; False
+    when there are none; None when undecided (more than MAX_NEAR_PAIRS candidate pairs, or past
+    ``eg.stop_at``). One scan answers both sizes. docs/theory.md, "The top level: edges in
+    minimum cuts": two such edges make α_{λ−1}(f + 1) = f + 2, three make α_{λ−1}(f + 2) = f + 3.
+    A node of degree λ + 1 with k edges outside ``forced`` gives them at once; otherwise every
+    pair of candidate edges (λ(u, v) = λ + 1) is checked by a path search in G − e − g, and the
+    first pair in scan order, or the first triangle of such pairs, is the answer."""
+    found: dict[int, list[int] | bool | None] = {}
+
+    def answer(missing: bool | None) -> list[list[int] | bool | None]:
+        return [found.get(k, missing) for k in range(2, size + 1)]
+
     in_f = np.zeros(eg.m, dtype=bool)
     in_f[forced] = True
     deg = eg.degree
@@ -312,27 +317,28 @@ def _edges_in_cuts_above(eg: EdgeGraph, lam: int, forced: list[int], size: int) 
         for x in eg._ends[e]:
             if deg[x] == lam + 1:
                 star.setdefault(x, []).append(e)
-                if len(star[x]) == size:
-                    return star[x]
+                found.setdefault(len(star[x]), list(star[x]))
+                if size in found:
+                    return answer(None)
     rest = np.flatnonzero(~in_f)
     if rest.size > MIN_CUT_SCAN_EDGES:
-        return None
+        return answer(None)
     alive = [True] * eg.m
     near: list[int] = []
     for i, e in enumerate(rest.tolist()):
         if i % 64 == 0 and eg.past_stop():
-            return None
+            return answer(None)
         a, b = eg._ends[e]
         if eg._paths(alive, a, b, lam + 2)[0] <= lam + 1:
             near.append(e)
-    if len(near) < size:
-        return False
+    if len(near) < 2:
+        return answer(False)
     if len(near) * (len(near) - 1) // 2 > MAX_NEAR_PAIRS:
-        return None
+        return answer(None)
     joined: dict[int, set[int]] = {}  # e -> the later candidates sharing a (λ + 1)-cut with e
     for i, e in enumerate(near):
         if eg.past_stop():
-            return None
+            return answer(None)
         alive[e] = False
         for g in near[i + 1 :]:
             alive[g] = False
@@ -340,16 +346,18 @@ def _edges_in_cuts_above(eg: EdgeGraph, lam: int, forced: list[int], size: int) 
             short = eg._paths(alive, a, b, lam)[0] < lam
             alive[g] = True
             if short:
+                found.setdefault(2, [e, g])
                 if size == 2:
-                    return [e, g]
+                    return answer(False)
                 joined.setdefault(e, set()).add(g)
         alive[e] = True
     for e in sorted(joined):  # a triangle e < g < h
         for g in sorted(joined[e]):
             both = joined[e] & joined.get(g, set())
             if both:
-                return [e, g, min(both)]
-    return False
+                found.setdefault(3, [e, g, min(both)])
+                return answer(False)
+    return answer(False)
 
 
 def only_trivial_min_cuts(eg: EdgeGraph, lam: int) -> bool:
@@ -380,13 +388,14 @@ def _seed_third_target(eg: EdgeGraph, state: dict[str, Any], limit: int | None =
     cuts = three_cuts(eg)
     if cuts is None:
         return
-    clique = cocut_clique(cuts[0] + cuts[1])
+    three = cuts[0] + cuts[1]
+    clique = cocut_clique(three)
     if clique is None:
         state["pending"] = {"tau": 3, "lower": 5}
         if (limit is None or limit >= 5) and eg.m > 5:
-            found = disjoint_cut_attack(cuts[0] + cuts[1])
+            found = disjoint_cut_attack(three)
             if found is None and (four := four_cuts(eg)) is not None:
-                found = five_edge_attack(cuts[0] + cuts[1], four)
+                found = five_edge_attack(three, four)
             if found is False:
                 state["pending"] = {"tau": 3, "lower": 6}
             elif found is not None:
